@@ -1,0 +1,1 @@
+//! Expressions of x typed by a user (see issue: metro sample).

@@ -1,0 +1,1 @@
+//! Adaptive quadrature for reference densities.

@@ -1,0 +1,1 @@
+//! The small ray tracer of the image experiments.

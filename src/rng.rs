@@ -1,0 +1,50 @@
+//! The one random-number generator of the workbench, and seed derivation.
+//!
+//! Every run takes a seed; chain `k` of a run gets `derive_seed(seed, k)`, so a
+//! chain's numbers depend only on the seed and its index, never on which thread
+//! ran it or how many threads there were.
+
+pub use rand::rngs::Xoshiro256PlusPlus as Rng;
+pub use rand::{RngExt, SeedableRng};
+
+/// SplitMix64 finaliser: a bijective mix of 64 bits with good avalanche.
+#[inline]
+pub fn mix64(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// Seed of independent stream `index` of a run seeded with `seed`.
+pub fn derive_seed(seed: u64, index: u64) -> u64 {
+    mix64(mix64(seed ^ 0x9e37_79b9_7f4a_7c15).wrapping_add(index.wrapping_mul(0xd1b5_4a32_d192_ed03)))
+}
+
+/// Generator for stream `index` of a run seeded with `seed`.
+pub fn stream(seed: u64, index: u64) -> Rng {
+    Rng::seed_from_u64(derive_seed(seed, index))
+}
+
+/// A uniform number in [0, 1) with 53 random bits.
+#[inline(always)]
+pub fn uniform(rng: &mut Rng) -> f64 {
+    use rand::Rng as _;
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uniform_is_in_unit_interval_and_streams_differ() {
+        let mut a = stream(1, 0);
+        let mut b = stream(1, 1);
+        let xa: Vec<f64> = (0..1000).map(|_| uniform(&mut a)).collect();
+        let xb: Vec<f64> = (0..1000).map(|_| uniform(&mut b)).collect();
+        assert!(xa.iter().all(|&x| (0.0..1.0).contains(&x)));
+        assert_ne!(xa, xb);
+        let mean = xa.iter().sum::<f64>() / 1000.0;
+        assert!((mean - 0.5).abs() < 0.05);
+    }
+}
