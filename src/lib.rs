@@ -1,7 +1,23 @@
 //! Metropolis workbench: the reusable machinery behind the experiments of
 //! Pharr's "Metropolis Sampling" lecture (cs348b, 2003).
 
+pub mod bench;
+pub mod engine;
 pub mod expr;
+pub mod mutations;
 pub mod quadrature;
 pub mod render;
 pub mod rng;
+pub mod stats;
+pub mod targets;
+
+pub mod cli;
+pub mod error;
+pub mod experiment;
+#[path = "../experiments/mod.rs"]
+pub mod experiments;
+pub mod oned;
+pub mod plot;
+pub mod report;
+pub mod runner;
+pub mod sample;

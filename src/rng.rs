@@ -17,7 +17,9 @@ pub fn mix64(mut z: u64) -> u64 {
 
 /// Seed of independent stream `index` of a run seeded with `seed`.
 pub fn derive_seed(seed: u64, index: u64) -> u64 {
-    mix64(mix64(seed ^ 0x9e37_79b9_7f4a_7c15).wrapping_add(index.wrapping_mul(0xd1b5_4a32_d192_ed03)))
+    mix64(
+        mix64(seed ^ 0x9e37_79b9_7f4a_7c15).wrapping_add(index.wrapping_mul(0xd1b5_4a32_d192_ed03)),
+    )
 }
 
 /// Generator for stream `index` of a run seeded with `seed`.

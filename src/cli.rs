@@ -1,0 +1,263 @@
+//! The `metro` command line.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::error::{Error, Result};
+use crate::experiment::{Ctx, merge, parse_set, read_config};
+use crate::experiments;
+use crate::runner::{overrides_for, run_one, write_index};
+
+/// Default seed of every run: the year of the lecture.
+pub const DEFAULT_SEED: u64 = 2003;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "metro",
+    version,
+    about = "Metropolis sampling workbench: reproduce and measure the slides of Pharr's cs348b lecture",
+    long_about = "Metropolis sampling workbench.\n\nEvery experiment reproduces one slide result of \
+                  \"Metropolis Sampling\" (M. Pharr, cs348b, 2003) and measures it: error against run \
+                  time, acceptance, effective sample size, and a computed verdict per claim.\n\n\
+                  Exit codes: 0 success, 2 bad input, 1 any other failure."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// List the experiments: name, slides, one line each.
+    List,
+    /// Run experiments and write their reports (figures, results.json, README.md).
+    Run(RunArgs),
+    /// Print an experiment's default parameters as TOML (edit, pass back with --config).
+    Params {
+        /// Experiment name (see `metro list`).
+        name: String,
+        /// The --quick size instead of the full one.
+        #[arg(long)]
+        quick: bool,
+    },
+    /// Sample a 1D target typed as an expression (the coursework playground).
+    Sample(crate::sample::SampleArgs),
+    /// Time the engine on the slide's f1 chain; prints one JSON line per thread count.
+    Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct RunArgs {
+    /// Experiment names, or `all`.
+    #[arg(required = true)]
+    names: Vec<String>,
+    /// Small sizes that run in seconds (used by tests and CI).
+    #[arg(long)]
+    quick: bool,
+    /// Seed of the run; chains get seeds derived from it.
+    #[arg(long, default_value_t = DEFAULT_SEED)]
+    seed: u64,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Output folder: DIR/NAME/ per experiment and DIR/README.md.
+    #[arg(long, default_value = "reports")]
+    out: PathBuf,
+    /// Override a parameter: key=value (TOML value; `NAME.key=value` for one experiment only).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+    /// Parameters from a TOML file (flat keys, or an [experiment-name] section per experiment).
+    #[arg(long, value_name = "FILE.toml")]
+    config: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+struct BenchArgs {
+    /// Mutations per measurement.
+    #[arg(long, default_value_t = 400_000_000)]
+    mutations: u64,
+    /// Seed of the chains.
+    #[arg(long, default_value_t = DEFAULT_SEED)]
+    seed: u64,
+}
+
+/// Entry point: returns the process exit code.
+pub fn main() -> i32 {
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!(
+            "metro: internal error: {}{at}",
+            msg.lines().next().unwrap_or("")
+        );
+    }));
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return e.exit_code();
+        }
+    };
+    match std::panic::catch_unwind(|| dispatch(cli)) {
+        Ok(Ok(())) => 0,
+        Ok(Err(e)) => {
+            eprintln!("metro: {e}");
+            e.exit_code()
+        }
+        Err(_) => 1,
+    }
+}
+
+/// Run `f` on a pool of `threads` workers (all cores when None).
+pub fn with_threads<T: Send>(
+    threads: Option<usize>,
+    f: impl FnOnce(usize) -> T + Send,
+) -> Result<T> {
+    let n = match threads {
+        Some(0) => return Err(Error::bad("--threads must be >= 1, got 0")),
+        Some(n) if n > 1024 => {
+            return Err(Error::bad(format!("--threads must be <= 1024, got {n}")));
+        }
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map_err(|e| Error::failed(format!("cannot start {n} threads: {e}")))?;
+    Ok(pool.install(|| f(n)))
+}
+
+fn dispatch(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::List => {
+            for e in experiments::all() {
+                println!("{:<22} slides {:<8} {}", e.name, e.slides, e.summary);
+            }
+            Ok(())
+        }
+        Command::Params { name, quick } => {
+            let all = experiments::all();
+            let e = find(&all, &name)?;
+            print!("{}", (e.params_toml)(quick));
+            Ok(())
+        }
+        Command::Run(args) => run(args),
+        Command::Sample(args) => crate::sample::run(args),
+        Command::Bench(args) => {
+            if args.mutations < 1000 {
+                return Err(Error::bad(format!(
+                    "--mutations must be >= 1000, got {}",
+                    args.mutations
+                )));
+            }
+            let all = std::thread::available_parallelism().map_or(1, |n| n.get());
+            let mut counts = vec![1];
+            if all > 1 {
+                counts.push(all);
+            }
+            for t in counts {
+                let r = with_threads(Some(t), |t| {
+                    crate::bench::bench_f1(args.mutations, t, args.seed)
+                })?;
+                println!(
+                    "{}",
+                    serde_json::to_string(&r).map_err(|e| Error::failed(e.to_string()))?
+                );
+            }
+            Ok(())
+        }
+    }
+}
+
+fn find<'a>(
+    all: &'a [crate::experiment::Entry],
+    name: &str,
+) -> Result<&'a crate::experiment::Entry> {
+    all.iter().find(|e| e.name == name).ok_or_else(|| {
+        let names: Vec<&str> = all.iter().map(|e| e.name).collect();
+        Error::bad(format!(
+            "unknown experiment {name:?}; known: {}",
+            names.join(", ")
+        ))
+    })
+}
+
+fn run(args: RunArgs) -> Result<()> {
+    let all = experiments::all();
+    let names: Vec<&str> = all.iter().map(|e| e.name).collect();
+    let selected: Vec<&crate::experiment::Entry> = if args.names.iter().any(|n| n == "all") {
+        if args.names.len() > 1 {
+            return Err(Error::bad(
+                "`all` runs every experiment; name no others with it",
+            ));
+        }
+        all.iter().collect()
+    } else {
+        let mut v = Vec::new();
+        for n in &args.names {
+            let e = find(&all, n)?;
+            if !v
+                .iter()
+                .any(|x: &&crate::experiment::Entry| x.name == e.name)
+            {
+                v.push(e);
+            }
+        }
+        v
+    };
+    // Every override is parsed and every experiment's parameters resolved
+    // before anything runs, so a typo fails in a second, not after an hour.
+    let mut overrides = match &args.config {
+        Some(path) => read_config(path)?,
+        None => toml::Table::new(),
+    };
+    for s in &args.sets {
+        merge(&mut overrides, &parse_set(s)?, "");
+    }
+    for e in &selected {
+        (e.resolve)(args.quick, &overrides_for(e.name, &overrides, &names))?;
+    }
+    with_threads(args.threads, |threads| {
+        let ctx = Ctx {
+            seed: args.seed,
+            quick: args.quick,
+            threads,
+        };
+        for e in &selected {
+            eprintln!(
+                "metro: running {} ({})",
+                e.name,
+                if args.quick { "quick" } else { "full" }
+            );
+            let v = run_one(
+                e,
+                &overrides_for(e.name, &overrides, &names),
+                &ctx,
+                &args.out,
+            )?;
+            let claims = v["claims"].as_array().cloned().unwrap_or_default();
+            let held = claims
+                .iter()
+                .filter(|c| c["holds"] == serde_json::json!(true))
+                .count();
+            eprintln!(
+                "metro: {} done in {:.1} s, {held}/{} claims held -> {}",
+                e.name,
+                v["elapsed_s"].as_f64().unwrap_or(0.0),
+                claims.len(),
+                args.out.join(e.name).display()
+            );
+        }
+        write_index(&args.out, &names)
+    })?
+}

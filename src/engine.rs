@@ -1,0 +1,356 @@
+//! The Metropolis engine: one loop for every state space.
+//!
+//! A [`Target`] gives f(x) >= 0, a [`Mutation`] proposes x' from x with density
+//! T(x -> x'), and a [`Recorder`] receives the expected-values pairs of slide 15:
+//! x with weight 1 - a and x' with weight a, every step. [`Chain::run`] is slide
+//! 13/15's pseudo-code; everything else is bookkeeping around it.
+
+use std::fmt::{self, Debug};
+
+use std::time::Instant;
+
+use crate::rng::{Rng, uniform};
+use crate::stats::ErrorPoint;
+
+/// Largest number of mutation kinds whose acceptance is counted separately.
+pub const MAX_KINDS: usize = 8;
+
+/// The function whose normalised form f/I(f) the chain samples.
+pub trait Target<S> {
+    fn f(&self, x: &S) -> f64;
+}
+
+impl<S, F: Fn(&S) -> f64> Target<S> for F {
+    #[inline(always)]
+    fn f(&self, x: &S) -> f64 {
+        self(x)
+    }
+}
+
+/// A proposed state and the index of the mutation kind that made it.
+pub struct Proposal<S> {
+    pub state: S,
+    pub kind: usize,
+}
+
+/// A mutation is a distribution over x' conditioned on the current state x.
+pub trait Mutation<S> {
+    /// True when T(x -> x') = T(x' -> x) for every pair of every instance: the
+    /// engine then never asks for a density (slides 20, 57).
+    const SYMMETRIC: bool;
+
+    /// Draw x' ~ T(x -> .).
+    fn propose(&self, x: &S, rng: &mut Rng) -> Proposal<S>;
+
+    /// ln T(x -> y). Needed only when the mutation is not symmetric.
+    fn ln_density(&self, _x: &S, _y: &S) -> f64 {
+        0.0
+    }
+
+    /// Whether this instance is symmetric: a mixture of symmetric components
+    /// is, even when its type admits asymmetric ones.
+    fn is_symmetric(&self) -> bool {
+        Self::SYMMETRIC
+    }
+
+    /// Told after every step whether the proposal was accepted (slide 69's
+    /// adaptive mutations tune themselves here).
+    #[inline(always)]
+    fn observe(&mut self, _kind: usize, _accepted: bool) {}
+
+    /// Names of the kinds, indexed as in [`Proposal::kind`].
+    fn kind_names(&self) -> Vec<String>;
+}
+
+/// Where the weighted samples go: a histogram, a film, photon deposits.
+pub trait Recorder<S> {
+    /// One expected-values pair member: state `x` with weight `w`.
+    fn record(&mut self, x: &S, w: f64);
+    /// Called once per step with the chain's state after the accept decision.
+    #[inline(always)]
+    fn end_step(&mut self, _x: &S) {}
+}
+
+impl<S> Recorder<S> for () {
+    #[inline(always)]
+    fn record(&mut self, _x: &S, _w: f64) {}
+}
+
+impl<S, A: Recorder<S>, B: Recorder<S>> Recorder<S> for (A, B) {
+    #[inline(always)]
+    fn record(&mut self, x: &S, w: f64) {
+        self.0.record(x, w);
+        self.1.record(x, w);
+    }
+    #[inline(always)]
+    fn end_step(&mut self, x: &S) {
+        self.0.end_step(x);
+        self.1.end_step(x);
+    }
+}
+
+impl<S, R: Recorder<S> + ?Sized> Recorder<S> for &mut R {
+    #[inline(always)]
+    fn record(&mut self, x: &S, w: f64) {
+        (**self).record(x, w);
+    }
+    #[inline(always)]
+    fn end_step(&mut self, x: &S) {
+        (**self).end_step(x);
+    }
+}
+
+/// Slide 13's recording: the state after each step, weight 1, instead of the
+/// expected-values pairs of slide 15.
+pub struct Visited<R>(pub R);
+
+impl<S, R: Recorder<S>> Recorder<S> for Visited<R> {
+    #[inline(always)]
+    fn record(&mut self, _x: &S, _w: f64) {}
+    #[inline(always)]
+    fn end_step(&mut self, x: &S) {
+        self.0.record(x, 1.0);
+        self.0.end_step(x);
+    }
+}
+
+/// A target value that is not a finite number >= 0, with the state it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InvalidTarget {
+    pub state: String,
+    pub value: f64,
+}
+
+impl fmt::Display for InvalidTarget {
+    fn fmt(&self, fm: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            fm,
+            "target f = {} at state {}: f must be finite and >= 0",
+            self.value, self.state
+        )
+    }
+}
+
+impl std::error::Error for InvalidTarget {}
+
+#[inline(always)]
+fn check<S: Debug>(x: &S, fx: f64) -> Result<f64, InvalidTarget> {
+    // One comparison pair rejects NaN, negatives and +inf alike.
+    if fx >= 0.0 && fx < f64::INFINITY {
+        Ok(fx)
+    } else {
+        Err(InvalidTarget {
+            state: format!("{x:?}"),
+            value: fx,
+        })
+    }
+}
+
+/// a(x -> x') of slide 20 for symmetric T: min(1, f(x')/f(x)).
+///
+/// Division by f(x) = 0 cannot hurt: 0/0 is NaN and `min` returns the other
+/// operand, so a zero-valued current state accepts anything (and x/0 = inf
+/// does the same). Values from 1e-300 to 1e300 only under- or overflow the
+/// ratio towards 0 or inf, which `min` maps to the right acceptance.
+#[inline(always)]
+pub fn acceptance_symmetric(fx: f64, fy: f64) -> f64 {
+    (fy / fx).min(1.0)
+}
+
+/// a(x -> x') of slide 18 in the log domain, where the transition densities
+/// may differ by many orders of magnitude: min(1, f' T(x'->x) / (f T(x->x'))).
+#[inline]
+pub fn acceptance_general(fx: f64, fy: f64, ln_t_forward: f64, ln_t_reverse: f64) -> f64 {
+    if fx == 0.0 {
+        return 1.0;
+    }
+    if fy == 0.0 || ln_t_reverse == f64::NEG_INFINITY {
+        return 0.0;
+    }
+    let ln_a = fy.ln() - fx.ln() + ln_t_reverse - ln_t_forward;
+    if ln_a >= 0.0 { 1.0 } else { ln_a.exp() }
+}
+
+/// Proposal and acceptance counts per mutation kind.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Acceptance {
+    pub proposed: [u64; MAX_KINDS],
+    pub accepted: [u64; MAX_KINDS],
+}
+
+impl Acceptance {
+    pub fn merge(&mut self, other: &Acceptance) {
+        for k in 0..MAX_KINDS {
+            self.proposed[k] += other.proposed[k];
+            self.accepted[k] += other.accepted[k];
+        }
+    }
+    pub fn total_proposed(&self) -> u64 {
+        self.proposed.iter().sum()
+    }
+    pub fn total_accepted(&self) -> u64 {
+        self.accepted.iter().sum()
+    }
+    /// Fraction of all proposals accepted (0 when nothing was proposed).
+    pub fn rate(&self) -> f64 {
+        ratio(self.total_accepted(), self.total_proposed())
+    }
+    /// Fraction of kind `k`'s proposals accepted (NaN when it proposed none).
+    pub fn rate_of(&self, k: usize) -> f64 {
+        if self.proposed[k] == 0 {
+            f64::NAN
+        } else {
+            ratio(self.accepted[k], self.proposed[k])
+        }
+    }
+}
+
+fn ratio(a: u64, b: u64) -> f64 {
+    if b == 0 { 0.0 } else { a as f64 / b as f64 }
+}
+
+/// One Markov chain: its state, its generator and its counters.
+pub struct Chain<'t, S, T: ?Sized, M> {
+    target: &'t T,
+    pub mutation: M,
+    pub x: S,
+    pub fx: f64,
+    pub rng: Rng,
+    pub stats: Acceptance,
+    pub steps: u64,
+}
+
+impl<'t, S, T, M> Chain<'t, S, T, M>
+where
+    S: Clone + Debug,
+    T: Target<S> + ?Sized,
+    M: Mutation<S>,
+{
+    /// A chain at x0. f(x0) may be 0 (the chain then accepts its first move);
+    /// it may not be NaN, negative or infinite.
+    pub fn new(target: &'t T, mutation: M, x0: S, rng: Rng) -> Result<Self, InvalidTarget> {
+        let fx = check(&x0, target.f(&x0))?;
+        Ok(Chain {
+            target,
+            mutation,
+            x: x0,
+            fx,
+            rng,
+            stats: Acceptance::default(),
+            steps: 0,
+        })
+    }
+
+    /// Advance `n` steps, recording expected values into `rec`.
+    pub fn run<R: Recorder<S>>(&mut self, n: u64, rec: &mut R) -> Result<(), InvalidTarget> {
+        if self.mutation.is_symmetric() {
+            self.run_loop::<R, true>(n, rec)
+        } else {
+            self.run_loop::<R, false>(n, rec)
+        }
+    }
+
+    #[inline(always)]
+    fn run_loop<R: Recorder<S>, const SYM: bool>(
+        &mut self,
+        n: u64,
+        rec: &mut R,
+    ) -> Result<(), InvalidTarget> {
+        let mut x = self.x.clone();
+        let mut fx = self.fx;
+        let mut result = Ok(());
+        let mut done = 0;
+        while done < n {
+            // x' = mutate(x)
+            let Proposal { state: y, kind } = self.mutation.propose(&x, &mut self.rng);
+            let fy = match check(&y, self.target.f(&y)) {
+                Ok(v) => v,
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+            };
+            // a = accept(x, x')
+            let a = if SYM || M::SYMMETRIC {
+                acceptance_symmetric(fx, fy)
+            } else {
+                let forward = self.mutation.ln_density(&x, &y);
+                let reverse = self.mutation.ln_density(&y, &x);
+                acceptance_general(fx, fy, forward, reverse)
+            };
+            // record(x, 1 - a); record(x', a)
+            rec.record(&x, 1.0 - a);
+            rec.record(&y, a);
+            // if random() < a: x = x'. For symmetric T, ξ·f(x) <= f(x') is the
+            // same event without the division on the chain's critical path.
+            let xi = uniform(&mut self.rng);
+            let accepted = if SYM || M::SYMMETRIC {
+                xi * fx <= fy
+            } else {
+                xi < a
+            };
+            let k = kind % MAX_KINDS;
+            self.stats.proposed[k] += 1;
+            self.stats.accepted[k] += accepted as u64;
+            self.mutation.observe(kind, accepted);
+            fx = if accepted { fy } else { fx };
+            x = if accepted { y } else { x };
+            rec.end_step(&x);
+            done += 1;
+        }
+        self.x = x;
+        self.fx = fx;
+        self.steps += done;
+        result
+    }
+}
+
+impl<'t, S, T, M> Chain<'t, S, T, M>
+where
+    S: Clone + Debug,
+    T: Target<S> + ?Sized,
+    M: Mutation<S>,
+{
+    /// Run to each checkpoint (a total step count of this chain), timing only
+    /// the chain's own steps, and evaluate `error` on the recorder there.
+    pub fn run_checkpoints<R, E>(
+        &mut self,
+        checkpoints: &[u64],
+        rec: &mut R,
+        mut error: E,
+    ) -> Result<Vec<ErrorPoint>, InvalidTarget>
+    where
+        R: Recorder<S>,
+        E: FnMut(&R) -> f64,
+    {
+        let mut seconds = 0.0;
+        let mut points = Vec::with_capacity(checkpoints.len());
+        for &c in checkpoints {
+            let n = c.saturating_sub(self.steps);
+            let start = Instant::now();
+            self.run(n, rec)?;
+            seconds += start.elapsed().as_secs_f64();
+            points.push(ErrorPoint {
+                steps: self.steps,
+                seconds,
+                error: error(rec),
+            });
+        }
+        Ok(points)
+    }
+}
+
+/// Run `n` independent jobs in parallel; job `k` gets the generator of stream
+/// `k` of `seed`. Results come back in index order, so anything reduced from
+/// them in that order is the same whatever the number of threads.
+pub fn run_parallel<T, F>(n: usize, seed: u64, job: F) -> Vec<T>
+where
+    T: Send,
+    F: Fn(usize, Rng) -> T + Sync + Send,
+{
+    use rayon::prelude::*;
+    (0..n)
+        .into_par_iter()
+        .map(|k| job(k, crate::rng::stream(seed, k as u64)))
+        .collect()
+}

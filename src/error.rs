@@ -1,0 +1,61 @@
+//! The two ways a command fails: bad input (exit 2) or anything else (exit 1).
+
+use std::fmt;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Error {
+    /// The user's input is wrong: a one-line message that names it.
+    BadInput(String),
+    /// The work failed for another reason (I/O, a defect).
+    Failed(String),
+}
+
+impl Error {
+    pub fn bad(msg: impl Into<String>) -> Error {
+        Error::BadInput(msg.into())
+    }
+    pub fn failed(msg: impl Into<String>) -> Error {
+        Error::Failed(msg.into())
+    }
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::BadInput(_) => 2,
+            Error::Failed(_) => 1,
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::BadInput(m) | Error::Failed(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl From<std::io::Error> for Error {
+    fn from(e: std::io::Error) -> Error {
+        Error::Failed(format!("I/O error: {e}"))
+    }
+}
+
+/// A target that returned NaN, a negative or an infinite value inside a
+/// built-in experiment is a defect of the experiment, not of the input.
+impl From<crate::engine::InvalidTarget> for Error {
+    fn from(e: crate::engine::InvalidTarget) -> Error {
+        Error::Failed(e.to_string())
+    }
+}
+
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// `Err(BadInput)` unless `ok`; for parameter checks that name the parameter.
+pub fn ensure(ok: bool, msg: impl FnOnce() -> String) -> Result<()> {
+    if ok {
+        Ok(())
+    } else {
+        Err(Error::BadInput(msg()))
+    }
+}

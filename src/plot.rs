@@ -1,0 +1,502 @@
+//! Figures: line charts (log or linear axes) and histogram panels, each
+//! written as PNG and SVG with an embedded font, so no system fonts are needed.
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::error::{Error, Result};
+
+const FONT: &str = "sans-serif";
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The embedded DejaVu Sans is a valid font: failure here is a build defect.
+        plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular())
+            .unwrap_or_else(|_| panic!("embedded font is invalid"));
+        plotters::style::register_font(FONT, FontStyle::Bold, dejavu::sans::bold())
+            .unwrap_or_else(|_| panic!("embedded font is invalid"));
+    });
+}
+
+/// Categorical colours (Tableau 10), distinguishable in print and for most
+/// colour-vision deficiencies.
+pub const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// One named curve, optionally with a shaded band (x, lo, hi) around it.
+#[derive(Debug, Clone, Default)]
+pub struct Line {
+    pub name: String,
+    pub points: Vec<(f64, f64)>,
+    pub band: Vec<(f64, f64, f64)>,
+    pub dashed: bool,
+    /// Draw a marker at every point (for sparse curves).
+    pub markers: bool,
+}
+
+impl Line {
+    pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>) -> Line {
+        Line {
+            name: name.into(),
+            points,
+            ..Default::default()
+        }
+    }
+    pub fn with_band(mut self, band: Vec<(f64, f64, f64)>) -> Line {
+        self.band = band;
+        self
+    }
+    pub fn dashed(mut self) -> Line {
+        self.dashed = true;
+        self
+    }
+    pub fn markers(mut self) -> Line {
+        self.markers = true;
+        self
+    }
+}
+
+/// A chart of lines against a common x axis.
+#[derive(Debug, Clone, Default)]
+pub struct LineChart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub log_x: bool,
+    pub log_y: bool,
+    pub lines: Vec<Line>,
+    /// Horizontal reference lines (y, label).
+    pub hlines: Vec<(f64, String)>,
+}
+
+impl LineChart {
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        LineChart {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Default::default()
+        }
+    }
+    pub fn log_log(mut self) -> Self {
+        self.log_x = true;
+        self.log_y = true;
+        self
+    }
+    pub fn log_x(mut self) -> Self {
+        self.log_x = true;
+        self
+    }
+    pub fn log_y(mut self) -> Self {
+        self.log_y = true;
+        self
+    }
+    pub fn line(mut self, line: Line) -> Self {
+        self.lines.push(line);
+        self
+    }
+    pub fn hline(mut self, y: f64, label: impl Into<String>) -> Self {
+        self.hlines.push((y, label.into()));
+        self
+    }
+
+    /// Write `dir/stem.png` and `dir/stem.svg`; returns the PNG's file name.
+    pub fn save(&self, dir: &Path, stem: &str) -> Result<String> {
+        save_both(dir, stem, (900, 560), self)
+    }
+}
+
+/// A histogram with the reference density it should match.
+#[derive(Debug, Clone, Default)]
+pub struct HistPanel {
+    pub title: String,
+    pub edges: Vec<f64>,
+    pub density: Vec<f64>,
+    /// The exact (or quadrature) density as a fine curve.
+    pub reference: Vec<(f64, f64)>,
+    pub reference_name: String,
+}
+
+/// Histogram panels side by side (in `cols` columns) under one title.
+pub fn save_histograms(
+    dir: &Path,
+    stem: &str,
+    title: &str,
+    panels: &[HistPanel],
+    cols: usize,
+) -> Result<String> {
+    let (fig, size) = hist_figure(title, panels, cols);
+    save_both(dir, stem, size, &fig)
+}
+
+/// Histogram panels as one PNG file at `path`.
+pub fn save_histograms_png(
+    path: &Path,
+    title: &str,
+    panels: &[HistPanel],
+    cols: usize,
+) -> Result<()> {
+    let (fig, size) = hist_figure(title, panels, cols);
+    save_png(path, size, &fig)
+}
+
+fn hist_figure<'a>(
+    title: &'a str,
+    panels: &'a [HistPanel],
+    cols: usize,
+) -> (HistFigure<'a>, (u32, u32)) {
+    let cols = cols.clamp(1, panels.len().max(1));
+    let rows = panels.len().div_ceil(cols).max(1);
+    let size = (420 * cols as u32, 340 * rows as u32 + 50);
+    let fig = HistFigure {
+        title,
+        panels,
+        rows,
+        cols,
+    };
+    (fig, size)
+}
+
+/// Something drawable on any plotters backend.
+trait Figure {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String>;
+}
+
+impl Figure for LineChart {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String> {
+        draw_line_chart(root, self)
+    }
+}
+
+struct HistFigure<'a> {
+    title: &'a str,
+    panels: &'a [HistPanel],
+    rows: usize,
+    cols: usize,
+}
+
+impl Figure for HistFigure<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String> {
+        let root = root
+            .titled(self.title, (FONT, 24).into_font().style(FontStyle::Bold))
+            .map_err(err)?;
+        let areas = root.split_evenly((self.rows, self.cols));
+        let ymax = self
+            .panels
+            .iter()
+            .flat_map(|p| p.density.iter().chain(p.reference.iter().map(|(_, y)| y)))
+            .fold(0.0f64, |m, &v| if v.is_finite() { m.max(v) } else { m })
+            * 1.08;
+        for (panel, area) in self.panels.iter().zip(areas.iter()) {
+            draw_histogram(area, panel, ymax.max(1e-300))?;
+        }
+        Ok(())
+    }
+}
+
+fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("plotting failed: {e:?}")
+}
+
+fn failed(e: String) -> Error {
+    Error::failed(e)
+}
+
+fn save_both<F: Figure>(dir: &Path, stem: &str, size: (u32, u32), fig: &F) -> Result<String> {
+    save_png(&dir.join(format!("{stem}.png")), size, fig)?;
+    save_svg(&dir.join(format!("{stem}.svg")), size, fig)?;
+    Ok(format!("{stem}.png"))
+}
+
+fn save_png<F: Figure>(path: &Path, size: (u32, u32), fig: &F) -> Result<()> {
+    register_font();
+    let root = BitMapBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(err).map_err(failed)?;
+    fig.draw(&root).map_err(failed)?;
+    root.present()
+        .map_err(|e| Error::failed(format!("cannot write {}: {e:?}", path.display())))
+}
+
+fn save_svg<F: Figure>(path: &Path, size: (u32, u32), fig: &F) -> Result<()> {
+    register_font();
+    let root = SVGBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(err).map_err(failed)?;
+    fig.draw(&root).map_err(failed)?;
+    root.present()
+        .map_err(|e| Error::failed(format!("cannot write {}: {e:?}", path.display())))
+}
+
+/// Tick label for a value shown on a log10 axis.
+fn log_label(v: f64) -> String {
+    let x = 10f64.powf(v);
+    if (v - v.round()).abs() < 1e-9 {
+        let k = v.round() as i32;
+        if (-3..=4).contains(&k) {
+            format_number(10f64.powi(k))
+        } else {
+            format!("1e{k}")
+        }
+    } else {
+        format_number(x)
+    }
+}
+
+/// A number in at most 3 significant digits, without trailing zeros.
+pub fn format_number(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    let a = x.abs();
+    if !(1e-3..1e5).contains(&a) {
+        return format!("{x:.2e}");
+    }
+    let digits = (2 - a.log10().floor() as i32).max(0) as usize;
+    let s = format!("{x:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+fn to_axis(v: f64, log: bool) -> Option<f64> {
+    let t = if log {
+        if v > 0.0 { v.log10() } else { return None }
+    } else {
+        v
+    };
+    t.is_finite().then_some(t)
+}
+
+fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if hi - lo < 1e-12 * (1.0 + lo.abs()) {
+        return (lo - 0.5, hi + 0.5);
+    }
+    let pad = 0.04 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+fn draw_line_chart<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    c: &LineChart,
+) -> std::result::Result<(), String> {
+    let xs = c
+        .lines
+        .iter()
+        .flat_map(|l| {
+            l.points
+                .iter()
+                .map(|p| p.0)
+                .chain(l.band.iter().map(|b| b.0))
+        })
+        .filter_map(|v| to_axis(v, c.log_x));
+    let (x0, x1) = span(xs);
+    let ys = c
+        .lines
+        .iter()
+        .flat_map(|l| {
+            l.points
+                .iter()
+                .map(|p| p.1)
+                .chain(l.band.iter().flat_map(|b| [b.1, b.2]))
+        })
+        .chain(c.hlines.iter().map(|h| h.0))
+        .filter_map(|v| to_axis(v, c.log_y));
+    let (y0, y1) = span(ys);
+
+    let mut chart = ChartBuilder::on(root)
+        .caption(&c.title, (FONT, 22).into_font().style(FontStyle::Bold))
+        .margin(14)
+        .x_label_area_size(48)
+        .y_label_area_size(72)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    let fx = |v: &f64| {
+        if c.log_x {
+            log_label(*v)
+        } else {
+            format_number(*v)
+        }
+    };
+    let fy = |v: &f64| {
+        if c.log_y {
+            log_label(*v)
+        } else {
+            format_number(*v)
+        }
+    };
+    chart
+        .configure_mesh()
+        .x_desc(&c.x_label)
+        .y_desc(&c.y_label)
+        .x_labels(8)
+        .y_labels(8)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+
+    for (i, l) in c.lines.iter().enumerate() {
+        let colour = PALETTE[i % PALETTE.len()];
+        if !l.band.is_empty() {
+            let mut poly: Vec<(f64, f64)> = l
+                .band
+                .iter()
+                .filter_map(|b| Some((to_axis(b.0, c.log_x)?, to_axis(b.2, c.log_y)?)))
+                .collect();
+            let lower: Vec<(f64, f64)> = l
+                .band
+                .iter()
+                .rev()
+                .filter_map(|b| Some((to_axis(b.0, c.log_x)?, to_axis(b.1, c.log_y)?)))
+                .collect();
+            poly.extend(lower);
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    poly,
+                    colour.mix(0.18).filled(),
+                )))
+                .map_err(err)?;
+        }
+        let pts: Vec<(f64, f64)> = l
+            .points
+            .iter()
+            .filter_map(|p| Some((to_axis(p.0, c.log_x)?, to_axis(p.1, c.log_y)?)))
+            .collect();
+        let style = ShapeStyle::from(colour).stroke_width(2);
+        let series = if l.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(pts.clone(), 8, 5, style))
+                .map_err(err)?
+        } else {
+            chart
+                .draw_series(LineSeries::new(pts.clone(), style))
+                .map_err(err)?
+        };
+        series.label(&l.name).legend(move |(x, y)| {
+            PathElement::new(
+                vec![(x, y), (x + 22, y)],
+                ShapeStyle::from(colour).stroke_width(2),
+            )
+        });
+        if l.markers {
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
+                .map_err(err)?;
+        }
+    }
+    for (j, (y, label)) in c.hlines.iter().enumerate() {
+        if let Some(ya) = to_axis(*y, c.log_y) {
+            let colour = RGBColor(60, 60, 60);
+            let style = ShapeStyle::from(colour).stroke_width(1);
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(x0, ya), (x1, ya)],
+                    4 + 2 * j as u32,
+                    4,
+                    style,
+                ))
+                .map_err(err)?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(180, 180, 180))
+        .label_font((FONT, 14))
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+fn draw_histogram<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &HistPanel,
+    ymax: f64,
+) -> std::result::Result<(), String> {
+    let (x0, x1) = (p.edges[0], *p.edges.last().unwrap());
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, (FONT, 17))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(52)
+        .build_cartesian_2d(x0..x1, 0.0..ymax)
+        .map_err(err)?;
+    let f = |v: &f64| format_number(*v);
+    chart
+        .configure_mesh()
+        .x_desc("x")
+        .y_desc("probability density")
+        .x_label_formatter(&f)
+        .y_label_formatter(&f)
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 14))
+        .light_line_style(RGBColor(238, 238, 238))
+        .draw()
+        .map_err(err)?;
+    let bar = PALETTE[0].mix(0.55).filled();
+    chart
+        .draw_series(
+            p.edges
+                .windows(2)
+                .zip(&p.density)
+                .map(|(e, &d)| Rectangle::new([(e[0], 0.0), (e[1], d.min(ymax))], bar)),
+        )
+        .map_err(err)?
+        .label("Metropolis histogram")
+        .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], bar));
+    let red = ShapeStyle::from(PALETTE[3]).stroke_width(2);
+    chart
+        .draw_series(LineSeries::new(p.reference.iter().copied(), red))
+        .map_err(err)?
+        .label(&p.reference_name)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], red));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperMiddle)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(190, 190, 190))
+        .label_font((FONT, 12))
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
