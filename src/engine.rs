@@ -136,7 +136,7 @@ impl std::error::Error for InvalidTarget {}
 #[inline(always)]
 fn check<S: Debug>(x: &S, fx: f64) -> Result<f64, InvalidTarget> {
     // One comparison pair rejects NaN, negatives and +inf alike.
-    if fx >= 0.0 && fx < f64::INFINITY {
+    if (0.0..f64::INFINITY).contains(&fx) {
         Ok(fx)
     } else {
         Err(InvalidTarget {

@@ -9,7 +9,7 @@ use std::time::Instant;
 use clap::Args;
 use serde::Serialize;
 
-use crate::engine::{Acceptance, Chain, Mutation, run_parallel};
+use crate::engine::{Acceptance, Chain, run_parallel};
 use crate::error::{Error, Result};
 use crate::expr::Expr;
 use crate::mutations::{Mixture, Step1D};
@@ -266,7 +266,6 @@ pub fn run(args: SampleArgs) -> Result<()> {
         ess,
         elapsed_s: elapsed,
     };
-    let _ = mixture.kind_names();
 
     println!(
         "{} steps × {} chain(s) in {:.3} s: acceptance {:.4}, L1 error {:.5} ({} bins), ESS {:.0}",

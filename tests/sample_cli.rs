@@ -1,0 +1,274 @@
+//! `metro sample`, the coursework playground, through the binary.
+
+use std::process::Command;
+
+fn metro(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_metro"))
+        .args(args)
+        .output()
+        .expect("metro runs")
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("metro-test-sample-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn sample_writes_the_documented_json_and_plot() {
+    let d = tmp("json");
+    let (j, png) = (d.join("out.json"), d.join("out.png"));
+    let out = metro(&[
+        "sample",
+        "--target",
+        "(x-0.5)^2",
+        "--domain",
+        "0,1",
+        "--steps",
+        "200000",
+        "--chains",
+        "3",
+        "--bins",
+        "50",
+        "--json",
+        j.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json(&j);
+    for key in [
+        "steps",
+        "chains",
+        "acceptance_rate",
+        "acceptance_by_mutation",
+        "edges",
+        "density",
+        "reference_density",
+        "l1_error",
+        "ess",
+        "elapsed_s",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["edges"].as_array().unwrap().len(), 51);
+    assert_eq!(v["density"].as_array().unwrap().len(), 50);
+    let kinds = v["acceptance_by_mutation"].as_object().unwrap();
+    assert!(
+        kinds.contains_key("uniform") && kinds.contains_key("walk:0.1"),
+        "{kinds:?}"
+    );
+    // The quadrature reference of f1 is 12(x − 0.5)² per bin.
+    let r = v["reference_density"].as_array().unwrap();
+    let exact0 = 4.0 * ((0.02f64 - 0.5).powi(3) - (0.0f64 - 0.5).powi(3)) / 0.02;
+    assert!((r[0].as_f64().unwrap() - exact0).abs() < 1e-9);
+    // 600,000 mutations of the slide mix: the L1 error over 50 bins is small.
+    let l1 = v["l1_error"].as_f64().unwrap();
+    assert!(l1 < 0.05, "L1 {l1}");
+    assert!(v["ess"].as_f64().unwrap() > 1000.0);
+    assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+}
+
+#[test]
+fn same_seed_gives_identical_density_whatever_the_threads() {
+    let d = tmp("threads");
+    let mut densities = Vec::new();
+    for t in ["1", "2", "1"] {
+        let j = d.join(format!("t{t}-{}.json", densities.len()));
+        let out = metro(&[
+            "sample",
+            "--target",
+            "exp(-((x-0.3)/0.05)^2) + 0.2",
+            "--domain",
+            "0,1",
+            "--mutation",
+            "walk:0.05@0.8",
+            "--mutation",
+            "exp:0.001:0.5@0.2",
+            "--steps",
+            "50000",
+            "--chains",
+            "5",
+            "--threads",
+            t,
+            "--seed",
+            "11",
+            "--json",
+            j.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        densities.push(json(&j)["density"].clone());
+    }
+    assert_eq!(densities[0], densities[1]);
+    assert_eq!(densities[0], densities[2]);
+}
+
+#[test]
+fn every_bad_input_exits_2_with_one_line() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["--target", "x", "--domain", "1,1"], "empty"),
+        (&["--target", "x", "--domain", "1,0"], "reversed"),
+        (&["--target", "x", "--domain", "0"], "A,B"),
+        (&["--target", "x", "--domain", "a,1"], "not a number"),
+        (&["--target", "x +* 2", "--domain", "0,1"], "--target"),
+        (&["--target", "foo(x)", "--domain", "0,1"], "foo"),
+        (&["--target", "", "--domain", "0,1"], "--target"),
+        (&["--target", "x - 0.5", "--domain", "0,1"], "-0."),
+        (&["--target", "log(x - 0.5)", "--domain", "0,1"], "NaN"),
+        (
+            &["--target", "1/(x-0.5)^2 * 0 + 1/0", "--domain", "0,1"],
+            "inf",
+        ),
+        (&["--target", "0", "--domain", "0,1"], "64 probe points"),
+        (
+            &["--target", "if(x < 0.001, 1, 0)", "--domain", "0,1"],
+            "64 probe points",
+        ),
+        // Negative only between probe points: found while sampling.
+        (
+            &[
+                "--target",
+                "if(abs(x-0.3)<1e-3, -1, 1)",
+                "--domain",
+                "0,1",
+                "--mutation",
+                "uniform",
+            ],
+            "state",
+        ),
+        (
+            &["--target", "x", "--domain", "0,1", "--mutation", "walk:0"],
+            "WIDTH",
+        ),
+        (
+            &["--target", "x", "--domain", "0,1", "--mutation", "walk:-1"],
+            "WIDTH",
+        ),
+        (
+            &["--target", "x", "--domain", "0,1", "--mutation", "walk:x"],
+            "WIDTH",
+        ),
+        (
+            &["--target", "x", "--domain", "0,1", "--mutation", "exp:0:1"],
+            "RMIN",
+        ),
+        (
+            &["--target", "x", "--domain", "0,1", "--mutation", "exp:-1:1"],
+            "RMIN",
+        ),
+        (
+            &[
+                "--target",
+                "x",
+                "--domain",
+                "0,1",
+                "--mutation",
+                "exp:0.5:0.1",
+            ],
+            "RMIN",
+        ),
+        (
+            &[
+                "--target",
+                "x",
+                "--domain",
+                "0,1",
+                "--mutation",
+                "uniform@0",
+            ],
+            "zero",
+        ),
+        (
+            &[
+                "--target",
+                "x",
+                "--domain",
+                "0,1",
+                "--mutation",
+                "uniform@0",
+                "--mutation",
+                "walk:0.1@0",
+            ],
+            "zero",
+        ),
+        (
+            &[
+                "--target",
+                "x",
+                "--domain",
+                "0,1",
+                "--mutation",
+                "uniform@-1",
+            ],
+            "weight",
+        ),
+        (
+            &["--target", "x", "--domain", "0,1", "--mutation", "teleport"],
+            "expected",
+        ),
+        (
+            &["--target", "x", "--domain", "0,1", "--bins", "0"],
+            "--bins",
+        ),
+        (
+            &["--target", "x", "--domain", "0,1", "--chains", "0"],
+            "--chains",
+        ),
+        (
+            &["--target", "x", "--domain", "0,1", "--threads", "0"],
+            "--threads",
+        ),
+        (
+            &["--target", "x", "--domain", "0,1", "--steps", "0"],
+            "--steps",
+        ),
+        (&["--target", "x", "--domain", "0,1", "--steps", "-5"], ""),
+        (
+            &["--target", "x", "--domain", "0,1", "--start", "2"],
+            "--start",
+        ),
+        (
+            &[
+                "--target",
+                "x",
+                "--domain",
+                "0,1",
+                "--json",
+                "/nonexistent/dir/out.json",
+                "--steps",
+                "10",
+            ],
+            "--json",
+        ),
+        (&["--domain", "0,1"], "--target"),
+    ];
+    for (args, needle) in cases {
+        let mut all = vec!["sample"];
+        all.extend_from_slice(args);
+        let out = metro(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: stderr {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(
+            err.contains(needle),
+            "{args:?}: {err:?} does not mention {needle:?}"
+        );
+        if !err.starts_with("error:") {
+            // Our own messages are one line; clap's usage errors carry a usage block.
+            assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        }
+    }
+}
