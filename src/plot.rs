@@ -165,7 +165,8 @@ fn hist_figure<'a>(
 ) -> (HistFigure<'a>, (u32, u32)) {
     let cols = cols.clamp(1, panels.len().max(1));
     let rows = panels.len().div_ceil(cols).max(1);
-    let size = (420 * cols as u32, 340 * rows as u32 + 50);
+    let panel_width = if cols == 1 { 760 } else { 420 };
+    let size = (panel_width * cols as u32, 340 * rows as u32 + 50);
     let fig = HistFigure {
         title,
         panels,
