@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, ensure};
 use crate::experiment::{Ctx, Experiment, Validate};
-use crate::mutations::{Mixture, Step1D};
+use crate::mutations::{Mix2, Uniform, Walk};
 use crate::oned::{Interval, L1Outcome, L1Study, Start, ess_per_step};
 use crate::plot::{HistPanel, Line, LineChart, save_histograms};
 use crate::report::{Report, num};
@@ -93,17 +93,14 @@ impl Validate for Params {
     }
 }
 
-/// mutate1 with probability `p`, mutate2 otherwise; components of zero
-/// probability are left out so they report no acceptance.
-pub fn strategy(p_uniform: f64, walk_width: f64) -> Mixture<Step1D> {
-    let parts: Vec<(f64, Step1D)> = [
-        (p_uniform, Step1D::uniform(0.0, 1.0)),
-        (1.0 - p_uniform, Step1D::walk(walk_width)),
-    ]
-    .into_iter()
-    .filter(|(w, _)| *w > 0.0)
-    .collect();
-    Mixture::new(parts).expect("probabilities validated")
+/// mutate1 with probability `p`, mutate2 otherwise, composed statically so
+/// the chain runs at the engine's full speed.
+pub fn strategy(p_uniform: f64, walk_width: f64) -> Mix2<Uniform, Walk> {
+    Mix2::new(
+        p_uniform,
+        Uniform::new(0.0, 1.0),
+        Walk { width: walk_width },
+    )
 }
 
 impl Experiment for MutateMix {
@@ -314,11 +311,10 @@ impl Experiment for MutateMix {
         for (name, o, ess) in &outcomes {
             let last = o.curve.last();
             let rate = last.steps as f64 / last.seconds;
-            let acc: Vec<String> = o
-                .kinds
+            let rates = o.acceptance.rates_by_kind(&o.kinds);
+            let acc: Vec<String> = rates
                 .iter()
-                .enumerate()
-                .map(|(k, kind)| format!("{kind}: {:.3}", o.acceptance.rate_of(k)))
+                .map(|(kind, r)| format!("{kind}: {r:.3}"))
                 .collect();
             rows.push(vec![
                 label(name),
@@ -338,7 +334,7 @@ impl Experiment for MutateMix {
                 serde_json::json!({
                     "l1_at_panel_mutations": at(o, p.panel_mutations),
                     "l1_final": last.error,
-                    "acceptance_by_kind": o.kinds.iter().enumerate().map(|(k, kind)| (kind.clone(), o.acceptance.rate_of(k))).collect::<std::collections::BTreeMap<_, _>>(),
+                    "acceptance_by_kind": rates.iter().cloned().collect::<std::collections::BTreeMap<_, _>>(),
                     "ess_per_mutation": ess,
                     "mutations_per_s": rate,
                     "ess_per_s": ess * rate,

@@ -4,7 +4,7 @@ use serde::Serialize;
 use std::time::Instant;
 
 use crate::engine::{Chain, run_parallel};
-use crate::mutations::{Mixture, Step1D};
+use crate::mutations::{Mix2, Uniform, Walk};
 use crate::stats::Histogram;
 use crate::targets::f1;
 
@@ -12,17 +12,33 @@ use crate::targets::f1;
 pub struct BenchResult {
     pub mutations: u64,
     pub threads: usize,
+    /// Wall-clock seconds.
     pub seconds: f64,
     pub mutations_per_s: f64,
+    /// CPU seconds of the process (user + system) during the run, where the
+    /// platform tells them: unlike wall-clock time they do not grow when other
+    /// programs share the cores, so they measure the code, not the machine's load.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cpu_seconds: Option<f64>,
+    /// Mutations per CPU second and thread.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mutations_per_cpu_s: Option<f64>,
+}
+
+/// CPU time of this process so far (Linux: /proc/self/stat, 10 ms ticks).
+pub fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are the
+    // 14th and 15th fields of the whole line.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
 }
 
 /// The slide's 10%/90% mix of mutate1 and mutate2 on f1.
-pub fn slide_mix() -> Mixture<Step1D> {
-    Mixture::new(vec![
-        (0.1, Step1D::uniform(0.0, 1.0)),
-        (0.9, Step1D::walk(0.1)),
-    ])
-    .expect("valid mixture")
+pub fn slide_mix() -> Mix2<Uniform, Walk> {
+    Mix2::new(0.1, Uniform::new(0.0, 1.0), Walk { width: 0.1 })
 }
 
 /// One f1 chain of `steps` mutations recording expected values into 100 bins;
@@ -39,9 +55,11 @@ pub fn f1_chain(steps: u64, rng: crate::rng::Rng) -> Histogram {
 pub fn bench_f1(mutations: u64, threads: usize, seed: u64) -> BenchResult {
     let threads = threads.max(1);
     let per_chain = mutations / threads as u64;
+    let cpu0 = process_cpu_seconds();
     let start = Instant::now();
     let hists = run_parallel(threads, seed, |_, rng| f1_chain(per_chain, rng));
     let seconds = start.elapsed().as_secs_f64();
+    let cpu = cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a);
     let total: f64 = hists.iter().map(|h| h.total_weight()).sum();
     assert!(total > 0.0);
     let done = per_chain * threads as u64;
@@ -50,5 +68,7 @@ pub fn bench_f1(mutations: u64, threads: usize, seed: u64) -> BenchResult {
         threads,
         seconds,
         mutations_per_s: done as f64 / seconds,
+        cpu_seconds: cpu,
+        mutations_per_cpu_s: cpu.filter(|&c| c > 0.0).map(|c| done as f64 / c),
     }
 }

@@ -117,6 +117,19 @@ pub fn main() -> i32 {
     }
 }
 
+/// Write to standard output. A closed pipe (`metro list | head -1`) is not
+/// an error worth a message: the rest of the output is dropped quietly.
+pub fn emit(text: &str) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(Error::failed(format!(
+            "cannot write to standard output: {e}"
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// Run `f` on a pool of `threads` workers (all cores when None).
 pub fn with_threads<T: Send>(
     threads: Option<usize>,
@@ -141,14 +154,17 @@ fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
         Command::List => {
             for e in experiments::all() {
-                println!("{:<22} slides {:<8} {}", e.name, e.slides, e.summary);
+                emit(&format!(
+                    "{:<22} slides {:<8} {}\n",
+                    e.name, e.slides, e.summary
+                ))?;
             }
             Ok(())
         }
         Command::Params { name, quick } => {
             let all = experiments::all();
             let e = find(&all, &name)?;
-            print!("{}", (e.params_toml)(quick));
+            emit(&(e.params_toml)(quick))?;
             Ok(())
         }
         Command::Run(args) => run(args),
@@ -169,10 +185,11 @@ fn dispatch(cli: Cli) -> Result<()> {
                 let r = with_threads(Some(t), |t| {
                     crate::bench::bench_f1(args.mutations, t, args.seed)
                 })?;
-                println!(
-                    "{}",
-                    serde_json::to_string(&r).map_err(|e| Error::failed(e.to_string()))?
-                );
+                emit(
+                    &(serde_json::to_string(&r).map_err(|e| Error::failed(e.to_string()))?
+                        + "
+"),
+                )?;
             }
             Ok(())
         }

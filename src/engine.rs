@@ -66,6 +66,13 @@ pub trait Mutation<S> {
 pub trait Recorder<S> {
     /// One expected-values pair member: state `x` with weight `w`.
     fn record(&mut self, x: &S, w: f64);
+    /// Both members of a step's pair: x with 1 − a, x' with a. Recorders
+    /// may fuse the two; the default records them one by one.
+    #[inline(always)]
+    fn record_pair(&mut self, x: &S, wx: f64, y: &S, wy: f64) {
+        self.record(x, wx);
+        self.record(y, wy);
+    }
     /// Called once per step with the chain's state after the accept decision.
     #[inline(always)]
     fn end_step(&mut self, _x: &S) {}
@@ -83,6 +90,11 @@ impl<S, A: Recorder<S>, B: Recorder<S>> Recorder<S> for (A, B) {
         self.1.record(x, w);
     }
     #[inline(always)]
+    fn record_pair(&mut self, x: &S, wx: f64, y: &S, wy: f64) {
+        self.0.record_pair(x, wx, y, wy);
+        self.1.record_pair(x, wx, y, wy);
+    }
+    #[inline(always)]
     fn end_step(&mut self, x: &S) {
         self.0.end_step(x);
         self.1.end_step(x);
@@ -93,6 +105,10 @@ impl<S, R: Recorder<S> + ?Sized> Recorder<S> for &mut R {
     #[inline(always)]
     fn record(&mut self, x: &S, w: f64) {
         (**self).record(x, w);
+    }
+    #[inline(always)]
+    fn record_pair(&mut self, x: &S, wx: f64, y: &S, wy: f64) {
+        (**self).record_pair(x, wx, y, wy);
     }
     #[inline(always)]
     fn end_step(&mut self, x: &S) {
@@ -107,6 +123,8 @@ pub struct Visited<R>(pub R);
 impl<S, R: Recorder<S>> Recorder<S> for Visited<R> {
     #[inline(always)]
     fn record(&mut self, _x: &S, _w: f64) {}
+    #[inline(always)]
+    fn record_pair(&mut self, _x: &S, _wx: f64, _y: &S, _wy: f64) {}
     #[inline(always)]
     fn end_step(&mut self, x: &S) {
         self.0.record(x, 1.0);
@@ -133,16 +151,27 @@ impl fmt::Display for InvalidTarget {
 
 impl std::error::Error for InvalidTarget {}
 
+/// f(x) must be a finite number >= 0: one comparison pair rejects NaN,
+/// negatives and +inf alike.
 #[inline(always)]
+fn valid(fx: f64) -> bool {
+    (0.0..f64::INFINITY).contains(&fx)
+}
+
+#[cold]
+#[inline(never)]
+fn invalid<S: Debug>(x: &S, fx: f64) -> InvalidTarget {
+    InvalidTarget {
+        state: format!("{x:?}"),
+        value: fx,
+    }
+}
+
 fn check<S: Debug>(x: &S, fx: f64) -> Result<f64, InvalidTarget> {
-    // One comparison pair rejects NaN, negatives and +inf alike.
-    if (0.0..f64::INFINITY).contains(&fx) {
+    if valid(fx) {
         Ok(fx)
     } else {
-        Err(InvalidTarget {
-            state: format!("{x:?}"),
-            value: fx,
-        })
+        Err(invalid(x, fx))
     }
 }
 
@@ -195,6 +224,16 @@ impl Acceptance {
     pub fn rate(&self) -> f64 {
         ratio(self.total_accepted(), self.total_proposed())
     }
+    /// (name, acceptance rate) of every kind that proposed anything.
+    pub fn rates_by_kind(&self, names: &[String]) -> Vec<(String, f64)> {
+        names
+            .iter()
+            .enumerate()
+            .filter(|&(k, _)| k < MAX_KINDS && self.proposed[k] > 0)
+            .map(|(k, n)| (n.clone(), self.rate_of(k)))
+            .collect()
+    }
+
     /// Fraction of kind `k`'s proposals accepted (NaN when it proposed none).
     pub fn rate_of(&self, k: usize) -> f64 {
         if self.proposed[k] == 0 {
@@ -256,20 +295,22 @@ where
         n: u64,
         rec: &mut R,
     ) -> Result<(), InvalidTarget> {
+        // Locals, not fields: the generator's state and the counters stay in
+        // registers instead of round-tripping through memory every step.
         let mut x = self.x.clone();
         let mut fx = self.fx;
+        let mut rng = self.rng.clone();
+        let mut stats = self.stats;
         let mut result = Ok(());
         let mut done = 0;
         while done < n {
             // x' = mutate(x)
-            let Proposal { state: y, kind } = self.mutation.propose(&x, &mut self.rng);
-            let fy = match check(&y, self.target.f(&y)) {
-                Ok(v) => v,
-                Err(e) => {
-                    result = Err(e);
-                    break;
-                }
-            };
+            let Proposal { state: y, kind } = self.mutation.propose(&x, &mut rng);
+            let fy = self.target.f(&y);
+            if !valid(fy) {
+                result = Err(invalid(&y, fy));
+                break;
+            }
             // a = accept(x, x')
             let a = if SYM || M::SYMMETRIC {
                 acceptance_symmetric(fx, fy)
@@ -279,19 +320,18 @@ where
                 acceptance_general(fx, fy, forward, reverse)
             };
             // record(x, 1 - a); record(x', a)
-            rec.record(&x, 1.0 - a);
-            rec.record(&y, a);
+            rec.record_pair(&x, 1.0 - a, &y, a);
             // if random() < a: x = x'. For symmetric T, ξ·f(x) <= f(x') is the
             // same event without the division on the chain's critical path.
-            let xi = uniform(&mut self.rng);
+            let xi = uniform(&mut rng);
             let accepted = if SYM || M::SYMMETRIC {
                 xi * fx <= fy
             } else {
                 xi < a
             };
             let k = kind % MAX_KINDS;
-            self.stats.proposed[k] += 1;
-            self.stats.accepted[k] += accepted as u64;
+            stats.proposed[k] += 1;
+            stats.accepted[k] += accepted as u64;
             self.mutation.observe(kind, accepted);
             fx = if accepted { fy } else { fx };
             x = if accepted { y } else { x };
@@ -300,6 +340,8 @@ where
         }
         self.x = x;
         self.fx = fx;
+        self.rng = rng;
+        self.stats = stats;
         self.steps += done;
         result
     }

@@ -1,57 +1,263 @@
 //! Mutations of a number on an interval, and mixtures of mutations.
 //!
-//! `mutate1` and `mutate2` of slides 24–25 are [`Step1D::Uniform`] and
-//! [`Step1D::Walk`]; slide 44's exponential step is [`Step1D::Exp`].
+//! Each mutation is a small type, a distribution over x' conditioned on x:
+//! `mutate1` of slide 24 is [`Uniform`], `mutate2` of slide 25 is [`Walk`],
+//! slide 44's exponential step is [`ExpStep`]. [`Mix2`] composes two with a
+//! probability, statically, for the compiled experiments; [`Step1D`] and
+//! [`Mixture`] choose them at run time, for mixtures typed by a user.
 
-use crate::engine::{Mutation, Proposal};
+use crate::engine::{MAX_KINDS, Mutation, Proposal};
 use crate::rng::{Rng, uniform};
 use rand::Rng as _;
 
-/// One mutation of x in the domain [lo, lo + width].
+/// mutate1: x' = lo + width·ξ, an entirely new x; T = 1/width.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Step1D {
-    /// mutate1: x' = lo + width·ξ, an entirely new x (T = 1/width).
-    Uniform { lo: f64, width: f64 },
-    /// mutate2: x' = x + width·(ξ − 1/2) (T = 1/width on |x' − x| <= width/2).
-    Walk { width: f64 },
-    /// x' = x ± r, r = rmax·e^(−ln(rmax/rmin)·ξ): density ∝ 1/r on [rmin, rmax].
-    Exp { rmax: f64, ln_ratio: f64 },
-    /// An independence sampler with p(x') = 2(x' − lo)/width²; not symmetric,
-    /// so it exercises the transition-density path of the engine.
-    Ramp { lo: f64, width: f64 },
+pub struct Uniform {
+    pub lo: f64,
+    pub width: f64,
 }
 
-impl Step1D {
-    pub fn uniform(lo: f64, hi: f64) -> Step1D {
-        Step1D::Uniform { lo, width: hi - lo }
+/// mutate2: x' = x + width·(ξ − 1/2); T = 1/width on |x' − x| <= width/2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Walk {
+    pub width: f64,
+}
+
+/// x' = x ± r with r = rmax·e^(−ln(rmax/rmin)·ξ): a density ∝ 1/r on
+/// [rmin, rmax], so every scale between them is tried equally often.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExpStep {
+    pub rmax: f64,
+    /// ln(rmax/rmin); 0 for a fixed step size.
+    pub ln_ratio: f64,
+}
+
+/// An independence sampler with p(x') = 2(x' − lo)/width²: not symmetric,
+/// so it exercises the transition-density path of the engine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ramp {
+    pub lo: f64,
+    pub width: f64,
+}
+
+impl Uniform {
+    pub fn new(lo: f64, hi: f64) -> Uniform {
+        Uniform { lo, width: hi - lo }
     }
-    pub fn walk(width: f64) -> Step1D {
-        Step1D::Walk { width }
-    }
-    /// Exponential step; `rmin == rmax` is a fixed step size.
-    pub fn exp(rmin: f64, rmax: f64) -> Step1D {
-        Step1D::Exp {
+}
+
+impl ExpStep {
+    /// `rmin == rmax` is a fixed step size; callers check 0 < rmin <= rmax.
+    pub fn new(rmin: f64, rmax: f64) -> ExpStep {
+        ExpStep {
             rmax,
             ln_ratio: (rmax / rmin).ln(),
-        }
-    }
-    pub fn ramp(lo: f64, hi: f64) -> Step1D {
-        Step1D::Ramp { lo, width: hi - lo }
-    }
-
-    pub fn name(&self) -> &'static str {
-        match self {
-            Step1D::Uniform { .. } => "uniform",
-            Step1D::Walk { .. } => "walk",
-            Step1D::Exp { .. } => "exp",
-            Step1D::Ramp { .. } => "ramp",
         }
     }
 
     /// r = rmax·e^(−ln(rmax/rmin)·ξ) for ξ in [0, 1).
     #[inline(always)]
-    pub fn exp_radius(rmax: f64, ln_ratio: f64, xi: f64) -> f64 {
-        rmax * (-ln_ratio * xi).exp()
+    pub fn radius(&self, xi: f64) -> f64 {
+        self.rmax * (-self.ln_ratio * xi).exp()
+    }
+
+    pub fn rmin(&self) -> f64 {
+        self.rmax * (-self.ln_ratio).exp()
+    }
+}
+
+impl Mutation<f64> for Uniform {
+    const SYMMETRIC: bool = true;
+    #[inline(always)]
+    fn propose(&self, _x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        Proposal {
+            state: self.lo + self.width * uniform(rng),
+            kind: 0,
+        }
+    }
+    fn ln_density(&self, _x: &f64, &y: &f64) -> f64 {
+        if y >= self.lo && y <= self.lo + self.width {
+            -self.width.ln()
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
+    fn kind_names(&self) -> Vec<String> {
+        vec!["uniform".into()]
+    }
+}
+
+impl Mutation<f64> for Walk {
+    const SYMMETRIC: bool = true;
+    #[inline(always)]
+    fn propose(&self, &x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        Proposal {
+            state: x + self.width * (uniform(rng) - 0.5),
+            kind: 0,
+        }
+    }
+    fn ln_density(&self, &x: &f64, &y: &f64) -> f64 {
+        if (y - x).abs() <= 0.5 * self.width {
+            -self.width.ln()
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
+    fn kind_names(&self) -> Vec<String> {
+        vec!["walk".into()]
+    }
+}
+
+impl Mutation<f64> for ExpStep {
+    const SYMMETRIC: bool = true;
+    #[inline(always)]
+    fn propose(&self, &x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        // 53 bits for ξ, the lowest bit for the sign.
+        let bits = rng.next_u64();
+        let xi = (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+        let r = self.radius(xi);
+        Proposal {
+            state: if bits & 1 == 0 { x + r } else { x - r },
+            kind: 0,
+        }
+    }
+    fn ln_density(&self, &x: &f64, &y: &f64) -> f64 {
+        let r = (y - x).abs();
+        if self.ln_ratio == 0.0 {
+            // A fixed step is a point mass; only its symmetry matters.
+            0.0
+        } else if r >= self.rmin() && r <= self.rmax {
+            -(2.0 * r * self.ln_ratio).ln()
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
+    fn kind_names(&self) -> Vec<String> {
+        vec!["exp".into()]
+    }
+}
+
+impl Mutation<f64> for Ramp {
+    const SYMMETRIC: bool = false;
+    #[inline(always)]
+    fn propose(&self, _x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        Proposal {
+            state: self.lo + self.width * uniform(rng).sqrt(),
+            kind: 0,
+        }
+    }
+    fn ln_density(&self, _x: &f64, &y: &f64) -> f64 {
+        let s = (y - self.lo) / self.width;
+        if (0.0..=1.0).contains(&s) {
+            (2.0 * s / self.width).ln()
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
+    fn kind_names(&self) -> Vec<String> {
+        vec!["ramp".into()]
+    }
+}
+
+/// `a` with probability p, else `b`, composed at compile time.
+///
+/// Where either side is asymmetric, T(x -> x') = p·T_a + (1 − p)·T_b.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mix2<A, B> {
+    p: f64,
+    /// a is chosen iff the top 53 bits of a draw are below p·2^53: the same
+    /// event as ξ < p, without the conversion to a float.
+    threshold: u64,
+    pub a: A,
+    pub b: B,
+    /// Number of kinds `a` reports; `b`'s kinds follow them.
+    kinds_a: usize,
+}
+
+impl<A: Mutation<f64>, B: Mutation<f64>> Mix2<A, B> {
+    pub fn new(p: f64, a: A, b: B) -> Mix2<A, B> {
+        assert!(
+            (0.0..=1.0).contains(&p),
+            "mixture probability {p} outside [0, 1]"
+        );
+        let kinds_a = a.kind_names().len();
+        let threshold = (p * (1u64 << 53) as f64) as u64;
+        Mix2 {
+            p,
+            threshold,
+            a,
+            b,
+            kinds_a,
+        }
+    }
+    pub fn probability(&self) -> f64 {
+        self.p
+    }
+}
+
+impl<A: Mutation<f64>, B: Mutation<f64>> Mutation<f64> for Mix2<A, B> {
+    const SYMMETRIC: bool = A::SYMMETRIC && B::SYMMETRIC;
+
+    #[inline(always)]
+    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        if (rng.next_u64() >> 11) < self.threshold {
+            self.a.propose(x, rng)
+        } else {
+            let p = self.b.propose(x, rng);
+            Proposal {
+                state: p.state,
+                kind: self.kinds_a + p.kind,
+            }
+        }
+    }
+
+    fn ln_density(&self, x: &f64, y: &f64) -> f64 {
+        let t =
+            self.p * self.a.ln_density(x, y).exp() + (1.0 - self.p) * self.b.ln_density(x, y).exp();
+        t.ln()
+    }
+
+    fn is_symmetric(&self) -> bool {
+        self.a.is_symmetric() && self.b.is_symmetric()
+    }
+
+    #[inline(always)]
+    fn observe(&mut self, kind: usize, accepted: bool) {
+        if kind < self.kinds_a {
+            self.a.observe(kind, accepted);
+        } else {
+            self.b.observe(kind - self.kinds_a, accepted);
+        }
+    }
+
+    fn kind_names(&self) -> Vec<String> {
+        let mut names = self.a.kind_names();
+        names.extend(self.b.kind_names());
+        names
+    }
+}
+
+/// One of the 1D mutations, chosen at run time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Step1D {
+    Uniform(Uniform),
+    Walk(Walk),
+    Exp(ExpStep),
+    Ramp(Ramp),
+}
+
+impl Step1D {
+    pub fn uniform(lo: f64, hi: f64) -> Step1D {
+        Step1D::Uniform(Uniform::new(lo, hi))
+    }
+    pub fn walk(width: f64) -> Step1D {
+        Step1D::Walk(Walk { width })
+    }
+    pub fn exp(rmin: f64, rmax: f64) -> Step1D {
+        Step1D::Exp(ExpStep::new(rmin, rmax))
+    }
+    pub fn ramp(lo: f64, hi: f64) -> Step1D {
+        Step1D::Ramp(Ramp { lo, width: hi - lo })
     }
 }
 
@@ -59,71 +265,37 @@ impl Mutation<f64> for Step1D {
     const SYMMETRIC: bool = false;
 
     #[inline(always)]
-    fn propose(&self, &x: &f64, rng: &mut Rng) -> Proposal<f64> {
-        let state = match *self {
-            Step1D::Uniform { lo, width } => lo + width * uniform(rng),
-            Step1D::Walk { width } => x + width * (uniform(rng) - 0.5),
-            Step1D::Exp { rmax, ln_ratio } => {
-                // 53 bits for ξ, the lowest bit for the sign.
-                let bits = rng.next_u64();
-                let xi = (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-                let r = Step1D::exp_radius(rmax, ln_ratio, xi);
-                if bits & 1 == 0 { x + r } else { x - r }
-            }
-            Step1D::Ramp { lo, width } => lo + width * uniform(rng).sqrt(),
-        };
-        Proposal { state, kind: 0 }
-    }
-
-    fn ln_density(&self, &x: &f64, &y: &f64) -> f64 {
-        match *self {
-            Step1D::Uniform { lo, width } => {
-                if y >= lo && y <= lo + width {
-                    -width.ln()
-                } else {
-                    f64::NEG_INFINITY
-                }
-            }
-            Step1D::Walk { width } => {
-                if (y - x).abs() <= 0.5 * width {
-                    -width.ln()
-                } else {
-                    f64::NEG_INFINITY
-                }
-            }
-            Step1D::Exp { rmax, ln_ratio } => {
-                let r = (y - x).abs();
-                let rmin = rmax * (-ln_ratio).exp();
-                if ln_ratio == 0.0 {
-                    // A fixed step is a point mass; only its symmetry matters.
-                    0.0
-                } else if r >= rmin && r <= rmax {
-                    -(2.0 * r * ln_ratio).ln()
-                } else {
-                    f64::NEG_INFINITY
-                }
-            }
-            Step1D::Ramp { lo, width } => {
-                let s = (y - lo) / width;
-                if (0.0..=1.0).contains(&s) {
-                    (2.0 * s / width).ln()
-                } else {
-                    f64::NEG_INFINITY
-                }
-            }
+    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        match self {
+            Step1D::Uniform(m) => m.propose(x, rng),
+            Step1D::Walk(m) => m.propose(x, rng),
+            Step1D::Exp(m) => m.propose(x, rng),
+            Step1D::Ramp(m) => m.propose(x, rng),
         }
     }
-
-    fn is_symmetric(&self) -> bool {
-        !matches!(self, Step1D::Ramp { .. })
+    fn ln_density(&self, x: &f64, y: &f64) -> f64 {
+        match self {
+            Step1D::Uniform(m) => m.ln_density(x, y),
+            Step1D::Walk(m) => m.ln_density(x, y),
+            Step1D::Exp(m) => m.ln_density(x, y),
+            Step1D::Ramp(m) => m.ln_density(x, y),
+        }
     }
-
+    fn is_symmetric(&self) -> bool {
+        !matches!(self, Step1D::Ramp(_))
+    }
     fn kind_names(&self) -> Vec<String> {
-        vec![self.name().to_string()]
+        match self {
+            Step1D::Uniform(m) => m.kind_names(),
+            Step1D::Walk(m) => m.kind_names(),
+            Step1D::Exp(m) => m.kind_names(),
+            Step1D::Ramp(m) => m.kind_names(),
+        }
     }
 }
 
-/// Mutation k chosen with probability p_k each step.
+/// Mutation k chosen with probability p_k each step, from a list made at
+/// run time (e.g. typed on the command line).
 ///
 /// Where any component is asymmetric the mixture's transition density is
 /// T(x -> x') = Σ_k p_k T_k(x -> x'), so every component's density enters the
@@ -143,10 +315,9 @@ impl<M: Mutation<f64>> Mixture<M> {
         if weighted.is_empty() {
             return Err("a mixture needs at least one mutation".into());
         }
-        if weighted.len() > crate::engine::MAX_KINDS {
+        if weighted.len() > MAX_KINDS {
             return Err(format!(
-                "at most {} mutations in a mixture, got {}",
-                crate::engine::MAX_KINDS,
+                "at most {MAX_KINDS} mutations in a mixture, got {}",
                 weighted.len()
             ));
         }
@@ -192,13 +363,18 @@ impl<M: Mutation<f64>> Mutation<f64> for Mixture<M> {
 
     #[inline(always)]
     fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
-        let mut kind = 0;
-        if self.components.len() > 1 {
-            let u = uniform(rng);
-            while kind + 1 < self.cumulative.len() && u >= self.cumulative[kind] {
-                kind += 1;
+        let kind = match self.cumulative.len() {
+            1 => 0,
+            // The slides' two-mutation mixes: one comparison, no loop.
+            2 => (uniform(rng) >= self.cumulative[0]) as usize,
+            n => {
+                let u = uniform(rng);
+                self.cumulative[..n - 1]
+                    .iter()
+                    .take_while(|&&c| u >= c)
+                    .count()
             }
-        }
+        };
         let state = self.components[kind].propose(x, rng).state;
         Proposal { state, kind }
     }

@@ -267,8 +267,8 @@ pub fn run(args: SampleArgs) -> Result<()> {
         elapsed_s: elapsed,
     };
 
-    println!(
-        "{} steps × {} chain(s) in {:.3} s: acceptance {:.4}, L1 error {:.5} ({} bins), ESS {:.0}",
+    crate::cli::emit(&format!(
+        "{} steps × {} chain(s) in {:.3} s: acceptance {:.4}, L1 error {:.5} ({} bins), ESS {:.0}\n",
         result.steps,
         result.chains,
         elapsed,
@@ -276,15 +276,15 @@ pub fn run(args: SampleArgs) -> Result<()> {
         result.l1_error,
         args.bins,
         result.ess
-    );
+    ))?;
     for (k, v) in &result.acceptance_by_mutation {
-        println!("  acceptance of {k}: {v:.4}");
+        crate::cli::emit(&format!("  acceptance of {k}: {v:.4}\n"))?;
     }
     if let Some(path) = &args.json {
         let text =
             serde_json::to_string_pretty(&result).map_err(|e| Error::failed(e.to_string()))? + "\n";
         if path.as_os_str() == "-" {
-            print!("{text}");
+            crate::cli::emit(&text)?;
         } else {
             std::fs::write(path, text)
                 .map_err(|e| Error::bad(format!("--json {}: {e}", path.display())))?;

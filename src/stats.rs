@@ -16,63 +16,95 @@ pub struct Histogram {
     lo: f64,
     hi: f64,
     scale: f64,
+    bins: usize,
+    /// Short sums per bin, plus one last slot that collects weight outside [lo, hi].
     block: Vec<f64>,
     block_records: u32,
-    /// Neumaier-compensated totals per bin: (sum, compensation).
+    /// Neumaier-compensated totals per slot: (sum, compensation).
     total: Vec<(f64, f64)>,
-    /// Weight that fell outside [lo, hi].
-    pub outside: f64,
-    /// Number of `record` calls.
-    pub records: u64,
+    folded_records: u64,
 }
 
 impl Histogram {
     pub fn new(lo: f64, hi: f64, bins: usize) -> Histogram {
-        assert!(bins > 0 && hi > lo, "histogram needs bins > 0 and hi > lo");
+        assert!(
+            bins > 0 && bins < i32::MAX as usize && hi > lo,
+            "histogram needs 0 < bins < 2^31 and hi > lo"
+        );
         Histogram {
             lo,
             hi,
             scale: bins as f64 / (hi - lo),
-            block: vec![0.0; bins],
+            bins,
+            block: vec![0.0; bins + 1],
             block_records: 0,
-            total: vec![(0.0, 0.0); bins],
-            outside: 0.0,
-            records: 0,
+            total: vec![(0.0, 0.0); bins + 1],
+            folded_records: 0,
         }
     }
 
     pub fn bins(&self) -> usize {
-        self.total.len()
+        self.bins
     }
 
     /// Bin edges, `bins + 1` of them.
     pub fn edges(&self) -> Vec<f64> {
-        let n = self.bins();
+        let n = self.bins;
         (0..=n)
             .map(|k| self.lo + (self.hi - self.lo) * k as f64 / n as f64)
             .collect()
     }
 
+    /// Number of `add` calls so far.
+    pub fn records(&self) -> u64 {
+        self.folded_records + self.block_records as u64
+    }
+
+    /// Weight that fell outside [lo, hi] (or was recorded at a NaN).
+    pub fn outside(&self) -> f64 {
+        let (s, c) = self.total[self.bins];
+        s + c + self.block[self.bins]
+    }
+
+    /// The slot of x: its bin, or the outside slot (x outside [lo, hi] or NaN).
+    #[inline(always)]
+    fn slot(&self, x: f64) -> usize {
+        let t = (x - self.lo) * self.scale;
+        if t >= 0.0 && x <= self.hi {
+            // SAFETY: t is not NaN (t >= 0) and t <= bins·(1 + ε) < 2^31
+            // (x <= hi, bins < 2^31 checked in `new`), so it fits an i32.
+            let i = unsafe { t.to_int_unchecked::<i32>() } as usize;
+            // x == hi belongs to the last bin.
+            i.min(self.bins - 1)
+        } else {
+            self.bins
+        }
+    }
+
     #[inline(always)]
     pub fn add(&mut self, x: f64, w: f64) {
-        let t = (x - self.lo) * self.scale;
-        // x == hi belongs to the last bin; NaN and out-of-range go outside.
-        let k = if t >= 0.0 && x <= self.hi {
-            (t as usize).min(self.block.len() - 1)
-        } else {
-            usize::MAX
-        };
-        match self.block.get_mut(k) {
-            Some(b) => *b += w,
-            None => self.outside += w,
-        }
-        self.records += 1;
+        let k = self.slot(x);
+        self.block[k] += w;
         self.block_records += 1;
-        if self.block_records == BLOCK {
+        if self.block_records >= BLOCK {
             self.fold();
         }
     }
 
+    /// Two records at once (an expected-values pair), counted together.
+    #[inline(always)]
+    pub fn add_pair(&mut self, x: f64, wx: f64, y: f64, wy: f64) {
+        let (kx, ky) = (self.slot(x), self.slot(y));
+        self.block[kx] += wx;
+        self.block[ky] += wy;
+        self.block_records += 2;
+        if self.block_records >= BLOCK {
+            self.fold();
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
     fn fold(&mut self) {
         for (b, t) in self.block.iter_mut().zip(self.total.iter_mut()) {
             let (s, c) = *t;
@@ -85,12 +117,13 @@ impl Histogram {
             *t = (y, c);
             *b = 0.0;
         }
+        self.folded_records += self.block_records as u64;
         self.block_records = 0;
     }
 
     /// Total weight per bin.
     pub fn weights(&self) -> Vec<f64> {
-        self.total
+        self.total[..self.bins]
             .iter()
             .zip(&self.block)
             .map(|(&(s, c), &b)| s + c + b)
@@ -122,11 +155,18 @@ impl Histogram {
     pub fn merge(&mut self, other: &Histogram) {
         assert_eq!(self.bins(), other.bins());
         self.fold();
-        for (t, w) in self.total.iter_mut().zip(other.weights()) {
-            t.0 += w;
+        let mut w = other.weights();
+        w.push(other.outside());
+        for (t, w) in self.total.iter_mut().zip(w) {
+            let y = t.0 + w;
+            t.1 += if t.0.abs() >= w.abs() {
+                (t.0 - y) + w
+            } else {
+                (w - y) + t.0
+            };
+            t.0 = y;
         }
-        self.outside += other.outside;
-        self.records += other.records;
+        self.folded_records += other.records();
     }
 }
 
@@ -134,6 +174,10 @@ impl Recorder<f64> for Histogram {
     #[inline(always)]
     fn record(&mut self, x: &f64, w: f64) {
         self.add(*x, w);
+    }
+    #[inline(always)]
+    fn record_pair(&mut self, x: &f64, wx: f64, y: &f64, wy: f64) {
+        self.add_pair(*x, wx, *y, wy);
     }
 }
 
@@ -359,6 +403,8 @@ impl Recorder<f64> for Trace {
     #[inline(always)]
     fn record(&mut self, _x: &f64, _w: f64) {}
     #[inline(always)]
+    fn record_pair(&mut self, _x: &f64, _wx: f64, _y: &f64, _wy: f64) {}
+    #[inline(always)]
     fn end_step(&mut self, x: &f64) {
         self.push(*x);
     }
@@ -579,8 +625,8 @@ mod tests {
             h.add(x, 1.0);
         }
         assert_eq!(h.weights(), vec![1.0, 1.0, 0.0, 2.0]);
-        assert_eq!(h.outside, 3.0);
-        assert_eq!(h.records, 7);
+        assert_eq!(h.outside(), 3.0);
+        assert_eq!(h.records(), 7);
     }
 
     #[test]

@@ -117,7 +117,7 @@ fn expected_values_weights_sum_to_one_per_step_and_visited_records_states() {
     let mut v = Visited(Histogram::new(0.0, 1.0, 10));
     let mut c = Chain::new(&t, Step1D::walk(0.1), 0.3, stream(2, 0)).unwrap();
     c.run(1000, &mut v).unwrap();
-    assert_eq!(v.0.records, 1000);
+    assert_eq!(v.0.records(), 1000);
     assert_eq!(v.0.total_weight(), 1000.0);
 }
 
