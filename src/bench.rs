@@ -52,3 +52,97 @@ pub fn bench_f1(mutations: u64, threads: usize, seed: u64) -> BenchResult {
         mutations_per_s: done as f64 / seconds,
     }
 }
+
+/// Throughput of camera samples (one `L(u, v, t)` each) on the default
+/// motion-blur scene.
+#[derive(Debug, Clone, Serialize)]
+pub struct CameraBench {
+    /// `camera_samples`: `L(u, v, t)` at uniform random film samples;
+    /// `metropolis_image`: Metropolis steps (default mutations, box filter,
+    /// expected-values splats), one camera sample each.
+    pub bench: &'static str,
+    pub scene: String,
+    pub threads: usize,
+    pub samples: u64,
+    pub seconds: f64,
+    pub samples_per_s: f64,
+}
+
+/// The scene `metro bench` times: the default motion-blur scene at its
+/// default size.
+pub fn bench_scene() -> (crate::render::Scene, String) {
+    let (w, h) = (192, 128);
+    (
+        crate::render::Scene::default_motion_blur(w, h),
+        format!("default_motion_blur {w}x{h}"),
+    )
+}
+
+/// Camera samples/s over `threads` parallel jobs of `samples / threads` each.
+pub fn bench_camera(samples: u64, threads: usize, seed: u64) -> CameraBench {
+    let (scene, name) = bench_scene();
+    let threads = threads.max(1);
+    let per = samples / threads as u64;
+    let start = Instant::now();
+    let rates = run_parallel(threads, seed, |k, _| {
+        crate::render::bench_samples(
+            &scene,
+            per as usize,
+            crate::rng::derive_seed(seed, k as u64),
+        )
+    });
+    let seconds = start.elapsed().as_secs_f64();
+    assert!(rates.iter().all(|r| *r > 0.0));
+    let done = per * threads as u64;
+    CameraBench {
+        bench: "camera_samples",
+        scene: name,
+        threads,
+        samples: done,
+        seconds,
+        samples_per_s: done as f64 / seconds,
+    }
+}
+
+/// Metropolis steps/s on the default scene: `threads` chains of the
+/// motion-blur experiment's default mutations (10% new, ±8 px ±0.01 t).
+pub fn bench_metropolis_image(samples: u64, threads: usize, seed: u64) -> CameraBench {
+    use crate::image_mlt::{Local, Luminance, Shaded, Splat, Strategy, Traced, Uvt};
+    use crate::render::{Film, Filter};
+    let (scene, name) = bench_scene();
+    let threads = threads.max(1);
+    let per = samples / threads as u64;
+    let strategy = Strategy::new(&scene, 0.1, Local::Fixed { du: 8.0, dt: 0.01 });
+    let start = Instant::now();
+    let totals = run_parallel(threads, seed, |_, rng| {
+        let x0 = Shaded::trace(
+            &scene,
+            Uvt {
+                u: 96.0,
+                v: 64.0,
+                t: 0.5,
+            },
+        );
+        let traced = Traced {
+            scene: &scene,
+            m: strategy,
+        };
+        let mut splat = Splat {
+            film: Film::new(scene.width(), scene.height(), Filter::Box),
+        };
+        let mut chain = Chain::new(&Luminance, traced, x0, rng).expect("finite radiance");
+        chain.run(per, &mut splat).expect("finite radiance");
+        splat.film.sum()[0]
+    });
+    let seconds = start.elapsed().as_secs_f64();
+    assert!(totals.iter().all(|t| t.is_finite()));
+    let done = per * threads as u64;
+    CameraBench {
+        bench: "metropolis_image",
+        scene: name,
+        threads,
+        samples: done,
+        seconds,
+        samples_per_s: done as f64 / seconds,
+    }
+}

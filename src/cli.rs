@@ -43,7 +43,8 @@ enum Command {
     },
     /// Sample a 1D target typed as an expression (the coursework playground).
     Sample(crate::sample::SampleArgs),
-    /// Time the engine on the slide's f1 chain; prints one JSON line per thread count.
+    /// Time the engine on the slide's f1 chain, then camera samples and Metropolis
+    /// image steps on the default motion-blur scene; one JSON line each.
     Bench(BenchArgs),
 }
 
@@ -80,6 +81,10 @@ struct BenchArgs {
     /// Seed of the chains.
     #[arg(long, default_value_t = DEFAULT_SEED)]
     seed: u64,
+    /// Camera samples per measurement on the default motion-blur scene
+    /// (0 skips the image benchmarks).
+    #[arg(long, default_value_t = 20_000_000)]
+    camera_samples: u64,
 }
 
 /// Entry point: returns the process exit code.
@@ -165,7 +170,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             if all > 1 {
                 counts.push(all);
             }
-            for t in counts {
+            for &t in &counts {
                 let r = with_threads(Some(t), |t| {
                     crate::bench::bench_f1(args.mutations, t, args.seed)
                 })?;
@@ -173,6 +178,22 @@ fn dispatch(cli: Cli) -> Result<()> {
                     "{}",
                     serde_json::to_string(&r).map_err(|e| Error::failed(e.to_string()))?
                 );
+            }
+            if args.camera_samples > 0 {
+                for &t in &counts {
+                    let rs = with_threads(Some(t), |t| {
+                        [
+                            crate::bench::bench_camera(args.camera_samples, t, args.seed),
+                            crate::bench::bench_metropolis_image(args.camera_samples, t, args.seed),
+                        ]
+                    })?;
+                    for r in rs {
+                        println!(
+                            "{}",
+                            serde_json::to_string(&r).map_err(|e| Error::failed(e.to_string()))?
+                        );
+                    }
+                }
             }
             Ok(())
         }

@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod engine;
 pub mod expr;
+pub mod image_mlt;
 pub mod mutations;
 pub mod quadrature;
 pub mod render;

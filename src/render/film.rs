@@ -279,6 +279,40 @@ impl Film {
         self.mse(reference) / den
     }
 
+    /// [`Film::mse`] over the pixels where `mask` is true (NaN when none
+    /// is): the error of one region of the image, e.g. the bright streaks.
+    pub fn mse_masked(&self, reference: &Film, mask: &[bool]) -> f64 {
+        self.check_same_size(reference);
+        assert_eq!(mask.len(), self.data.len(), "mask size differs");
+        let (mut s, mut n) = (0.0, 0usize);
+        for ((&a, &b), &m) in self.data.iter().zip(&reference.data).zip(mask) {
+            if m {
+                let d = luminance(a) - luminance(b);
+                s += d * d;
+                n += 1;
+            }
+        }
+        s / n as f64
+    }
+
+    /// [`Film::rmse`] over the pixels where `mask` is true.
+    pub fn rmse_masked(&self, reference: &Film, mask: &[bool]) -> f64 {
+        self.mse_masked(reference, mask).sqrt()
+    }
+
+    /// [`Film::relative_mse`] over the pixels where `mask` is true:
+    /// `Σ_{j∈mask} (Y_j − Yref_j)² / Σ_{j∈mask} Yref_j²`.
+    pub fn relative_mse_masked(&self, reference: &Film, mask: &[bool]) -> f64 {
+        let (mut den, mut n) = (0.0, 0usize);
+        for (&b, &m) in reference.data.iter().zip(mask) {
+            if m {
+                den += luminance(b).powi(2);
+                n += 1;
+            }
+        }
+        self.mse_masked(reference, mask) / (den / n as f64)
+    }
+
     /// Per-pixel absolute luminance error `|Y_j − Yref_j|` (in all three
     /// channels), for [`Film::save_png_false_colour`].
     pub fn error_map(&self, reference: &Film) -> Film {
@@ -316,11 +350,38 @@ impl Film {
     /// through an inferno-like colour map (black → purple → red → orange →
     /// pale yellow). Meant for [`Film::error_map`].
     pub fn save_png_false_colour(&self, path: impl AsRef<Path>, max: f64) -> ImageResult<()> {
+        self.to_false_colour(max)
+            .save_with_format(path, image::ImageFormat::Png)
+    }
+
+    /// [`Film::save_png`] enlarged `scale`× with nearest-neighbour pixels,
+    /// so small films stay sharp when a report shows them side by side.
+    pub fn save_png_scaled(
+        &self,
+        path: impl AsRef<Path>,
+        exposure: f64,
+        scale: u32,
+    ) -> ImageResult<()> {
+        upscale(&self.to_rgb8(exposure), scale).save_with_format(path, image::ImageFormat::Png)
+    }
+
+    /// [`Film::save_png_false_colour`] enlarged `scale`× (nearest neighbour).
+    pub fn save_png_false_colour_scaled(
+        &self,
+        path: impl AsRef<Path>,
+        max: f64,
+        scale: u32,
+    ) -> ImageResult<()> {
+        upscale(&self.to_false_colour(max), scale).save_with_format(path, image::ImageFormat::Png)
+    }
+
+    /// The false-colour image of [`Film::save_png_false_colour`].
+    pub fn to_false_colour(&self, max: f64) -> RgbImage {
         let mut img = RgbImage::new(self.width as u32, self.height as u32);
         for (px, &p) in img.pixels_mut().zip(&self.data) {
             *px = PixRgb(false_colour(luminance(p) / max));
         }
-        img.save_with_format(path, image::ImageFormat::Png)
+        img
     }
 
     /// Write linear RGB as OpenEXR (32-bit float channels).
@@ -341,6 +402,14 @@ impl Film {
         }
         Ok(film)
     }
+}
+
+/// `img` with every pixel repeated `scale × scale` times (`scale` ≥ 1).
+pub fn upscale(img: &RgbImage, scale: u32) -> RgbImage {
+    let s = scale.max(1);
+    RgbImage::from_fn(img.width() * s, img.height() * s, |x, y| {
+        *img.get_pixel(x / s, y / s)
+    })
 }
 
 /// The sRGB transfer function on [0, 1] (NaN stays NaN → 0 after `as u8`).
@@ -477,6 +546,25 @@ mod tests {
         let e = c.error_map(&reference);
         assert!((e.get(2, 1)[0] - 0.6).abs() < 1e-12 && e.get(0, 0)[0] == 0.0);
         assert_eq!(c.luminance_image().len(), 6);
+    }
+
+    #[test]
+    fn masked_metrics_and_upscale() {
+        let mut r = Film::new(2, 2, Filter::Box);
+        r.set(0, 0, [1.0; 3]);
+        r.set(1, 1, [0.1; 3]);
+        let mut a = r.clone();
+        a.set(0, 0, [1.5; 3]);
+        a.set(1, 1, [0.2; 3]);
+        let bright = [true, false, false, false];
+        assert!((a.rmse_masked(&r, &bright) - 0.5).abs() < 1e-12);
+        assert!((a.relative_mse_masked(&r, &bright) - 0.25).abs() < 1e-12);
+        let dim = [false, true, true, true];
+        assert!((a.mse_masked(&r, &dim) - 0.01 / 3.0).abs() < 1e-12);
+        assert!(a.mse_masked(&r, &[false; 4]).is_nan());
+        let img = upscale(&a.to_rgb8(1.0), 3);
+        assert_eq!((img.width(), img.height()), (6, 6));
+        assert_eq!(img.get_pixel(5, 5), a.to_rgb8(1.0).get_pixel(1, 1));
     }
 
     #[test]

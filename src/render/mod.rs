@@ -20,4 +20,4 @@ pub use geometry::{Quad, Ray, Shape, Sphere, Vec3};
 pub use scene::{
     Camera, Light, Material, Motion, MovingObject, Object, Rgb, Rotation, Scene, luminance,
 };
-pub use stratified::{bench_samples, reference_or_render, render_stratified};
+pub use stratified::{bench_samples, for_each_row_sample, reference_or_render, render_stratified};

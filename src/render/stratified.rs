@@ -48,13 +48,43 @@ fn below(rng: &mut Rng, n: usize) -> usize {
     ((uniform(rng) * n as f64) as usize).min(n - 1)
 }
 
+/// Visit the `spp` stratified film samples `(u, v, t)` of every pixel of
+/// row `k` of a `w`-pixel-wide film, drawn from `stream(seed, k)` exactly as
+/// [`render_stratified`] draws them (see the module docs). Also the sampler
+/// of other standard Monte Carlo estimates over Ω, such as the Metropolis
+/// normalisation `b = ∫ L`.
+pub fn for_each_row_sample(
+    w: usize,
+    k: usize,
+    spp: usize,
+    seed: u64,
+    mut f: impl FnMut(f64, f64, f64),
+) {
+    assert!(spp > 0, "spp must be positive");
+    let (nx, ny) = grid(spp);
+    let mut rng = stream(seed, k as u64);
+    let mut perm: Vec<u32> = (0..spp as u32).collect();
+    for i in 0..w {
+        // Fisher–Yates shuffle of the time strata.
+        for a in (1..spp).rev() {
+            perm.swap(a, below(&mut rng, a + 1));
+        }
+        for (s, &ts) in perm.iter().enumerate() {
+            let (sx, sy) = (s % nx, s / nx);
+            let u = i as f64 + (sx as f64 + uniform(&mut rng)) / nx as f64;
+            let v = k as f64 + (sy as f64 + uniform(&mut rng)) / ny as f64;
+            let t = (ts as f64 + uniform(&mut rng)) / spp as f64;
+            f(u, v, t);
+        }
+    }
+}
+
 /// Render `scene` with `spp` stratified samples per pixel (see the module
 /// docs). Parallel over rows; deterministic regardless of thread count.
 pub fn render_stratified(scene: &Scene, spp: usize, filter: Filter, seed: u64) -> Film {
     assert!(spp > 0, "spp must be positive");
     let (w, h) = (scene.width(), scene.height());
     let reach = filter.reach();
-    let (nx, ny) = grid(spp);
     let weight = 1.0 / spp as f64;
     let bands: Vec<(usize, Vec<Rgb>)> = (0..h)
         .into_par_iter()
@@ -62,22 +92,10 @@ pub fn render_stratified(scene: &Scene, spp: usize, filter: Filter, seed: u64) -
             let row0 = k.saturating_sub(reach);
             let row1 = (k + reach + 1).min(h);
             let mut band = vec![[0.0; 3]; (row1 - row0) * w];
-            let mut rng = stream(seed, k as u64);
-            let mut perm: Vec<u32> = (0..spp as u32).collect();
-            for i in 0..w {
-                // Fisher–Yates shuffle of the time strata.
-                for a in (1..spp).rev() {
-                    perm.swap(a, below(&mut rng, a + 1));
-                }
-                for (s, &ts) in perm.iter().enumerate() {
-                    let (sx, sy) = (s % nx, s / nx);
-                    let u = i as f64 + (sx as f64 + uniform(&mut rng)) / nx as f64;
-                    let v = k as f64 + (sy as f64 + uniform(&mut rng)) / ny as f64;
-                    let t = (ts as f64 + uniform(&mut rng)) / spp as f64;
-                    let l = scene.radiance(u, v, t);
-                    splat_band(filter, &mut band, w, h, row0, u, v, l, weight);
-                }
-            }
+            for_each_row_sample(w, k, spp, seed, |u, v, t| {
+                let l = scene.radiance(u, v, t);
+                splat_band(filter, &mut band, w, h, row0, u, v, l, weight);
+            });
             (row0, band)
         })
         .collect();
