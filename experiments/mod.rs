@@ -3,11 +3,17 @@
 
 use crate::experiment::{Entry, entry};
 
+pub mod exponential_mutation;
+pub mod motion_blur;
 pub mod mutate_mix;
 
 /// Every experiment, in lecture order.
 pub fn all() -> Vec<Entry> {
-    vec![entry::<mutate_mix::MutateMix>()]
+    vec![
+        entry::<mutate_mix::MutateMix>(),
+        entry::<motion_blur::MotionBlur>(),
+        entry::<exponential_mutation::ExponentialMutation>(),
+    ]
 }
 
 /// Names of every experiment, in lecture order.

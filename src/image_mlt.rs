@@ -505,10 +505,10 @@ pub fn stratified_curve<R, E: FnMut(&Film) -> R>(
     )
 }
 
-/// The two regions of the comparison, from the reference image: "bright"
-/// pixels (`Y_ref > threshold`: the motion-blur streaks of the bright moving
-/// objects) and "dim" ones (`0 < Y_ref ≤ threshold`: the lit background).
-/// Black pixels (`Y_ref = 0`) are in neither.
+/// The two regions of the comparison: "bright" pixels — the motion-blur
+/// streaks of the bright moving objects ([`Regions::moving`]) — and "dim"
+/// ones: every other pixel with `Y_ref > 0` (the lit background). Black
+/// pixels are in neither.
 #[derive(Clone, Debug)]
 pub struct Regions {
     pub threshold: f64,
@@ -517,12 +517,40 @@ pub struct Regions {
 }
 
 impl Regions {
-    pub fn split(reference: &Film, threshold: f64) -> Regions {
+    /// Bright = pixels the moving objects reach (`Y > threshold` in a
+    /// stratified render, `spp` samples per pixel, of the scene without its
+    /// static objects and light — the built-in movers are emissive), grown by
+    /// the filter's reach plus one pixel so the streaks' soft fringes count
+    /// as bright too; dim = the rest of the lit image.
+    pub fn moving(scene: &Scene, reference: &Film, spp: usize, threshold: f64, seed: u64) -> Regions {
+        let mut movers = scene.clone();
+        movers.objects.clear();
+        movers.light = crate::render::Light::None;
+        let film = render_stratified(&movers, spp, reference.filter(), seed);
+        let (w, h) = (scene.width(), scene.height());
+        let hit: Vec<bool> = film.luminance_image().iter().map(|&y| y > threshold).collect();
+        let grow = reference.filter().reach() as isize + 1;
+        let mut bright = vec![false; w * h];
+        for k in 0..h as isize {
+            for i in 0..w as isize {
+                if hit[(k * w as isize + i) as usize] {
+                    for dk in -grow..=grow {
+                        for di in -grow..=grow {
+                            let (kk, ii) = (k + dk, i + di);
+                            if kk >= 0 && kk < h as isize && ii >= 0 && ii < w as isize {
+                                bright[(kk * w as isize + ii) as usize] = true;
+                            }
+                        }
+                    }
+                }
+            }
+        }
         let y = reference.luminance_image();
+        let dim = y.iter().zip(&bright).map(|(&y, &b)| y > 0.0 && !b).collect();
         Regions {
             threshold,
-            bright: y.iter().map(|&y| y > threshold).collect(),
-            dim: y.iter().map(|&y| y > 0.0 && y <= threshold).collect(),
+            bright,
+            dim,
         }
     }
     pub fn bright_pixels(&self) -> usize {
@@ -619,5 +647,192 @@ mod tests {
         assert!((at_time(&c, 10.0).unwrap() - 0.1).abs() < 1e-12);
         assert_eq!(at_time(&c, 0.5), None);
         assert_eq!(at_time(&c, 200.0), None);
+    }
+}
+
+/// One scene, its reference and the common settings of an image experiment:
+/// every method is measured at the same checkpoints of total camera samples.
+pub struct ImageStudy {
+    pub scene: Scene,
+    pub reference: Film,
+    pub regions: Regions,
+    pub settings: MltSettings,
+    /// Checkpoints in total camera samples (ascending).
+    pub marks: Vec<u64>,
+    /// The "same total number of samples" checkpoint (one of `marks`).
+    pub equal: u64,
+}
+
+/// A rendering method measured at the study's checkpoints.
+#[derive(Clone, Debug)]
+pub struct Method {
+    pub name: String,
+    /// `steps` = total camera samples, `seconds` = wall-clock sampling time.
+    pub points: Vec<(ErrorPoint, Metrics)>,
+    /// The image at the study's `equal` samples (or the last one).
+    pub film: Film,
+    /// Metropolis only: acceptance per kind, kind names and `b̂`.
+    pub acceptance: Option<Acceptance>,
+    pub kinds: Vec<String>,
+    pub b: f64,
+}
+
+impl Method {
+    /// `(seconds, metric)` at every checkpoint.
+    pub fn vs_time(&self, metric: fn(&Metrics) -> f64) -> Vec<(f64, f64)> {
+        self.points
+            .iter()
+            .map(|(p, m)| (p.seconds, metric(m)))
+            .collect()
+    }
+    /// `(camera samples, metric)` at every checkpoint.
+    pub fn vs_samples(&self, metric: fn(&Metrics) -> f64) -> Vec<(f64, f64)> {
+        self.points
+            .iter()
+            .map(|(p, m)| (p.steps as f64, metric(m)))
+            .collect()
+    }
+    /// The checkpoint with the most samples not above `n`.
+    pub fn at_samples(&self, n: u64) -> &(ErrorPoint, Metrics) {
+        self.points
+            .iter()
+            .rev()
+            .find(|(p, _)| p.steps <= n)
+            .unwrap_or(&self.points[0])
+    }
+    /// `metric` at run time `t` (log-log interpolation), if measured.
+    pub fn at_time(&self, t: f64, metric: fn(&Metrics) -> f64) -> Option<f64> {
+        at_time(&self.vs_time(metric), t)
+    }
+    /// Acceptance of kind `k` (NaN for the stratified baseline).
+    pub fn rate_of(&self, k: usize) -> f64 {
+        self.acceptance.map_or(f64::NAN, |a| a.rate_of(k))
+    }
+}
+
+impl ImageStudy {
+    /// Measure Metropolis sampling with `strategy` at the study's checkpoints.
+    pub fn metropolis(&self, name: &str, strategy: &Strategy, seed: u64) -> Result<Method> {
+        let mut film_equal = None;
+        let mut i = 0;
+        let marks = &self.marks;
+        let run = render_metropolis(
+            &self.scene,
+            strategy,
+            &self.settings,
+            marks,
+            seed,
+            |film| {
+                if marks[i] == self.equal {
+                    film_equal = Some(film.clone());
+                }
+                i += 1;
+                self.regions.metrics(film, &self.reference)
+            },
+        )?;
+        Ok(Method {
+            name: name.to_string(),
+            points: run.points,
+            film: film_equal.unwrap_or(run.film),
+            acceptance: Some(run.acceptance),
+            kinds: run.kinds,
+            b: run.b,
+        })
+    }
+
+    /// Measure the stratified baseline at every `spp` (independent renders).
+    pub fn stratified(&self, spps: &[usize], seed: u64) -> Method {
+        let px = (self.scene.width() * self.scene.height()) as u64;
+        let mut film_equal = None;
+        let mut i = 0;
+        let (last, points) =
+            stratified_curve(&self.scene, spps, self.settings.filter, seed, |film| {
+                if spps[i] as u64 * px == self.equal {
+                    film_equal = Some(film.clone());
+                }
+                i += 1;
+                self.regions.metrics(film, &self.reference)
+            });
+        Method {
+            name: "stratified".into(),
+            points,
+            film: film_equal.unwrap_or(last),
+            acceptance: None,
+            kinds: Vec::new(),
+            b: f64::NAN,
+        }
+    }
+
+    /// Enlargement that makes the film at least 480 pixels wide in a report.
+    pub fn png_scale(&self) -> u32 {
+        (480 + self.scene.width() - 1).div_euclid(self.scene.width()).max(1) as u32
+    }
+
+    /// Tone-mapped PNG of `film` (see [`Film::save_png`]), enlarged.
+    pub fn save_image(
+        &self,
+        dir: &std::path::Path,
+        stem: &str,
+        film: &Film,
+        exposure: f64,
+    ) -> Result<String> {
+        let file = format!("{stem}.png");
+        film.save_png_scaled(dir.join(&file), exposure, self.png_scale())
+            .map_err(|e| Error::failed(format!("writing {file}: {e}")))?;
+        Ok(file)
+    }
+
+    /// False-colour map of `|Y − Y_ref|` (black 0 → pale yellow ≥ `max`).
+    pub fn save_error_map(
+        &self,
+        dir: &std::path::Path,
+        stem: &str,
+        film: &Film,
+        max: f64,
+    ) -> Result<String> {
+        let file = format!("{stem}.png");
+        film.error_map(&self.reference)
+            .save_png_false_colour_scaled(dir.join(&file), max, self.png_scale())
+            .map_err(|e| Error::failed(format!("writing {file}: {e}")))?;
+        Ok(file)
+    }
+
+    /// HDR copy of `film` (OpenEXR, linear radiance).
+    pub fn save_exr(&self, dir: &std::path::Path, stem: &str, film: &Film) -> Result<String> {
+        let file = format!("{stem}.exr");
+        film.save_exr(dir.join(&file))
+            .map_err(|e| Error::failed(format!("writing {file}: {e}")))?;
+        Ok(file)
+    }
+}
+
+/// The reference image of an experiment: a long stratified render, cached in
+/// the OS temporary folder keyed by scene, size, spp, filter and seed (see
+/// [`crate::render::reference_or_render`]). Returns the film and the seconds
+/// it took (≈ 0 when it came from the cache).
+pub fn reference_image(
+    experiment: &str,
+    scene: &Scene,
+    spp: usize,
+    filter: Filter,
+    seed: u64,
+) -> Result<(Film, f64)> {
+    let path = std::env::temp_dir().join("metro-cache").join(format!(
+        "{experiment}-{}x{}-spp{spp}-seed{seed}.exr",
+        scene.width(),
+        scene.height()
+    ));
+    let clock = Instant::now();
+    let film = crate::render::reference_or_render(&path, scene, spp, filter, seed)
+        .map_err(|e| Error::failed(format!("reference image {}: {e}", path.display())))?;
+    Ok((film, clock.elapsed().as_secs_f64()))
+}
+
+/// The pixel filter of a parameter: 0 = box, > 0 = tent of that radius.
+pub fn filter_from_radius(radius: f64) -> Filter {
+    if radius > 0.0 {
+        Filter::Tent { radius }
+    } else {
+        Filter::Box
     }
 }
