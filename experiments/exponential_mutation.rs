@@ -217,7 +217,8 @@ impl Experiment for ExponentialMutation {
         bar.inc(1);
         let fixed = |du: f64, dt: f64| Strategy::new(scene, p.p_new, Local::Fixed { du, dt });
         let expo = |e: ExpScale| Strategy::new(scene, p.p_new, Local::Exp(e));
-        let scale = ExpScale::new(p.rmin, p.rmax, p.tmin, p.tmax).map_err(crate::error::Error::bad)?;
+        let scale =
+            ExpScale::new(p.rmin, p.rmax, p.tmin, p.tmax).map_err(crate::error::Error::bad)?;
         let exp_name = format!(
             "exponential r ∈ [{}, {}] px, |dt| ∈ [{}, {}]",
             p.rmin, p.rmax, p.tmin, p.tmax
@@ -286,23 +287,36 @@ impl Experiment for ExponentialMutation {
         for m in [&strat, &fix, &exp] {
             rmse_time = rmse_time.line(Line::new(&m.name, m.vs_time(RMSE)).markers());
         }
-        let region_time = LineChart::new("RMSE by region vs run time", threads, "RMSE of pixel luminance in the region")
-            .log_log()
-            .line(Line::new("stratified — bright streaks", strat.vs_time(BRIGHT)).markers())
-            .line(Line::new("fixed — bright streaks", fix.vs_time(BRIGHT)).markers())
-            .line(Line::new("exponential — bright streaks", exp.vs_time(BRIGHT)).markers())
-            .line(Line::new("stratified — dim background", strat.vs_time(DIM)).dashed())
-            .line(Line::new("fixed — dim background", fix.vs_time(DIM)).dashed())
-            .line(Line::new("exponential — dim background", exp.vs_time(DIM)).dashed());
+        let region_time = LineChart::new(
+            "RMSE by region vs run time",
+            threads,
+            "RMSE of pixel luminance in the region",
+        )
+        .log_log()
+        .line(Line::new("stratified — bright streaks", strat.vs_time(BRIGHT)).markers())
+        .line(Line::new("fixed — bright streaks", fix.vs_time(BRIGHT)).markers())
+        .line(Line::new("exponential — bright streaks", exp.vs_time(BRIGHT)).markers())
+        .line(Line::new("stratified — dim background", strat.vs_time(DIM)).dashed())
+        .line(Line::new("fixed — dim background", fix.vs_time(DIM)).dashed())
+        .line(Line::new("exponential — dim background", exp.vs_time(DIM)).dashed());
         let fig_rmse_time = rmse_time.save(&dir, "rmse_vs_time")?;
         let fig_region = region_time.save(&dir, "rmse_by_region_vs_time")?;
-        for (key, m) in [("stratified", &strat), ("fixed", &fix), ("exponential", &exp)] {
+        for (key, m) in [
+            ("stratified", &strat),
+            ("fixed", &fix),
+            ("exponential", &exp),
+        ] {
             series(report, key, m);
         }
-        let at_eq = |v: &[(f64, Method)], f: fn(&crate::image_mlt::Metrics) -> f64| -> Vec<(f64, f64)> {
-            v.iter().map(|(s, m)| (*s, f(&m.at_samples(eq).1))).collect()
+        let at_eq =
+            |v: &[(f64, Method)], f: fn(&crate::image_mlt::Metrics) -> f64| -> Vec<(f64, f64)> {
+                v.iter()
+                    .map(|(s, m)| (*s, f(&m.at_samples(eq).1)))
+                    .collect()
+            };
+        let acc = |v: &[(f64, Method)]| -> Vec<(f64, f64)> {
+            v.iter().map(|(s, m)| (*s, m.rate_of(1))).collect()
         };
-        let acc = |v: &[(f64, Method)]| -> Vec<(f64, f64)> { v.iter().map(|(s, m)| (*s, m.rate_of(1))).collect() };
         let (fixed_err, centred_err, ratio_err) = (
             at_eq(&fixed_sweep, RMSE),
             at_eq(&centred_sweep, RMSE),
@@ -360,7 +374,11 @@ impl Experiment for ExponentialMutation {
         report.series("exponential_acceptance_vs_size", &acc(&centred_sweep));
 
         // --- Numbers.
-        for (key, m) in [("stratified", &strat), ("fixed", &fix), ("exponential", &exp)] {
+        for (key, m) in [
+            ("stratified", &strat),
+            ("fixed", &fix),
+            ("exponential", &exp),
+        ] {
             report.result(key, result_json(m, eq));
         }
         let sweep_json = |v: &[(f64, Method)]| {
@@ -397,7 +415,10 @@ impl Experiment for ExponentialMutation {
             (fig_region, "RMSE by region vs run time".into()),
             (fig_rmse_time, "whole-image RMSE vs run time".into()),
         ]);
-        report.table(&ROW_HEADERS, &[row(&strat, eq), row(&fix, eq), row(&exp, eq)]);
+        report.table(
+            &ROW_HEADERS,
+            &[row(&strat, eq), row(&fix, eq), row(&exp, eq)],
+        );
         report.heading("Robustness to the choice of sizes");
         report.figures_side_by_side(&[
             (fig_sweep, "RMSE vs size: fixed vs exponential".into()),
@@ -412,9 +433,9 @@ impl Experiment for ExponentialMutation {
 
         // --- Verdicts, from the numbers above.
         let spread = |v: &[(f64, f64)]| {
-            let (lo, hi) = v
-                .iter()
-                .fold((f64::INFINITY, 0.0f64), |(a, b), &(_, e)| (a.min(e), b.max(e)));
+            let (lo, hi) = v.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &(_, e)| {
+                (a.min(e), b.max(e))
+            });
             (lo, hi, hi / lo)
         };
         let (flo, fhi, fsp) = spread(&fixed_err);

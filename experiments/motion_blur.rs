@@ -447,7 +447,8 @@ impl Experiment for MotionBlur {
             .iter()
             .map(|(du, _, m)| (*du, m.at_samples(study.equal).1.rmse_bright))
             .collect();
-        let sweep_acc: Vec<(f64, f64)> = sweep.iter().map(|(du, _, m)| (*du, m.rate_of(1))).collect();
+        let sweep_acc: Vec<(f64, f64)> =
+            sweep.iter().map(|(du, _, m)| (*du, m.rate_of(1))).collect();
         let strat_e = strat.at_samples(study.equal).1;
         let fig_sweep = LineChart::new(
             format!("Step-size sweep: RMSE at {} spp-equivalent", p.spp),
@@ -474,7 +475,10 @@ impl Experiment for MotionBlur {
 
         // --- Numbers.
         let mlt_e = mlt.at_samples(study.equal).1;
-        let (big_e, small_e) = (big.at_samples(study.equal).1, small.at_samples(study.equal).1);
+        let (big_e, small_e) = (
+            big.at_samples(study.equal).1,
+            small.at_samples(study.equal).1,
+        );
         let t_mlt = mlt.at_samples(study.equal).0.seconds;
         let mlt_at_t = |f: fn(&Metrics) -> f64| mlt.at_time(t_equal, f);
         let ref_total = study.reference.mean_luminance();
@@ -535,13 +539,19 @@ impl Experiment for MotionBlur {
         ));
         report.heading("Slide 42: stratified vs Metropolis, same total number of samples");
         report.figures_side_by_side(&[
-            (img_ref.clone(), format!("reference ({} spp)", p.reference_spp)),
+            (
+                img_ref.clone(),
+                format!("reference ({} spp)", p.reference_spp),
+            ),
             (img_strat, format!("stratified, {} spp", p.spp)),
             (img_mlt, format!("{mlt_name}, {} spp-equivalent", p.spp)),
         ]);
         report.figures_side_by_side(&[
             (dim_ref, format!("reference, exposure {}", p.dim_exposure)),
-            (dim_strat, format!("stratified, exposure {}", p.dim_exposure)),
+            (
+                dim_strat,
+                format!("stratified, exposure {}", p.dim_exposure),
+            ),
             (dim_mlt, format!("Metropolis, exposure {}", p.dim_exposure)),
         ]);
         report.figures_side_by_side(&[
@@ -550,16 +560,27 @@ impl Experiment for MotionBlur {
         ]);
         report.heading("Error against run time and samples");
         report.figures_side_by_side(&[
-            (fig_region, "RMSE in the bright and dim regions vs run time".into()),
+            (
+                fig_region,
+                "RMSE in the bright and dim regions vs run time".into(),
+            ),
             (fig_rmse_time, "whole-image RMSE vs run time".into()),
         ]);
         report.figures_side_by_side(&[
             (fig_rel_time, "relative MSE vs run time".into()),
-            (fig_rmse_samples, "whole-image RMSE vs camera samples".into()),
+            (
+                fig_rmse_samples,
+                "whole-image RMSE vs camera samples".into(),
+            ),
         ]);
         report.table(
             &ROW_HEADERS,
-            &[row(&strat, study.equal), row(&mlt, study.equal), row(&big, study.equal), row(&small, study.equal)],
+            &[
+                row(&strat, study.equal),
+                row(&mlt, study.equal),
+                row(&big, study.equal),
+                row(&small, study.equal),
+            ],
         );
         let fmt_opt = |x: Option<f64>| x.map_or("not measured".to_string(), num);
         report.text(&format!(
@@ -572,10 +593,8 @@ impl Experiment for MotionBlur {
             100.0 * b_err,
         ));
         report.heading("Slide 43: parameter studies");
-        report.figures_side_by_side(&[
-            (img_big, big.name.clone()),
-            (img_small, small.name.clone()),
-        ]);
+        report
+            .figures_side_by_side(&[(img_big, big.name.clone()), (img_small, small.name.clone())]);
         report.figures_side_by_side(&[
             (err_big, format!("|error| {} (0 … {emax})", big.name)),
             (err_small, format!("|error| {} (0 … {emax})", small.name)),
@@ -585,7 +604,8 @@ impl Experiment for MotionBlur {
             (fig_sweep, "RMSE at equal samples vs step size".into()),
             (fig_sweep_acc, "perturbation acceptance vs step size".into()),
         ]);
-        let sweep_rows: Vec<Vec<String>> = sweep.iter().map(|(_, _, m)| row(m, study.equal)).collect();
+        let sweep_rows: Vec<Vec<String>> =
+            sweep.iter().map(|(_, _, m)| row(m, study.equal)).collect();
         report.table(&ROW_HEADERS, &sweep_rows);
 
         // --- Verdicts, from the numbers above.
@@ -622,7 +642,12 @@ impl Experiment for MotionBlur {
             report.claim(
                 "Equal run time: Metropolis has lower whole-image RMSE than stratified",
                 e < strat_e.rmse,
-                format!("RMSE {} vs {} at {} s", num(e), num(strat_e.rmse), num(t_equal)),
+                format!(
+                    "RMSE {} vs {} at {} s",
+                    num(e),
+                    num(strat_e.rmse),
+                    num(t_equal)
+                ),
             );
         }
         let (a_def, a_big, a_small) = (mlt.rate_of(1), big.rate_of(1), small.rate_of(1));
@@ -652,7 +677,11 @@ impl Experiment for MotionBlur {
             report.claim(
                 "Acceptance falls as the step size grows",
                 acc_falls,
-                format!("perturbation acceptance {} … {}", num(sweep_acc[0].1), num(sweep_acc[sweep_acc.len() - 1].1)),
+                format!(
+                    "perturbation acceptance {} … {}",
+                    num(sweep_acc[0].1),
+                    num(sweep_acc[sweep_acc.len() - 1].1)
+                ),
             );
         }
         Ok(())

@@ -522,13 +522,23 @@ impl Regions {
     /// static objects and light — the built-in movers are emissive), grown by
     /// the filter's reach plus one pixel so the streaks' soft fringes count
     /// as bright too; dim = the rest of the lit image.
-    pub fn moving(scene: &Scene, reference: &Film, spp: usize, threshold: f64, seed: u64) -> Regions {
+    pub fn moving(
+        scene: &Scene,
+        reference: &Film,
+        spp: usize,
+        threshold: f64,
+        seed: u64,
+    ) -> Regions {
         let mut movers = scene.clone();
         movers.objects.clear();
         movers.light = crate::render::Light::None;
         let film = render_stratified(&movers, spp, reference.filter(), seed);
         let (w, h) = (scene.width(), scene.height());
-        let hit: Vec<bool> = film.luminance_image().iter().map(|&y| y > threshold).collect();
+        let hit: Vec<bool> = film
+            .luminance_image()
+            .iter()
+            .map(|&y| y > threshold)
+            .collect();
         let grow = reference.filter().reach() as isize + 1;
         let mut bright = vec![false; w * h];
         for k in 0..h as isize {
@@ -546,7 +556,11 @@ impl Regions {
             }
         }
         let y = reference.luminance_image();
-        let dim = y.iter().zip(&bright).map(|(&y, &b)| y > 0.0 && !b).collect();
+        let dim = y
+            .iter()
+            .zip(&bright)
+            .map(|(&y, &b)| y > 0.0 && !b)
+            .collect();
         Regions {
             threshold,
             bright,
@@ -716,20 +730,13 @@ impl ImageStudy {
         let mut film_equal = None;
         let mut i = 0;
         let marks = &self.marks;
-        let run = render_metropolis(
-            &self.scene,
-            strategy,
-            &self.settings,
-            marks,
-            seed,
-            |film| {
-                if marks[i] == self.equal {
-                    film_equal = Some(film.clone());
-                }
-                i += 1;
-                self.regions.metrics(film, &self.reference)
-            },
-        )?;
+        let run = render_metropolis(&self.scene, strategy, &self.settings, marks, seed, |film| {
+            if marks[i] == self.equal {
+                film_equal = Some(film.clone());
+            }
+            i += 1;
+            self.regions.metrics(film, &self.reference)
+        })?;
         Ok(Method {
             name: name.to_string(),
             points: run.points,
@@ -765,7 +772,9 @@ impl ImageStudy {
 
     /// Enlargement that makes the film at least 480 pixels wide in a report.
     pub fn png_scale(&self) -> u32 {
-        (480 + self.scene.width() - 1).div_euclid(self.scene.width()).max(1) as u32
+        (480 + self.scene.width() - 1)
+            .div_euclid(self.scene.width())
+            .max(1) as u32
     }
 
     /// Tone-mapped PNG of `film` (see [`Film::save_png`]), enlarged.
