@@ -156,7 +156,7 @@ impl Experiment for MutateMix {
             let mut rng = crate::rng::stream(ctx.seed_for(&format!("panel {name}")), 0);
             let x0 = start.draw(&mut rng);
             let mut hist = Histogram::new(0.0, 1.0, p.panel_bins);
-            let mut chain = crate::engine::Chain::new(&target, m.clone(), x0, rng)?;
+            let mut chain = crate::engine::Chain::new(&target, *m, x0, rng)?;
             chain.run(p.panel_mutations, &mut hist)?;
             let exact = bin_masses(p.panel_bins);
             let l1 = l1_error(&hist.masses(), &exact);
