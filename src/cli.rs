@@ -56,10 +56,10 @@ struct RunArgs {
     #[arg(long)]
     quick: bool,
     /// Seed of the run; chains get seeds derived from it.
-    #[arg(long, default_value_t = DEFAULT_SEED)]
+    #[arg(long, default_value_t = DEFAULT_SEED, allow_hyphen_values = true)]
     seed: u64,
     /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     threads: Option<usize>,
     /// Output folder: DIR/NAME/ per experiment and DIR/README.md.
     #[arg(long, default_value = "reports")]
@@ -70,15 +70,18 @@ struct RunArgs {
     /// Parameters from a TOML file (flat keys, or an [experiment-name] section per experiment).
     #[arg(long, value_name = "FILE.toml")]
     config: Option<PathBuf>,
+    /// Check every parameter and print the resolved ones as TOML; run nothing.
+    #[arg(long)]
+    dry_run: bool,
 }
 
 #[derive(Args, Debug)]
 struct BenchArgs {
     /// Mutations per measurement.
-    #[arg(long, default_value_t = 400_000_000)]
+    #[arg(long, default_value_t = 400_000_000, allow_hyphen_values = true)]
     mutations: u64,
     /// Seed of the chains.
-    #[arg(long, default_value_t = DEFAULT_SEED)]
+    #[arg(long, default_value_t = DEFAULT_SEED, allow_hyphen_values = true)]
     seed: u64,
 }
 
@@ -102,10 +105,7 @@ pub fn main() -> i32 {
     }));
     let cli = match Cli::try_parse() {
         Ok(c) => c,
-        Err(e) => {
-            let _ = e.print();
-            return e.exit_code();
-        }
+        Err(e) => return clap_error(&e),
     };
     match std::panic::catch_unwind(|| dispatch(cli)) {
         Ok(Ok(())) => 0,
@@ -117,19 +117,49 @@ pub fn main() -> i32 {
     }
 }
 
+/// Help and version go to stdout as clap writes them; a usage error becomes
+/// one line on stderr (clap's message and tip, without the usage block).
+fn clap_error(e: &clap::Error) -> i32 {
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        let _ = e.print();
+        return e.exit_code();
+    }
+    let text = e.render().to_string();
+    let words: Vec<&str> = text
+        .lines()
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    let line = words.join(" ");
+    let line = line.strip_prefix("error: ").unwrap_or(&line);
+    eprintln!("metro: {line} (see `metro --help`)");
+    2
+}
+
+/// The number of workers `--threads` asks for (all cores when None).
+pub fn thread_count(threads: Option<usize>) -> Result<usize> {
+    match threads {
+        Some(n) if !(1..=1024).contains(&n) => Err(Error::bad(format!(
+            "--threads must be in 1..=1024, got {n}"
+        ))),
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
+}
+
 /// Run `f` on a pool of `threads` workers (all cores when None).
 pub fn with_threads<T: Send>(
     threads: Option<usize>,
     f: impl FnOnce(usize) -> T + Send,
 ) -> Result<T> {
-    let n = match threads {
-        Some(0) => return Err(Error::bad("--threads must be >= 1, got 0")),
-        Some(n) if n > 1024 => {
-            return Err(Error::bad(format!("--threads must be <= 1024, got {n}")));
-        }
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+    let n = thread_count(threads)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(n)
         .build()
@@ -193,6 +223,7 @@ fn find<'a>(
 }
 
 fn run(args: RunArgs) -> Result<()> {
+    thread_count(args.threads)?;
     let all = experiments::all();
     let names: Vec<&str> = all.iter().map(|e| e.name).collect();
     let selected: Vec<&crate::experiment::Entry> = if args.names.iter().any(|n| n == "all") {
@@ -224,9 +255,48 @@ fn run(args: RunArgs) -> Result<()> {
     for s in &args.sets {
         merge(&mut overrides, &parse_set(s)?, "");
     }
-    for e in &selected {
-        (e.resolve)(args.quick, &overrides_for(e.name, &overrides, &names))?;
+    for (k, v) in &overrides {
+        if names.contains(&k.as_str()) && !v.is_table() {
+            return Err(Error::bad(format!(
+                "{k} is an experiment, not a parameter: give its parameters as {k}.KEY=VALUE or in a [{k}] section"
+            )));
+        }
     }
+    let mut resolved = Vec::new();
+    for e in &selected {
+        resolved.push((e.resolve)(
+            args.quick,
+            &overrides_for(e.name, &overrides, &names),
+        )?);
+    }
+    // A section for an experiment that is not run is checked too: a typo in
+    // a shared config file should not wait for the day that section is used.
+    for e in all
+        .iter()
+        .filter(|e| !selected.iter().any(|s| s.name == e.name))
+    {
+        if let Some(toml::Value::Table(section)) = overrides.get(e.name) {
+            (e.resolve)(args.quick, section)?;
+        }
+    }
+    if args.dry_run {
+        for (e, p) in selected.iter().zip(&resolved) {
+            let table = toml::Table::try_from(p).map_err(|err| Error::failed(err.to_string()))?;
+            let mut doc = toml::Table::new();
+            doc.insert(e.name.to_string(), toml::Value::Table(table));
+            print!(
+                "{}",
+                toml::to_string(&doc).map_err(|err| Error::failed(err.to_string()))?
+            );
+        }
+        return Ok(());
+    }
+    std::fs::create_dir_all(&args.out).map_err(|e| {
+        Error::bad(format!(
+            "--out {}: cannot create the folder: {e}",
+            args.out.display()
+        ))
+    })?;
     with_threads(args.threads, |threads| {
         let ctx = Ctx {
             seed: args.seed,

@@ -94,23 +94,103 @@ pub fn entry<E: Experiment>() -> Entry {
 }
 
 /// Defaults for the size, merged with the overrides, parsed and validated.
+///
+/// A value of the wrong type is reported with the key it was given for
+/// (`runs = -1: ...`), found by applying the overrides one at a time.
 pub fn resolve<E: Experiment>(quick: bool, overrides: &toml::Table) -> Result<E::Params> {
     let defaults =
         toml::Table::try_from(E::params(quick)).map_err(|e| Error::failed(e.to_string()))?;
-    let mut table = defaults;
+    let parse = |t: toml::Table| -> std::result::Result<E::Params, String> {
+        toml::Value::Table(t)
+            .try_into()
+            .map_err(|e: toml::de::Error| friendly(&one_line(e.message())))
+    };
+    let mut table = defaults.clone();
     merge(&mut table, overrides, "");
-    let p: E::Params = toml::Value::Table(table)
-        .try_into()
-        .map_err(|e: toml::de::Error| {
-            Error::bad(format!("{}: {}", E::NAME, one_line(e.message())))
-        })?;
+    let p = match parse(table) {
+        Ok(p) => p,
+        Err(msg) => {
+            let culprit = leaves(overrides, "").into_iter().find_map(|(key, v)| {
+                let mut t = defaults.clone();
+                merge(&mut t, &nested(&key, v.clone()), "");
+                parse(t).err().map(|m| (key, v, m))
+            });
+            return Err(match culprit {
+                Some((key, v, m)) => Error::bad(format!("{}: {key} = {}: {m}", E::NAME, shown(&v))),
+                None => Error::bad(format!("{}: {msg}", E::NAME)),
+            });
+        }
+    };
     p.validate()
         .map_err(|e| Error::bad(format!("{}: {}", E::NAME, e)))?;
     Ok(p)
 }
 
+/// Every leaf of a table as (dotted key, value); arrays are leaves.
+fn leaves(t: &toml::Table, prefix: &str) -> Vec<(String, toml::Value)> {
+    let mut out = Vec::new();
+    for (k, v) in t {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            toml::Value::Table(sub) if !sub.is_empty() => out.extend(leaves(sub, &key)),
+            _ => out.push((key, v.clone())),
+        }
+    }
+    out
+}
+
+/// The table holding only `value` at dotted `key`.
+fn nested(key: &str, value: toml::Value) -> toml::Table {
+    let mut v = value;
+    for part in key.rsplit('.') {
+        let mut t = toml::Table::new();
+        t.insert(part.to_string(), v);
+        v = toml::Value::Table(t);
+    }
+    match v {
+        toml::Value::Table(t) => t,
+        _ => toml::Table::new(),
+    }
+}
+
+/// A value as the user typed it, cut short if long.
+fn shown(v: &toml::Value) -> String {
+    let s = one_line(&v.to_string());
+    if s.chars().count() > 60 {
+        format!("{}…", s.chars().take(60).collect::<String>())
+    } else {
+        s
+    }
+}
+
 fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// serde's Rust type names in words a user of the CLI knows.
+fn friendly(msg: &str) -> String {
+    let mut s = msg.to_string();
+    for (rust, words) in [
+        ("expected usize", "expected a whole number >= 0"),
+        ("expected u64", "expected a whole number >= 0"),
+        ("expected u32", "expected a whole number >= 0"),
+        ("expected u16", "expected a whole number >= 0"),
+        ("expected u8", "expected a whole number >= 0"),
+        ("expected i64", "expected a whole number"),
+        ("expected i32", "expected a whole number"),
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected a sequence", "expected a list [a, b, ...]"),
+    ] {
+        if let Some(rest) = s.strip_suffix(rust) {
+            s = format!("{rest}{words}");
+        }
+    }
+    s
 }
 
 /// Overlay `top` on `base`, table by table.
@@ -136,6 +216,11 @@ pub fn parse_set(arg: &str) -> Result<toml::Table> {
         return Err(Error::bad(format!("--set {arg:?}: empty key")));
     }
     let value = value.trim();
+    if value.contains(['\n', '\r']) {
+        return Err(Error::bad(format!(
+            "--set {key}: the value must be on one line"
+        )));
+    }
     let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
         .ok()
         .and_then(|mut t| t.remove("v"))
@@ -159,8 +244,17 @@ pub fn read_config(path: &std::path::Path) -> Result<toml::Table> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| Error::bad(format!("--config {}: {e}", path.display())))?;
     toml::from_str(&text).map_err(|e: toml::de::Error| {
+        let at = e.span().map_or(String::new(), |s| {
+            let end = s.start.min(text.len());
+            let line = text.as_bytes()[..end]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count()
+                + 1;
+            format!("line {line}: ")
+        });
         Error::bad(format!(
-            "--config {}: {}",
+            "--config {}: {at}{}",
             path.display(),
             one_line(e.message())
         ))

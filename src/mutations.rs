@@ -123,6 +123,40 @@ impl Mutation<f64> for Step1D {
     }
 }
 
+/// x wrapped onto [0, 1), the circle of image coordinates and primary
+/// samples. `x − floor(x)` alone is not enough: for x = −1e-17 it rounds to
+/// exactly 1.0, a coordinate outside the space; that 1.0 is the point 0 of
+/// the circle. NaN and ±inf give NaN, for the target check to name.
+#[inline(always)]
+pub fn wrap01(x: f64) -> f64 {
+    let y = x - x.floor();
+    if y >= 1.0 { 0.0 } else { y }
+}
+
+/// A walk on the circle [0, 1): x' = wrap01(x + width·(ξ − 1/2)), the 1D
+/// model of an image-plane perturbation that wraps at the film's edge.
+/// Symmetric: the circle has no boundary to reject at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WrapWalk {
+    pub width: f64,
+}
+
+impl Mutation<f64> for WrapWalk {
+    const SYMMETRIC: bool = true;
+
+    #[inline(always)]
+    fn propose(&self, &x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        Proposal {
+            state: wrap01(x + self.width * (uniform(rng) - 0.5)),
+            kind: 0,
+        }
+    }
+
+    fn kind_names(&self) -> Vec<String> {
+        vec!["wrap-walk".into()]
+    }
+}
+
 /// Mutation k chosen with probability p_k each step.
 ///
 /// Where any component is asymmetric the mixture's transition density is

@@ -81,6 +81,8 @@ pub struct LineChart {
     pub lines: Vec<Line>,
     /// Horizontal reference lines (y, label).
     pub hlines: Vec<(f64, String)>,
+    /// Legend in the lower right corner instead of the upper right.
+    pub legend_lower: bool,
 }
 
 impl LineChart {
@@ -111,6 +113,11 @@ impl LineChart {
     }
     pub fn line(mut self, line: Line) -> Self {
         self.lines.push(line);
+        self
+    }
+    /// Put the legend in the lower right corner, where the lines are not.
+    pub fn legend_lower_right(mut self) -> Self {
+        self.legend_lower = true;
         self
     }
     pub fn hline(mut self, y: f64, label: impl Into<String>) -> Self {
@@ -440,7 +447,11 @@ fn draw_line_chart<DB: DrawingBackend>(
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(if c.legend_lower {
+            SeriesLabelPosition::LowerRight
+        } else {
+            SeriesLabelPosition::UpperRight
+        })
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(180, 180, 180))
         .label_font((FONT, 14))

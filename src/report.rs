@@ -132,3 +132,105 @@ pub fn num(x: f64) -> String {
         format!("{x:.3e}")
     }
 }
+
+/// Whether a `results.json` key holds run time or a rate per second, the
+/// numbers that legitimately change between two runs with the same seed.
+///
+/// The rule, which every experiment's keys and series names follow: a key is
+/// timing when, lower-cased, it contains `time`, `second`, `elapsed`, `speed`,
+/// `per_s` or `throughput`, or ends in `_s`, `_ms` or `_ns` (so
+/// `elapsed_s`, `mutations_per_s`, `ess_per_s`, `error_vs_time:mix` and
+/// `seconds` are; `runs`, `ess_per_mutation` and `l1_final` are not). The top
+/// level `threads` is the one other field allowed to differ. Everything else
+/// must be identical for the same seed, whatever the thread count.
+pub fn is_timing_key(key: &str) -> bool {
+    let k = key.to_lowercase();
+    ["time", "second", "elapsed", "speed", "per_s", "throughput"]
+        .iter()
+        .any(|w| k.contains(w))
+        || ["_s", "_ms", "_ns"].iter().any(|e| k.ends_with(e))
+}
+
+/// Whether a claim's verdict depends on run time: its text says `time`,
+/// `faster`, `slower`, `sooner` or `per second`. Such a claim's `holds` and
+/// `evidence` may change between runs; its text may not.
+pub fn is_timing_claim(claim: &str) -> bool {
+    let c = claim.to_lowercase();
+    ["time", "faster", "slower", "sooner", "per second"]
+        .iter()
+        .any(|w| c.contains(w))
+}
+
+/// `results.json` without what depends on the clock or the thread count
+/// (see [`is_timing_key`] and [`is_timing_claim`]): two runs with the same
+/// seed must give equal values after this.
+pub fn strip_timing(results: &mut Value) {
+    fn strip(v: &mut Value) {
+        match v {
+            Value::Object(m) => {
+                m.retain(|k, _| !is_timing_key(k));
+                m.values_mut().for_each(strip);
+            }
+            Value::Array(a) => a.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    if let Value::Object(m) = results {
+        m.remove("threads");
+        if let Some(Value::Array(claims)) = m.get_mut("claims") {
+            for c in claims.iter_mut() {
+                let timed = c["claim"].as_str().is_some_and(is_timing_claim);
+                if let (true, Value::Object(c)) = (timed, c) {
+                    c.remove("holds");
+                    c.remove("evidence");
+                }
+            }
+        }
+    }
+    strip(results);
+}
+
+#[cfg(test)]
+mod timing_tests {
+    use super::*;
+
+    #[test]
+    fn timing_rule_strips_clock_fields_only() {
+        for k in [
+            "elapsed_s",
+            "mutations_per_s",
+            "ess_per_s",
+            "error_vs_time:mix",
+            "seconds",
+            "run_time",
+        ] {
+            assert!(is_timing_key(k), "{k}");
+        }
+        for k in [
+            "runs",
+            "ess_per_mutation",
+            "l1_final",
+            "error_vs_mutations:mix",
+            "steps",
+            "acceptance_by_kind",
+        ] {
+            assert!(!is_timing_key(k), "{k}");
+        }
+        let mut v = json!({
+            "threads": 2, "elapsed_s": 1.0, "seed": 1,
+            "series": {"error_vs_time:a": [[0.1, 1.0]], "error_vs_mutations:a": [[10.0, 1.0]]},
+            "claims": [{"claim": "A beats B in run time", "holds": true, "evidence": "0.3 s"},
+                       {"claim": "A is accepted more", "holds": true, "evidence": "0.5"}],
+        });
+        strip_timing(&mut v);
+        assert_eq!(
+            v,
+            json!({
+                "seed": 1,
+                "series": {"error_vs_mutations:a": [[10.0, 1.0]]},
+                "claims": [{"claim": "A beats B in run time"},
+                           {"claim": "A is accepted more", "holds": true, "evidence": "0.5"}],
+            })
+        );
+    }
+}

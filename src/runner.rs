@@ -30,6 +30,7 @@ pub fn overrides_for(name: &str, all: &toml::Table, names: &[&str]) -> toml::Tab
 /// once the new one is complete.
 pub fn run_one(entry: &Entry, overrides: &toml::Table, ctx: &Ctx, out: &Path) -> Result<Value> {
     std::fs::create_dir_all(out)?;
+    clean_stale(out, entry.name)?;
     let tmp = out.join(format!(".{}.tmp-{}", entry.name, std::process::id()));
     if tmp.exists() {
         std::fs::remove_dir_all(&tmp)?;
@@ -54,6 +55,52 @@ pub fn run_one(entry: &Entry, overrides: &toml::Table, ctx: &Ctx, out: &Path) ->
             Err(e)
         }
     }
+}
+
+/// Tidy what a killed run of `name` left in `out`: its half-written
+/// `.NAME.tmp-PID` folder is removed, and a previous report it had moved to
+/// `.NAME.old-PID` but not yet replaced is put back (or removed once the new
+/// one is in place). Folders of runs that are still alive are left alone.
+pub fn clean_stale(out: &Path, name: &str) -> Result<()> {
+    let dest = out.join(name);
+    for e in std::fs::read_dir(out)? {
+        let path = e?.path();
+        let file = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        let Some(rest) = file.strip_prefix(&format!(".{name}.")) else {
+            continue;
+        };
+        let (kind, pid) = match rest.split_once('-') {
+            Some((k @ ("tmp" | "old"), pid)) => match pid.parse::<u32>() {
+                Ok(pid) => (k, pid),
+                Err(_) => continue,
+            },
+            _ => continue,
+        };
+        if is_other_live_process(pid) {
+            continue;
+        }
+        if kind == "old" && !dest.exists() {
+            std::fs::rename(&path, &dest)?;
+        } else if path.is_dir() {
+            std::fs::remove_dir_all(&path)?;
+        } else {
+            std::fs::remove_file(&path)?;
+        }
+    }
+    Ok(())
+}
+
+/// True when `pid` is another process that is still running (Linux `/proc`;
+/// elsewhere every other pid counts as alive, so nothing is removed in error).
+fn is_other_live_process(pid: u32) -> bool {
+    if pid == std::process::id() {
+        return false;
+    }
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return true;
+    }
+    proc.join(pid.to_string()).exists()
 }
 
 fn write_report(entry: &Entry, overrides: &toml::Table, ctx: &Ctx, dir: &Path) -> Result<Value> {
@@ -154,6 +201,7 @@ pub fn write_index(out: &Path, order: &[&str]) -> Result<()> {
             );
         }
     }
+    clean_stale(out, "README.md")?;
     let tmp = out.join(format!(".README.md.tmp-{}", std::process::id()));
     std::fs::write(&tmp, s)?;
     std::fs::rename(&tmp, out.join("README.md"))?;

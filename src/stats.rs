@@ -420,6 +420,29 @@ pub fn ess(values: &[f64]) -> f64 {
     values.len() as f64 / tau
 }
 
+/// Gelman–Rubin potential scale reduction R̂ of several chains' traces of
+/// one scalar: about 1 when chains started apart agree, well above 1 when they
+/// sample different parts of the space (not mixing, or not ergodic). NaN with
+/// fewer than two chains or two values per chain.
+pub fn gelman_rubin(chains: &[Vec<f64>]) -> f64 {
+    let n = chains.iter().map(Vec::len).min().unwrap_or(0);
+    if chains.len() < 2 || n < 2 {
+        return f64::NAN;
+    }
+    let means: Vec<f64> = chains.iter().map(|c| mean(&c[..n])).collect();
+    let within = mean(&chains.iter().map(|c| variance(&c[..n])).collect::<Vec<_>>());
+    let between = n as f64 * variance(&means);
+    let pooled = (n - 1) as f64 / n as f64 * within + between / n as f64;
+    if within > 0.0 {
+        (pooled / within).sqrt()
+    } else if between > 0.0 {
+        // Every chain constant, at different values: as far apart as can be.
+        f64::INFINITY
+    } else {
+        1.0
+    }
+}
+
 /// In-place radix-2 FFT; `re.len()` must be a power of two.
 fn fft(re: &mut [f64], im: &mut [f64], inverse: bool) {
     let n = re.len();
