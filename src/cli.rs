@@ -110,7 +110,8 @@ pub fn main() -> i32 {
     match std::panic::catch_unwind(|| dispatch(cli)) {
         Ok(Ok(())) => 0,
         Ok(Err(e)) => {
-            eprintln!("metro: {e}");
+            // One line whatever a key or value held (TOML keys may quote "\n").
+            eprintln!("metro: {}", e.to_string().replace(['\n', '\r'], " "));
             e.exit_code()
         }
         Err(_) => 1,

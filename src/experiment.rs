@@ -116,7 +116,12 @@ pub fn resolve<E: Experiment>(quick: bool, overrides: &toml::Table) -> Result<E:
                 parse(t).err().map(|m| (key, v, m))
             });
             return Err(match culprit {
-                Some((key, v, m)) => Error::bad(format!("{}: {key} = {}: {m}", E::NAME, shown(&v))),
+                Some((key, v, m)) => Error::bad(format!(
+                    "{}: {} = {}: {m}",
+                    E::NAME,
+                    one_line(&key),
+                    shown(&v)
+                )),
                 None => Error::bad(format!("{}: {msg}", E::NAME)),
             });
         }
@@ -212,6 +217,11 @@ pub fn parse_set(arg: &str) -> Result<toml::Table> {
         .split_once('=')
         .ok_or_else(|| Error::bad(format!("--set {arg:?}: expected key=value")))?;
     let key = key.trim();
+    if key.chars().any(char::is_control) {
+        return Err(Error::bad(format!(
+            "--set {arg:?}: the key has a control character"
+        )));
+    }
     if key.is_empty() || key.split('.').any(|k| k.is_empty()) {
         return Err(Error::bad(format!("--set {arg:?}: empty key")));
     }

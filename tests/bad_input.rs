@@ -1,0 +1,311 @@
+//! Bad input to every command but `sample` (tests/sample_cli.rs has those):
+//! each case must exit with code 2 and one line on stderr that names the
+//! parameter, without a panic and without running anything.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn metro(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_metro"))
+        .args(args)
+        .output()
+        .expect("metro runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("metro-test-bad-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Runs `args`, expects exit code 2 and a single stderr line containing
+/// every one of `names`, and no output folder written.
+fn rejects(args: &[&str], names: &[&str]) {
+    let out = metro(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{args:?} should exit 2; stderr: {err}"
+    );
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{args:?}: not one line:\n{err}");
+    assert!(lines[0].starts_with("metro: "), "{args:?}: {err}");
+    let lower = err.to_lowercase();
+    assert!(
+        !lower.contains("panick") && !lower.contains("internal error"),
+        "{args:?}: {err}"
+    );
+    for n in names {
+        assert!(
+            err.contains(n),
+            "{args:?}: message does not name {n:?}: {err}"
+        );
+    }
+}
+
+fn run_with(out: &str, extra: &[&str]) -> Vec<String> {
+    let mut v: Vec<String> = ["run", "mutate-mix", "--quick", "--out", out]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    v.extend(extra.iter().map(|s| s.to_string()));
+    v
+}
+
+fn strs(v: &[String]) -> Vec<&str> {
+    v.iter().map(|s| s.as_str()).collect()
+}
+
+#[test]
+fn bad_set_values_are_rejected_naming_the_key() {
+    let d = tmp("set");
+    let out = d.join("out");
+    let o = out.to_str().unwrap();
+    let cases: &[(&str, &[&str])] = &[
+        // wrong types
+        ("runs=abc", &["runs", "whole number"]),
+        ("runs=1.5", &["runs", "whole number"]),
+        ("runs=true", &["runs"]),
+        ("runs=[1, 2]", &["runs"]),
+        ("walk_width=\"wide\"", &["walk_width", "number"]),
+        ("sweep=0.5", &["sweep", "list"]),
+        ("sweep=[0.1, \"x\"]", &["sweep"]),
+        ("runs.x=1", &["runs"]),
+        // negative counts and out-of-range values
+        ("runs=-1", &["runs", ">= 0"]),
+        ("mutations=-5", &["mutations"]),
+        ("runs=1", &["runs", ">= 2"]),
+        ("runs=1e30", &["runs"]),
+        ("runs=99999999999999999999", &["runs"]),
+        ("walk_width=0", &["walk_width", "> 0"]),
+        ("walk_width=-0.1", &["walk_width", "> 0"]),
+        ("walk_width=nan", &["walk_width"]),
+        ("walk_width=inf", &["walk_width"]),
+        ("panel_bins=0", &["panel_bins", "1..=10000"]),
+        ("error_bins=0", &["error_bins", "1..=10000"]),
+        ("mix_uniform=1.5", &["mix_uniform", "[0, 1]"]),
+        ("mix_uniform=-0.1", &["mix_uniform", "[0, 1]"]),
+        ("sweep=[2.0]", &["sweep", "[0, 1]"]),
+        ("sweep=[]", &["sweep"]),
+        ("ess_mutations=10", &["ess_mutations", ">= 1000"]),
+        // unknown keys, also in an experiment's own section
+        ("bogus=1", &["bogus", "unknown field"]),
+        ("mutate-mix.bogus=1", &["bogus", "unknown field"]),
+        ("mutate-mix.runs=x", &["runs"]),
+        ("stability.bogus=1", &["stability", "bogus"]),
+        ("mutate-mix=3", &["mutate-mix", "experiment"]),
+        // unparsable --set
+        ("noequals", &["--set", "key=value"]),
+        ("=1", &["--set", "empty key"]),
+        ("a..b=1", &["--set", "empty key"]),
+        ("runs=3\nwalk_width=0", &["--set", "one line"]),
+    ];
+    for (set, names) in cases {
+        rejects(&strs(&run_with(o, &["--set", set])), names);
+    }
+    assert!(!out.exists(), "a rejected run wrote {}", out.display());
+}
+
+#[test]
+fn stability_parameters_are_checked() {
+    let d = tmp("stab");
+    let o = d.join("out");
+    let o = o.to_str().unwrap();
+    let cases: &[(&str, &[&str])] = &[
+        ("runs=0", &["runs"]),
+        ("bins=0", &["bins"]),
+        ("peak_bins=0", &["peak_bins"]),
+        ("mutations=-1", &["mutations"]),
+        ("mix_uniform=2", &["mix_uniform"]),
+        ("walk_width=0", &["walk_width"]),
+        ("scales=[0.0]", &["scales"]),
+        ("scales=[-1.0]", &["scales"]),
+        ("scales=[inf]", &["scales"]),
+        ("stiff_widths=[0.5]", &["stiff_widths"]),
+        ("exp_rmin=0", &["exp_rmin"]),
+        ("exp_rmin=1", &["exp_rmin", "exp_rmax"]),
+        ("stuck_acceptance=1.5", &["stuck_acceptance"]),
+        ("gap=[0.6, 0.4]", &["gap"]),
+        ("gap=[0.4]", &["gap"]),
+        ("rhat_limit=0.5", &["rhat_limit"]),
+        ("extreme_ratio=2", &["extreme_ratio"]),
+        ("l1_limit=-1", &["l1_limit"]),
+    ];
+    for (set, names) in cases {
+        rejects(
+            &["run", "stability", "--quick", "--dry-run", "--out", o, "--set", set],
+            names,
+        );
+    }
+}
+
+#[test]
+fn bad_config_files_are_rejected() {
+    let d = tmp("config");
+    let out = d.join("out");
+    let o = out.to_str().unwrap();
+    let write = |name: &str, text: &[u8]| {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let cases: Vec<(String, Vec<&str>)> = vec![
+        (
+            d.join("missing.toml").to_str().unwrap().into(),
+            vec!["--config", "missing.toml"],
+        ),
+        (d.to_str().unwrap().into(), vec!["--config"]),
+        (
+            write("syntax.toml", b"runs = = 3\n"),
+            vec!["--config", "line 1"],
+        ),
+        (
+            write("syntax2.toml", b"runs = 3\n[mutate-mix\n"),
+            vec!["--config", "line 2"],
+        ),
+        (
+            write("binary.toml", &[0xff, 0xfe, 0x00, 0x80]),
+            vec!["--config"],
+        ),
+        (write("type.toml", b"runs = \"many\"\n"), vec!["runs"]),
+        (
+            write("unknown.toml", b"[mutate-mix]\nrunz = 3\n"),
+            vec!["runz", "unknown field"],
+        ),
+        (
+            write("range.toml", b"[mutate-mix]\nwalk_width = -1.0\n"),
+            vec!["walk_width"],
+        ),
+        (
+            write("other.toml", b"[stability]\npeak_bins = 0\n"),
+            vec!["stability", "peak_bins"],
+        ),
+        (
+            write("scalar.toml", b"mutate-mix = 1\n"),
+            vec!["mutate-mix"],
+        ),
+        (write("dup.toml", b"runs = 3\nruns = 4\n"), vec!["--config"]),
+    ];
+    for (path, names) in &cases {
+        rejects(&strs(&run_with(o, &["--config", path])), names);
+    }
+    assert!(!out.exists());
+}
+
+#[test]
+fn bad_command_lines_are_one_line_errors() {
+    let d = tmp("cli");
+    let out = d.join("out");
+    let o = out.to_str().unwrap();
+    let blocker = d.join("file");
+    std::fs::write(&blocker, "not a folder").unwrap();
+    let under_file = blocker.join("out");
+    let cases: Vec<(Vec<&str>, Vec<&str>)> = vec![
+        (
+            vec!["run", "nope", "--quick", "--out", o],
+            vec!["nope", "mutate-mix"],
+        ),
+        (
+            vec!["run", "all", "mutate-mix", "--quick", "--out", o],
+            vec!["all"],
+        ),
+        (vec!["run", "--quick", "--out", o], vec!["NAMES"]),
+        (
+            run_with_ref(o, &["--threads", "0"]),
+            vec!["--threads", "1..=1024"],
+        ),
+        (
+            run_with_ref(o, &["--threads", "5000"]),
+            vec!["--threads", "1..=1024"],
+        ),
+        (run_with_ref(o, &["--threads", "-2"]), vec!["--threads"]),
+        (run_with_ref(o, &["--threads", "two"]), vec!["--threads"]),
+        (run_with_ref(o, &["--seed", "-1"]), vec!["--seed"]),
+        (run_with_ref(o, &["--seed", "1.5"]), vec!["--seed"]),
+        (run_with_ref(o, &["--seed"]), vec!["--seed"]),
+        (run_with_ref(o, &["--bogus"]), vec!["--bogus"]),
+        (
+            vec![
+                "run",
+                "mutate-mix",
+                "--quick",
+                "--out",
+                under_file.to_str().unwrap(),
+            ],
+            vec!["--out"],
+        ),
+        (vec!["params", "nope"], vec!["nope", "mutate-mix"]),
+        (vec!["params"], vec!["NAME"]),
+        (vec!["params", "mutate-mix", "--bogus"], vec!["--bogus"]),
+        (vec!["list", "extra"], vec!["extra"]),
+        (
+            vec!["bench", "--mutations", "5"],
+            vec!["--mutations", ">= 1000"],
+        ),
+        (vec!["bench", "--mutations", "-5"], vec!["--mutations"]),
+        (vec!["bench", "--mutations", "lots"], vec!["--mutations"]),
+        (vec!["bench", "--seed", "x"], vec!["--seed"]),
+        (vec!["frobnicate"], vec!["frobnicate"]),
+    ];
+    for (args, names) in &cases {
+        rejects(args, names);
+    }
+    assert!(!out.exists());
+}
+
+fn run_with_ref<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut v = vec!["run", "mutate-mix", "--quick", "--out", out];
+    v.extend_from_slice(extra);
+    v
+}
+
+#[test]
+fn good_input_still_works_and_dry_run_runs_nothing() {
+    let d = tmp("good");
+    let out = d.join("out");
+    let o = out.to_str().unwrap();
+    let cfg = d.join("ok.toml");
+    std::fs::write(&cfg, "[mutate-mix]\nruns = 4\n[stability]\nruns = 3\n").unwrap();
+    let r = metro(&[
+        "run",
+        "mutate-mix",
+        "--quick",
+        "--out",
+        o,
+        "--config",
+        cfg.to_str().unwrap(),
+        "--set",
+        "walk_width=0.2",
+        "--dry-run",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let text = String::from_utf8_lossy(&r.stdout);
+    let v: toml::Table = toml::from_str(&text).expect("dry run prints TOML");
+    assert_eq!(v["mutate-mix"]["runs"].as_integer(), Some(4));
+    assert_eq!(v["mutate-mix"]["walk_width"].as_float(), Some(0.2));
+    assert!(!out.exists(), "--dry-run wrote {}", out.display());
+    // `metro params` output is a valid --config file for the same experiment.
+    for name in ["mutate-mix", "stability"] {
+        let p = metro(&["params", name, "--quick"]);
+        assert!(p.status.success());
+        let f = d.join(format!("{name}.toml"));
+        std::fs::write(&f, &p.stdout).unwrap();
+        let r = metro(&[
+            "run",
+            name,
+            "--quick",
+            "--dry-run",
+            "--config",
+            f.to_str().unwrap(),
+        ]);
+        assert!(
+            r.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&r.stderr)
+        );
+    }
+    assert!(metro(&["list"]).status.success());
+    assert!(metro(&["--help"]).status.success());
+    assert!(metro(&["run", "--help"]).status.success());
+}
