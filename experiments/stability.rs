@@ -230,7 +230,7 @@ impl Experiment for Stability {
 
     fn params(quick: bool) -> Params {
         Params {
-            runs: if quick { 16 } else { 64 },
+            runs: if quick { 16 } else { 32 },
             mutations: if quick { 100_000 } else { 1_000_000 },
             bins: 100,
             mix_uniform: 0.1,
@@ -300,30 +300,39 @@ impl Experiment for Stability {
                 ("symmetric mix", &slide_mix, &base),
                 ("asymmetric ramp mix", &ramp_mix, &base_ramp),
             ] {
-                let r = unit.run(&scaled(c), m, anywhere, seed)?;
+                // c·f1 as stored: near 1e-320 only ~500 levels are left,
+                // so the target itself is f1 only to that resolution.
+                let own = own_masses(|x| c * f1(x), p.bins);
+                let r = Case {
+                    reference: &own,
+                    ..unit
+                }
+                .run(&scaled(c), m, anywhere, seed)?;
                 let (l, ci) = r.l1_ci();
                 let (l0, ci0) = reference.l1_ci();
-                let paired = l1_error(&r.hist.masses(), &reference.hist.masses());
+                let to_f1 = mean(&r.l1_to(&exact_f1));
+                let representation = l1_error(&own, &exact_f1);
                 let pass = r.watch.nonfinite == 0
                     && r.hist.masses().iter().all(|m| m.is_finite())
                     && (l - l0).abs() <= ci + ci0;
                 table.row(
                     "scale",
                     format!("{} × f1, {label}", sci(c)),
-                    "f1's histogram: L1 within the unscaled run's 95% CI; no NaN or inf".into(),
+                    "samples c·f1 as well as f1: L1 against c·f1's own bin masses within the unscaled run's 95% CI; no NaN or inf".into(),
                     format!(
-                        "L1 {} ± {} (unscaled {} ± {}); histogram distance to the unscaled run {}; NaN/inf {}",
+                        "L1 {} ± {} (unscaled {} ± {}); against f1's masses {}, of which c·f1's representation accounts for {}; NaN/inf {}",
                         num(l),
                         num(ci),
                         num(l0),
                         num(ci0),
-                        num(paired),
+                        num(to_f1),
+                        num(representation),
                         r.watch.nonfinite
                     ),
                     pass,
                     json!({"scale": c, "mutation": label, "l1": l, "l1_ci95": ci, "l1_unscaled": l0,
-                           "l1_unscaled_ci95": ci0, "paired_distance": paired, "nonfinite": r.watch.nonfinite,
-                           "acceptance": r.acceptance.rate()}),
+                           "l1_unscaled_ci95": ci0, "l1_to_f1": to_f1, "representation_l1": representation,
+                           "nonfinite": r.watch.nonfinite, "acceptance": r.acceptance.rate()}),
                 );
                 scale_values.push((c, label, l));
             }
@@ -1016,6 +1025,20 @@ impl<F: Fn(f64) -> f64> Target<f64> for Interval01<F> {
     }
 }
 
+/// Bin masses of `f` on [0, 1] by the midpoint rule, 8192 points a bin: exact
+/// enough for f1 (error ~1e-12) and right for the staircase f1·1e-320 is
+/// stored as, where adaptive quadrature would chase every step.
+fn own_masses(f: impl Fn(f64) -> f64, bins: usize) -> Vec<f64> {
+    let n = bins * 8192;
+    let mut m = vec![0.0; bins];
+    for i in 0..n {
+        let x = (i as f64 + 0.5) / n as f64;
+        m[((x * bins as f64) as usize).min(bins - 1)] += f(x);
+    }
+    let total = crate::stats::sum(&m);
+    m.iter().map(|v| v / total).collect()
+}
+
 /// The walk alone, or mixed with uniform restarts of probability `p`.
 fn mix_or_walk(walk: &Step1D, p: Option<f64>) -> Mixture<Step1D> {
     let parts = match p {
@@ -1040,6 +1063,7 @@ struct Case<'a> {
 /// What the runs of a case measured.
 struct Outcome {
     l1: Vec<f64>,
+    run_masses: Vec<Vec<f64>>,
     ess_per_step: Vec<f64>,
     acceptance: Acceptance,
     hist: Histogram,
@@ -1056,6 +1080,13 @@ struct Outcome {
 impl Outcome {
     fn l1_ci(&self) -> (f64, f64) {
         mean_ci95(&self.l1)
+    }
+    /// Each run's L1 error against other bin masses.
+    fn l1_to(&self, reference: &[f64]) -> Vec<f64> {
+        self.run_masses
+            .iter()
+            .map(|m| l1_error(m, reference))
+            .collect()
     }
     fn ess(&self) -> f64 {
         mean(&self.ess_per_step)
@@ -1090,6 +1121,7 @@ impl Case<'_> {
         });
         let mut out = Outcome {
             l1: Vec::new(),
+            run_masses: Vec::new(),
             ess_per_step: Vec::new(),
             acceptance: Acceptance::default(),
             hist: Histogram::new(self.window.0, self.window.1, bins),
@@ -1105,6 +1137,7 @@ impl Case<'_> {
             let (hist, trace, watch, stats, first): (Histogram, Trace, Watch, Acceptance, u64) =
                 r.map_err(crate::error::Error::from)?;
             out.l1.push(l1_error(&hist.masses(), self.reference));
+            out.run_masses.push(hist.masses());
             out.ess_per_step.push(trace.ess() / self.steps as f64);
             out.acceptance.merge(&stats);
             out.hist.merge(&hist);

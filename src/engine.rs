@@ -282,10 +282,16 @@ where
             rec.record(&x, 1.0 - a);
             rec.record(&y, a);
             // if random() < a: x = x'. For symmetric T, ξ·f(x) <= f(x') is the
-            // same event without the division on the chain's critical path.
+            // same event without the division on the chain's critical path,
+            // except for a subnormal f(x), where ξ·f(x) rounds to a few
+            // levels and would bias the decision (found by `stability`).
             let xi = uniform(&mut self.rng);
             let accepted = if SYM || M::SYMMETRIC {
-                xi * fx <= fy
+                if fx >= f64::MIN_POSITIVE {
+                    xi * fx <= fy
+                } else {
+                    xi < a
+                }
             } else {
                 xi < a
             };

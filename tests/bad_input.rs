@@ -134,7 +134,16 @@ fn stability_parameters_are_checked() {
     ];
     for (set, names) in cases {
         rejects(
-            &["run", "stability", "--quick", "--dry-run", "--out", o, "--set", set],
+            &[
+                "run",
+                "stability",
+                "--quick",
+                "--dry-run",
+                "--out",
+                o,
+                "--set",
+                set,
+            ],
             names,
         );
     }
