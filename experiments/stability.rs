@@ -545,7 +545,7 @@ impl Experiment for Stability {
             ..unit
         };
         let apart = move |k: usize, rng: &mut Rng| {
-            if k % 2 == 0 {
+            if k.is_multiple_of(2) {
                 ga * uniform(rng)
             } else {
                 gb + (1.0 - gb) * uniform(rng)
@@ -567,7 +567,7 @@ impl Experiment for Stability {
             let rhat = gelman_rubin(&o.traces);
             let (left, left_ci) = mean_ci95(&o.left);
             let crossings: u64 = o.crossings.iter().sum();
-            let flagged = !(rhat <= p.rhat_limit);
+            let flagged = rhat.is_nan() || rhat > p.rhat_limit;
             let restarts = m.components().len() > 1;
             let (expected, pass) = if restarts {
                 (
@@ -1280,7 +1280,7 @@ fn long_chain(
 
 fn is_power_of_ten(n: u64) -> bool {
     let mut n = n;
-    while n >= 10 && n % 10 == 0 {
+    while n >= 10 && n.is_multiple_of(10) {
         n /= 10;
     }
     n == 1
