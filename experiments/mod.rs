@@ -6,6 +6,7 @@ use crate::experiment::{Entry, entry};
 pub mod exponential_mutation;
 pub mod motion_blur;
 pub mod mutate_mix;
+pub mod stability;
 
 /// Every experiment, in lecture order.
 pub fn all() -> Vec<Entry> {
@@ -13,6 +14,7 @@ pub fn all() -> Vec<Entry> {
         entry::<mutate_mix::MutateMix>(),
         entry::<motion_blur::MotionBlur>(),
         entry::<exponential_mutation::ExponentialMutation>(),
+        entry::<stability::Stability>(),
     ]
 }
 
