@@ -4,10 +4,14 @@
 use crate::experiment::{Entry, entry};
 
 pub mod mutate_mix;
+pub mod startup_bias;
 
 /// Every experiment, in lecture order.
 pub fn all() -> Vec<Entry> {
-    vec![entry::<mutate_mix::MutateMix>()]
+    vec![
+        entry::<mutate_mix::MutateMix>(),
+        entry::<startup_bias::StartupBias>(),
+    ]
 }
 
 /// Names of every experiment, in lecture order.

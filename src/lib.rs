@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod engine;
+pub mod estimators;
 pub mod expr;
 pub mod mutations;
 pub mod quadrature;

@@ -81,6 +81,18 @@ pub struct LineChart {
     pub lines: Vec<Line>,
     /// Horizontal reference lines (y, label).
     pub hlines: Vec<(f64, String)>,
+    /// Where the legend goes.
+    pub legend: Corner,
+}
+
+/// A corner of the plotting area.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Corner {
+    #[default]
+    UpperRight,
+    UpperLeft,
+    LowerRight,
+    LowerLeft,
 }
 
 impl LineChart {
@@ -115,6 +127,11 @@ impl LineChart {
     }
     pub fn hline(mut self, y: f64, label: impl Into<String>) -> Self {
         self.hlines.push((y, label.into()));
+        self
+    }
+    /// Put the legend in another corner, away from the curves.
+    pub fn legend_at(mut self, corner: Corner) -> Self {
+        self.legend = corner;
         self
     }
 
@@ -344,18 +361,20 @@ fn draw_line_chart<DB: DrawingBackend>(
         .y_label_area_size(72)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
+    // A linear tick meant to be 0 arrives as ±1e-17: show it as 0.
+    let snap = |v: f64, lo: f64, hi: f64| if v.abs() < 1e-9 * (hi - lo) { 0.0 } else { v };
     let fx = |v: &f64| {
         if c.log_x {
             log_label(*v)
         } else {
-            format_number(*v)
+            format_number(snap(*v, x0, x1))
         }
     };
     let fy = |v: &f64| {
         if c.log_y {
             log_label(*v)
         } else {
-            format_number(*v)
+            format_number(snap(*v, y0, y1))
         }
     };
     chart
@@ -439,7 +458,12 @@ fn draw_line_chart<DB: DrawingBackend>(
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(match c.legend {
+            Corner::UpperRight => SeriesLabelPosition::UpperRight,
+            Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Corner::LowerRight => SeriesLabelPosition::LowerRight,
+            Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+        })
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(180, 180, 180))
         .label_font((FONT, 14))
