@@ -3,6 +3,7 @@
 
 use crate::experiment::{Entry, entry};
 
+pub mod ergodicity;
 pub mod mutate_mix;
 pub mod startup_bias;
 
@@ -10,6 +11,7 @@ pub mod startup_bias;
 pub fn all() -> Vec<Entry> {
     vec![
         entry::<mutate_mix::MutateMix>(),
+        entry::<ergodicity::Ergodicity>(),
         entry::<startup_bias::StartupBias>(),
     ]
 }

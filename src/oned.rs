@@ -1,7 +1,7 @@
 //! Studies of chains on an interval: many independent runs of one mutation
 //! strategy, with the error of their histograms at checkpoints.
 
-use crate::engine::{Acceptance, Chain, InvalidTarget, Mutation, Target, run_parallel};
+use crate::engine::{Acceptance, Chain, InvalidTarget, Mutation, Recorder, Target, run_parallel};
 use crate::rng::{Rng, uniform};
 use crate::stats::{ErrorCurve, ErrorPoint, Histogram, Trace, l1_error};
 
@@ -72,33 +72,63 @@ impl L1Study<'_> {
         T: Target<f64> + Sync,
         M: Mutation<f64> + Clone + Sync,
     {
+        self.run_with(target, mutation, seed, || (), |_| ())
+            .map(|(o, _)| o)
+    }
+
+    /// [`L1Study::run`] with a second recorder beside each run's histogram:
+    /// `extra()` makes it, `measure` reads it at every checkpoint. Returns,
+    /// per run, the measurements at the checkpoints.
+    pub fn run_with<T, M, R, X, E, F>(
+        &self,
+        target: &T,
+        mutation: &M,
+        seed: u64,
+        extra: E,
+        measure: F,
+    ) -> Result<(L1Outcome, Vec<Vec<X>>), InvalidTarget>
+    where
+        T: Target<f64> + Sync,
+        M: Mutation<f64> + Clone + Sync,
+        R: Recorder<f64>,
+        X: Send,
+        E: Fn() -> R + Sync,
+        F: Fn(&R) -> X + Sync,
+    {
         let bins = self.reference.len();
         let runs = run_parallel(self.runs, seed, |_, mut rng| {
             let x0 = self.start.draw(&mut rng);
-            let mut hist = Histogram::new(self.lo, self.hi, bins);
+            let mut rec = (Histogram::new(self.lo, self.hi, bins), extra());
             let mut chain = Chain::new(target, mutation.clone(), x0, rng)?;
-            let points = chain.run_checkpoints(self.checkpoints, &mut hist, |h| {
+            let mut measured = Vec::with_capacity(self.checkpoints.len());
+            let points = chain.run_checkpoints(self.checkpoints, &mut rec, |(h, r)| {
+                measured.push(measure(r));
                 l1_error(&h.masses(), self.reference)
             })?;
-            Ok((points, chain.stats))
+            Ok((points, chain.stats, measured))
         });
         let mut per_run: Vec<Vec<ErrorPoint>> = Vec::with_capacity(runs.len());
+        let mut measured = Vec::with_capacity(runs.len());
         let mut acceptance = Acceptance::default();
         for r in runs {
-            let (points, stats) = r?;
+            let (points, stats, m) = r?;
             acceptance.merge(&stats);
             per_run.push(points);
+            measured.push(m);
         }
         let final_errors = per_run
             .iter()
             .map(|r| r.last().map_or(f64::NAN, |p| p.error))
             .collect();
-        Ok(L1Outcome {
-            curve: ErrorCurve::average(&per_run),
-            acceptance,
-            kinds: mutation.kind_names(),
-            final_errors,
-        })
+        Ok((
+            L1Outcome {
+                curve: ErrorCurve::average(&per_run),
+                acceptance,
+                kinds: mutation.kind_names(),
+                final_errors,
+            },
+            measured,
+        ))
     }
 }
 
