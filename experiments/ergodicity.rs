@@ -59,12 +59,15 @@ impl Validate for Params {
         ensure(self.walk_width > 0.0 && self.walk_width < 1.0, || {
             format!("walk_width must be in (0, 1), got {}", self.walk_width)
         })?;
-        ensure(self.gap_half_width > 0.0 && self.gap_half_width < 0.5, || {
-            format!(
-                "gap_half_width must be in (0, 0.5), got {}",
-                self.gap_half_width
-            )
-        })?;
+        ensure(
+            self.gap_half_width > 0.0 && self.gap_half_width < 0.5,
+            || {
+                format!(
+                    "gap_half_width must be in (0, 0.5), got {}",
+                    self.gap_half_width
+                )
+            },
+        )?;
         ensure(
             self.x0 >= 0.0 && self.x0 < 0.5 - self.gap_half_width,
             || {
@@ -180,13 +183,7 @@ impl Case {
         mean_ci95(&self.sides.iter().map(|r| r[i].0).collect::<Vec<_>>())
     }
     fn crossings(&self, i: usize) -> f64 {
-        mean(
-            &self
-                .sides
-                .iter()
-                .map(|r| r[i].1 as f64)
-                .collect::<Vec<_>>(),
-        )
+        mean(&self.sides.iter().map(|r| r[i].1 as f64).collect::<Vec<_>>())
     }
     /// Fraction of runs that have crossed at least once by checkpoint `i`.
     fn crossed(&self, i: usize) -> f64 {
@@ -229,9 +226,8 @@ impl Experiment for Ergodicity {
         let bar = ctx.progress(3 + 1 + p.sweep.len() as u64, Self::NAME);
 
         // --- The slides' histograms: one run of 10,000 mutations each.
-        let edges_of = |bins: usize| -> Vec<f64> {
-            (0..=bins).map(|k| k as f64 / bins as f64).collect()
-        };
+        let edges_of =
+            |bins: usize| -> Vec<f64> { (0..=bins).map(|k| k as f64 / bins as f64).collect() };
         let f1_masses = |bins: usize| -> Vec<f64> {
             edges_of(bins)
                 .windows(2)
@@ -472,7 +468,10 @@ impl Experiment for Ergodicity {
         report.figure(&fig_hist, "histograms of the three cases");
         report.heading("Mass on the start side and crossings");
         report.figures_side_by_side(&[
-            (fig_mass, "how far each run's start-side mass is from 0.5".into()),
+            (
+                fig_mass,
+                "how far each run's start-side mass is from 0.5".into(),
+            ),
             (fig_cross, "crossings of x = 0.5 per run".into()),
         ]);
         report.heading("Slide 30's fix: L1 error against run time");
@@ -488,7 +487,11 @@ impl Experiment for Ergodicity {
                     c.name.clone(),
                     format!("{} ± {}", num(m1), num(ci1)),
                     format!("{} ± {}", num(m2), num(ci2)),
-                    format!("{} / {}", num(c.crossings(i_panel)), num(c.crossings(i_last))),
+                    format!(
+                        "{} / {}",
+                        num(c.crossings(i_panel)),
+                        num(c.crossings(i_last))
+                    ),
                     num(c.crossed(i_panel)),
                     num(c.outcome.curve.points[i_goal].error),
                     num(last.error),
@@ -506,19 +509,19 @@ impl Experiment for Ergodicity {
             .collect();
         let goal_col = format!("L1 at {}", p.goal_mutations);
         let mut headers: Vec<String> = [
-                "case",
-                &format!("start-side mass at {}", p.panel_mutations),
-                &format!("start-side mass at {n_last}"),
-                &format!("crossings at {} / {n_last}", p.panel_mutations),
-                &format!("runs crossed by {}", p.panel_mutations),
-                &goal_col,
-                &format!("L1 at {n_last}"),
-                "acceptance",
-                "mutations/s",
-            ]
-            .iter()
-            .map(|h| h.to_string())
-            .collect();
+            "case",
+            &format!("start-side mass at {}", p.panel_mutations),
+            &format!("start-side mass at {n_last}"),
+            &format!("crossings at {} / {n_last}", p.panel_mutations),
+            &format!("runs crossed by {}", p.panel_mutations),
+            &goal_col,
+            &format!("L1 at {n_last}"),
+            "acceptance",
+            "mutations/s",
+        ]
+        .iter()
+        .map(|h| h.to_string())
+        .collect();
         if i_goal == i_last {
             headers.remove(5);
         }
@@ -567,7 +570,12 @@ impl Experiment for Ergodicity {
                 num(a.crossed(i_last))
             ),
         );
-        if let Some(c0) = cases.iter().skip(1).zip(&p.sweep).find(|(_, pu)| **pu == 0.0) {
+        if let Some(c0) = cases
+            .iter()
+            .skip(1)
+            .zip(&p.sweep)
+            .find(|(_, pu)| **pu == 0.0)
+        {
             let c0 = c0.0;
             let all_one = c0.sides.iter().flatten().all(|&(m, n)| m == 1.0 && n == 0);
             let min_l1 = c0
@@ -612,7 +620,11 @@ impl Experiment for Ergodicity {
                 ),
             );
         }
-        let big: Vec<(&f64, &Case)> = fixed.iter().copied().filter(|(pu, _)| **pu >= 0.01).collect();
+        let big: Vec<(&f64, &Case)> = fixed
+            .iter()
+            .copied()
+            .filter(|(pu, _)| **pu >= 0.01)
+            .collect();
         if !big.is_empty() {
             let errors: Vec<String> = big
                 .iter()
@@ -623,8 +635,7 @@ impl Experiment for Ergodicity {
                     "With P(mutate1) ≥ 0.01 the L1 error falls below {} by {} mutations",
                     p.l1_goal, p.goal_mutations
                 ),
-                big
-                    .iter()
+                big.iter()
                     .all(|(_, c)| c.outcome.curve.points[i_goal].error < p.l1_goal),
                 errors.join(", "),
             );

@@ -4,6 +4,7 @@
 use crate::experiment::{Entry, entry};
 
 pub mod ergodicity;
+pub mod integration;
 pub mod mutate_mix;
 pub mod startup_bias;
 
@@ -12,6 +13,7 @@ pub fn all() -> Vec<Entry> {
     vec![
         entry::<mutate_mix::MutateMix>(),
         entry::<ergodicity::Ergodicity>(),
+        entry::<integration::Integration>(),
         entry::<startup_bias::StartupBias>(),
     ]
 }

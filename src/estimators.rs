@@ -83,7 +83,7 @@ where
     for _ in 0..n {
         let (y, p) = draw(rng);
         let fy = target.f(&y);
-        if !(fy >= 0.0 && fy < f64::INFINITY) {
+        if !(0.0..f64::INFINITY).contains(&fy) {
             return Err(InvalidTarget {
                 state: format!("{y:?}"),
                 value: fy,
@@ -106,7 +106,12 @@ where
 /// Slide 31's estimator (1/N) Σ f(x_i) g(x_i) / p(x_i), x_i ~ p, at each
 /// checkpoint (a total sample count), with the run time spent so far in the
 /// `error` field's place: `ErrorPoint { steps, seconds, error: estimate }`.
-pub fn monte_carlo<S, H, D>(checkpoints: &[u64], rng: &mut Rng, fg: H, mut draw: D) -> Vec<ErrorPoint>
+pub fn monte_carlo<S, H, D>(
+    checkpoints: &[u64],
+    rng: &mut Rng,
+    fg: H,
+    mut draw: D,
+) -> Vec<ErrorPoint>
 where
     H: Fn(&S) -> f64,
     D: FnMut(&mut Rng) -> (S, f64),
@@ -132,7 +137,9 @@ where
 
 /// Root-mean-square error against `truth`, checkpoint by checkpoint, of
 /// runs whose points hold estimates (as [`monte_carlo`] returns them). The
-/// standard error is the delta-method one, se(MSE) / (2 RMSE).
+/// standard error is the delta-method one, se(MSE) / (2 RMSE). The run time
+/// is the median over runs, which one preempted run on a busy machine does
+/// not move.
 pub fn rmse_curve(runs: &[Vec<ErrorPoint>], truth: f64) -> ErrorCurve {
     let squared: Vec<Vec<ErrorPoint>> = runs
         .iter()
@@ -146,6 +153,16 @@ pub fn rmse_curve(runs: &[Vec<ErrorPoint>], truth: f64) -> ErrorCurve {
         })
         .collect();
     let mut c = ErrorCurve::average(&squared);
+    for (i, p) in c.points.iter_mut().enumerate() {
+        let mut t: Vec<f64> = runs.iter().map(|r| r[i].seconds).collect();
+        t.sort_by(f64::total_cmp);
+        let k = t.len() / 2;
+        p.seconds = if t.len() % 2 == 1 {
+            t[k]
+        } else {
+            0.5 * (t[k - 1] + t[k])
+        };
+    }
     for (p, se) in c.points.iter_mut().zip(c.std_error.iter_mut()) {
         p.error = p.error.sqrt();
         *se = if p.error > 0.0 {
@@ -175,7 +192,10 @@ pub struct BiasMse {
 impl BiasMse {
     pub fn new(estimates: &[f64], truth: f64) -> BiasMse {
         let n = estimates.len();
-        let sq: Vec<f64> = estimates.iter().map(|e| (e - truth) * (e - truth)).collect();
+        let sq: Vec<f64> = estimates
+            .iter()
+            .map(|e| (e - truth) * (e - truth))
+            .collect();
         let v = variance(estimates);
         BiasMse {
             runs: n,
@@ -233,7 +253,8 @@ mod tests {
     #[test]
     fn resampled_start_picks_in_proportion_to_w() {
         // f = x on [0, 1], p uniform: with n = 2, P(pick y1) = y1 / (y1 + y2).
-        // The mean of x0 is E[(y1² + y2²)/(y1 + y2)] = 2/3 and E[w̄] = 1/2.
+        // The mean of x0 is E[(y1² + y2²)/(y1 + y2)] = 1 − (4/3)(1 − ln 2)
+        // and E[w̄] = 1/2.
         let f = |x: &f64| *x;
         let mut rng = stream(7, 0);
         let (mut sx, mut sw, mut swx) = (0.0, 0.0, 0.0);
@@ -245,7 +266,8 @@ mod tests {
             swx += s.weight * s.x0;
         }
         let n = n as f64;
-        assert!((sx / n - 2.0 / 3.0).abs() < 0.003, "{}", sx / n);
+        let ex0 = 1.0 - 4.0 / 3.0 * (1.0 - std::f64::consts::LN_2);
+        assert!((sx / n - ex0).abs() < 0.003, "{}", sx / n);
         assert!((sw / n - 0.5).abs() < 0.002, "{}", sw / n);
         // E[w̄ h(x0)] = ∫ f h = ∫ x² = 1/3.
         assert!((swx / n - 1.0 / 3.0).abs() < 0.002, "{}", swx / n);
@@ -266,7 +288,12 @@ mod tests {
         let runs: Vec<Vec<ErrorPoint>> = (0..64)
             .map(|k| {
                 let mut rng = stream(3, k);
-                monte_carlo(&[10, 1000], &mut rng, |x: &f64| x * x, uniform_draw(0.0, 1.0))
+                monte_carlo(
+                    &[10, 1000],
+                    &mut rng,
+                    |x: &f64| x * x,
+                    uniform_draw(0.0, 1.0),
+                )
             })
             .collect();
         let c = rmse_curve(&runs, 1.0 / 3.0);

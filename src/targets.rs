@@ -73,7 +73,10 @@ mod tests {
                     &[0.5 - h, 0.5 + h],
                     Default::default(),
                 );
-                assert!((q.value - f1_gap_integral(a, b, h)).abs() < 1e-12, "h {h} [{a}, {b}]");
+                assert!(
+                    (q.value - f1_gap_integral(a, b, h)).abs() < 1e-12,
+                    "h {h} [{a}, {b}]"
+                );
             }
         }
         assert_eq!(f1_gap(0.55, 0.1), 0.0);
