@@ -394,11 +394,25 @@ impl Experiment for Integration {
             holds,
             ev,
         );
-        let (holds, ev) = race(&pairs[0], MC, MET_EST);
+        // Per sample the two have about the same error, so who "reaches"
+        // whose final error first is a coin toss; efficiency is not.
+        let eff = |c: &ErrorCurve| {
+            let l = c.last();
+            l.error * l.error * l.seconds
+        };
+        let (mc, est) = (curve(&pairs[0], MC), curve(&pairs[0], MET_EST));
         report.claim(
-            "The Metropolis estimator needs I(f): estimated by standard MC, it inherits MC's error and loses to plain MC on the concentrated f",
-            holds,
-            ev,
+            "The Metropolis estimator needs I(f): estimated by standard MC, it inherits MC's error and loses to plain MC on the concentrated f (higher MSE × run time)",
+            eff(&est) > eff(&mc),
+            format!(
+                "at N = {}: relative RMSE {} vs {} for standard MC, in {} s vs {} s; MSE × time {}× standard MC's",
+                p.samples,
+                num(est.last().error / pairs[0].truth),
+                num(mc.last().error / pairs[0].truth),
+                num(est.last().seconds),
+                num(mc.last().seconds),
+                num(eff(&est) / eff(&mc))
+            ),
         );
         let from = p.samples / 100;
         let slopes: Vec<(String, f64)> = pairs

@@ -352,6 +352,7 @@ impl Experiment for StartupBias {
             "relative MSE  E[(est − truth)²] / truth²",
         )
         .log_log()
+        .legend_at(Corner::LowerLeft)
         .hline(floor, "limit of 3 for N → ∞: Var_p(w)/I(f)²")
         .hline(
             floor / p.candidates as f64,
