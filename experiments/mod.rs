@@ -3,15 +3,21 @@
 
 use crate::experiment::{Entry, entry};
 
+pub mod ergodicity;
 pub mod exponential_mutation;
+pub mod integration;
 pub mod motion_blur;
 pub mod mutate_mix;
 pub mod stability;
+pub mod startup_bias;
 
 /// Every experiment, in lecture order.
 pub fn all() -> Vec<Entry> {
     vec![
         entry::<mutate_mix::MutateMix>(),
+        entry::<ergodicity::Ergodicity>(),
+        entry::<integration::Integration>(),
+        entry::<startup_bias::StartupBias>(),
         entry::<motion_blur::MotionBlur>(),
         entry::<exponential_mutation::ExponentialMutation>(),
         entry::<stability::Stability>(),

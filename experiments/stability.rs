@@ -25,7 +25,7 @@ use crate::engine::{Acceptance, Chain, Mutation, Recorder, Target, run_parallel}
 use crate::error::{Result, ensure};
 use crate::experiment::{Ctx, Experiment, Validate};
 use crate::mutations::{Mixture, Step1D, WrapWalk, wrap01};
-use crate::plot::{HistPanel, Line, LineChart, save_histograms};
+use crate::plot::{Corner, HistPanel, Line, LineChart, save_histograms};
 use crate::report::{Report, num};
 use crate::rng::{Rng, uniform};
 use crate::stats::{
@@ -766,7 +766,7 @@ impl Experiment for Stability {
             .markers(),
         )
         .hline(p.stuck_acceptance, "stuck below this acceptance")
-        .legend_lower_right()
+        .legend_at(Corner::LowerRight)
         .save(report.dir(), "stiff_acceptance")?;
         let ess = |o: &Outcome| o.ess();
         let fig_ess = LineChart::new(
@@ -784,7 +784,7 @@ impl Experiment for Stability {
         )
         .line(Line::new("exponential step", series("exp", &ess)).markers())
         .hline(p.stuck_ess_per_step, "stuck below this ESS")
-        .legend_lower_right()
+        .legend_at(Corner::LowerRight)
         .save(report.dir(), "stiff_ess")?;
         for name in ["walk", "exp"] {
             report.series(
