@@ -473,12 +473,12 @@ impl Experiment for ExponentialMutation {
         );
         let t_eq = strat.at_samples(eq).0.seconds;
         match exp.at_time(t_eq, BRIGHT) {
-            Some(b) => report.claim(
+            Some(b) => report.timed_claim(
                 "Equal run time: the exponential mutation has lower RMSE than stratified on the bright moving objects",
                 b < strat_e.rmse_bright,
                 format!("bright RMSE {} vs {} at {} s", num(b), num(strat_e.rmse_bright), num(t_eq)),
             ),
-            None => report.claim(
+            None => report.timed_claim(
                 "Equal run time: the exponential mutation has lower RMSE than stratified on the bright moving objects",
                 false,
                 format!("not measured: the curve does not cover {} s", num(t_eq)),

@@ -383,13 +383,13 @@ impl Experiment for Integration {
             }
         };
         let (holds, ev) = race(&pairs[0], MET_KNOWN, MC);
-        report.claim(
+        report.timed_claim(
             "With f concentrated and g smooth, the Metropolis estimator with known I(f) beats standard MC in run time (slide 33)",
             holds,
             ev,
         );
         let (holds, ev) = race(&pairs[1], MC, MET_KNOWN);
-        report.claim(
+        report.timed_claim(
             "With f smooth and g concentrated the opposite holds: standard MC beats the Metropolis estimator, even with I(f) known",
             holds,
             ev,
@@ -401,7 +401,7 @@ impl Experiment for Integration {
             l.error * l.error * l.seconds
         };
         let (mc, est) = (curve(&pairs[0], MC), curve(&pairs[0], MET_EST));
-        report.claim(
+        report.timed_claim(
             "The Metropolis estimator needs I(f): estimated by standard MC, it inherits MC's error and loses to plain MC on the concentrated f (higher MSE × run time)",
             eff(&est) > eff(&mc),
             format!(

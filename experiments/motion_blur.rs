@@ -619,36 +619,36 @@ impl Experiment for MotionBlur {
             mlt_e.rmse_dim > strat_e.rmse_dim,
             format!("dim-region RMSE {} vs {}", num(mlt_e.rmse_dim), num(strat_e.rmse_dim)),
         );
-        match (mlt_at_t(BRIGHT), mlt_at_t(DIM)) {
-            (Some(b), Some(d)) => {
-                report.claim(
-                    "Equal run time: Metropolis has lower RMSE than stratified on the bright moving objects",
-                    b < strat_e.rmse_bright,
-                    format!("bright RMSE {} vs {} at {} s (Metropolis needed {} s for the same samples)", num(b), num(strat_e.rmse_bright), num(t_equal), num(t_mlt)),
-                );
-                report.claim(
-                    "Equal run time: Metropolis has higher RMSE than stratified on the dim background",
-                    d > strat_e.rmse_dim,
-                    format!("dim RMSE {} vs {} at {} s", num(d), num(strat_e.rmse_dim), num(t_equal)),
-                );
-            }
-            _ => report.claim(
-                "Equal run time comparison was measured",
-                false,
-                format!("the Metropolis curve does not cover {} s", num(t_equal)),
+        // The same three claims whatever the clock said, so the set of claims
+        // is the same for every run of a seed; only their verdicts may move.
+        let uncovered = || {
+            format!(
+                "not measured: the Metropolis curve does not cover {} s",
+                num(t_equal)
+            )
+        };
+        let equal_time = [
+            (
+                "Equal run time: Metropolis has lower RMSE than stratified on the bright moving objects",
+                mlt_at_t(BRIGHT).map(|b| {
+                    (
+                        b < strat_e.rmse_bright,
+                        format!("bright RMSE {} vs {} at {} s (Metropolis needed {} s for the same samples)", num(b), num(strat_e.rmse_bright), num(t_equal), num(t_mlt)),
+                    )
+                }),
             ),
-        }
-        if let Some(e) = mlt_at_t(RMSE) {
-            report.claim(
+            (
+                "Equal run time: Metropolis has higher RMSE than stratified on the dim background",
+                mlt_at_t(DIM).map(|d| (d > strat_e.rmse_dim, format!("dim RMSE {} vs {} at {} s", num(d), num(strat_e.rmse_dim), num(t_equal)))),
+            ),
+            (
                 "Equal run time: Metropolis has lower whole-image RMSE than stratified",
-                e < strat_e.rmse,
-                format!(
-                    "RMSE {} vs {} at {} s",
-                    num(e),
-                    num(strat_e.rmse),
-                    num(t_equal)
-                ),
-            );
+                mlt_at_t(RMSE).map(|e| (e < strat_e.rmse, format!("RMSE {} vs {} at {} s", num(e), num(strat_e.rmse), num(t_equal)))),
+            ),
+        ];
+        for (claim, measured) in equal_time {
+            let (holds, evidence) = measured.unwrap_or_else(|| (false, uncovered()));
+            report.timed_claim(claim, holds, evidence);
         }
         let (a_def, a_big, a_small) = (mlt.rate_of(1), big.rate_of(1), small.rate_of(1));
         report.claim(

@@ -438,12 +438,12 @@ impl Experiment for MutateMix {
         let goal = m2.curve.last().error;
         let t_m2 = m2.curve.last().seconds;
         match mix.curve.time_to_reach(goal) {
-            Some(t) => report.claim(
+            Some(t) => report.timed_claim(
                 "In run time too, the mix beats mutate2 only: it reaches mutate2-only's final L1 error sooner",
                 t < t_m2,
                 format!("L1 {} reached after {} s by the mix vs {} s by mutate2 only ({}× sooner)", num(goal), num(t), num(t_m2), num(t_m2 / t)),
             ),
-            None => report.claim(
+            None => report.timed_claim(
                 "In run time too, the mix beats mutate2 only: it reaches mutate2-only's final L1 error sooner",
                 false,
                 format!("the mix never reached L1 {}", num(goal)),

@@ -13,6 +13,9 @@ pub struct Claim {
     pub claim: String,
     pub holds: bool,
     pub evidence: String,
+    /// The verdict rests on wall-clock times, so it may differ between runs
+    /// and thread counts of the same seed (everything else may not).
+    pub wall_clock: bool,
 }
 
 /// An experiment's report under construction, in its (temporary) folder.
@@ -78,10 +81,25 @@ impl Report {
 
     /// A claim whose verdict `holds` was computed by the caller from data.
     pub fn claim(&mut self, claim: impl Into<String>, holds: bool, evidence: impl Into<String>) {
+        self.push_claim(claim.into(), holds, evidence.into(), false);
+    }
+
+    /// A claim whose verdict rests on measured run times.
+    pub fn timed_claim(
+        &mut self,
+        claim: impl Into<String>,
+        holds: bool,
+        evidence: impl Into<String>,
+    ) {
+        self.push_claim(claim.into(), holds, evidence.into(), true);
+    }
+
+    fn push_claim(&mut self, claim: String, holds: bool, evidence: String, wall_clock: bool) {
         self.claims.push(Claim {
-            claim: claim.into(),
+            claim,
             holds,
-            evidence: evidence.into(),
+            evidence,
+            wall_clock,
         });
     }
 
@@ -151,14 +169,11 @@ pub fn is_timing_key(key: &str) -> bool {
         || ["_s", "_ms", "_ns"].iter().any(|e| k.ends_with(e))
 }
 
-/// Whether a claim's verdict depends on run time: its text says `time`,
-/// `faster`, `slower`, `sooner` or `per second`. Such a claim's `holds` and
-/// `evidence` may change between runs; its text may not.
-pub fn is_timing_claim(claim: &str) -> bool {
-    let c = claim.to_lowercase();
-    ["time", "faster", "slower", "sooner", "per second"]
-        .iter()
-        .any(|w| c.contains(w))
+/// Whether a claim's verdict depends on run time: the experiment said so
+/// with [`Report::timed_claim`]. Such a claim's `holds` and `evidence` may
+/// change between runs; its text may not.
+pub fn is_timing_claim(claim: &Value) -> bool {
+    claim["wall_clock"] == Value::Bool(true)
 }
 
 /// `results.json` without what depends on the clock or the thread count
@@ -179,7 +194,7 @@ pub fn strip_timing(results: &mut Value) {
         m.remove("threads");
         if let Some(Value::Array(claims)) = m.get_mut("claims") {
             for c in claims.iter_mut() {
-                let timed = c["claim"].as_str().is_some_and(is_timing_claim);
+                let timed = is_timing_claim(c);
                 if let (true, Value::Object(c)) = (timed, c) {
                     c.remove("holds");
                     c.remove("evidence");
@@ -219,8 +234,8 @@ mod timing_tests {
         let mut v = json!({
             "threads": 2, "elapsed_s": 1.0, "seed": 1,
             "series": {"error_vs_time:a": [[0.1, 1.0]], "error_vs_mutations:a": [[10.0, 1.0]]},
-            "claims": [{"claim": "A beats B in run time", "holds": true, "evidence": "0.3 s"},
-                       {"claim": "A is accepted more", "holds": true, "evidence": "0.5"}],
+            "claims": [{"claim": "A beats B in run time", "holds": true, "evidence": "0.3 s", "wall_clock": true},
+                       {"claim": "A is accepted more", "holds": true, "evidence": "0.5", "wall_clock": false}],
         });
         strip_timing(&mut v);
         assert_eq!(
@@ -228,8 +243,8 @@ mod timing_tests {
             json!({
                 "seed": 1,
                 "series": {"error_vs_mutations:a": [[10.0, 1.0]]},
-                "claims": [{"claim": "A beats B in run time"},
-                           {"claim": "A is accepted more", "holds": true, "evidence": "0.5"}],
+                "claims": [{"claim": "A beats B in run time", "wall_clock": true},
+                           {"claim": "A is accepted more", "holds": true, "evidence": "0.5", "wall_clock": false}],
             })
         );
     }
