@@ -321,20 +321,12 @@ where
             };
             // record(x, 1 - a); record(x', a)
             rec.record_pair(&x, 1.0 - a, &y, a);
-            // if random() < a: x = x'. For symmetric T, ξ·f(x) <= f(x') is the
-            // same event without the division on the chain's critical path,
-            // except for a subnormal f(x), where ξ·f(x) rounds to a few
-            // levels and would bias the decision (found by `stability`).
+            // if random() < a: x = x'. (The form ξ·f(x) <= f(x') would keep the
+            // division off the chain's critical path, but rounds to a few levels
+            // for a subnormal f(x), as `stability` found; measured, the loop is
+            // bound by instruction throughput, not by that latency.)
             let xi = uniform(&mut rng);
-            let accepted = if SYM || M::SYMMETRIC {
-                if fx >= f64::MIN_POSITIVE {
-                    xi * fx <= fy
-                } else {
-                    xi < a
-                }
-            } else {
-                xi < a
-            };
+            let accepted = xi < a;
             let k = kind % MAX_KINDS;
             stats.proposed[k] += 1;
             stats.accepted[k] += accepted as u64;
