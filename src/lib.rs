@@ -17,6 +17,7 @@ pub mod experiment;
 #[path = "../experiments/mod.rs"]
 pub mod experiments;
 pub mod oned;
+pub mod photon;
 pub mod plot;
 pub mod report;
 pub mod runner;

@@ -1,0 +1,258 @@
+//! The photon scenes of slides 66–71: diffuse walls (parallelograms from
+//! [`crate::render::geometry`]), one-sided area lights, openings made by
+//! leaving a hole in a wall, and the pinhole camera of [`crate::render::Camera`]
+//! that fixes the measurement points.
+//!
+//! Every scene shares the camera room `[0,1]³` (front face `z = 0` open, the
+//! camera outside it at `z = −1.2` looking in). What differs is where the light
+//! is:
+//! - `open`: on the room's own ceiling, so nearly every photon path lands on a
+//!   surface the camera sees (V_c near 1);
+//! - `slit`: in a closed chamber beside the room, whose only opening into it
+//!   is a small square hole in the dividing wall (V_c ~ 1e-3);
+//! - `two-slits`: one such chamber on each side, each with its own light and
+//!   its own hole at a different place, so the visible paths form two islands
+//!   in primary sample space (which light, and where its photons go);
+//! - `closed`: the `slit` scene with the hole shut (V_c = 0, for the error path).
+
+use crate::render::geometry::{Quad, Vec3};
+use crate::render::scene::Camera;
+
+/// Albedo of the white walls.
+const WHITE: Vec3 = Vec3::new(0.65, 0.65, 0.65);
+/// Albedo of the red and green walls of the camera room. The camera's
+/// "right" is forward × up = −x, so the red wall `x = 1` is on the left of
+/// the image and the green wall `x = 0` (with the `slit` chamber behind it)
+/// on the right.
+const RED: Vec3 = Vec3::new(0.63, 0.065, 0.05);
+const GREEN: Vec3 = Vec3::new(0.14, 0.45, 0.09);
+/// Emitted radiance of every light (all channels).
+const LIGHT_RADIANCE: f64 = 10.0;
+/// Gap between a ceiling light and the ceiling, so the two never coincide.
+const LIGHT_GAP: f64 = 1e-4;
+
+/// A one-sided Lambertian area light: radiance `radiance` leaves the side of
+/// `quad.normal()`; total power Φ = π · area · radiance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AreaLight {
+    pub quad: Quad,
+    pub radiance: Vec3,
+}
+
+impl AreaLight {
+    pub fn power(&self) -> Vec3 {
+        self.radiance * (std::f64::consts::PI * self.quad.area())
+    }
+}
+
+/// What a surface does with a photon or a camera ray.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Surface {
+    /// Lambertian reflector, BRDF ρ/π.
+    Diffuse { albedo: Vec3 },
+    /// The visible face of a light: absorbs photons, shows `radiance` to the
+    /// camera, holds no measurement point.
+    Emitter { radiance: Vec3 },
+}
+
+/// Geometry, materials, lights and the camera of one photon scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PhotonScene {
+    pub name: String,
+    pub camera: Camera,
+    /// Parallel lists, so [`crate::render::geometry::closest_hit`] scans bare quads.
+    pub quads: Vec<Quad>,
+    pub surfaces: Vec<Surface>,
+    /// Surface id of each quad: the pieces of one wall share it. A photon
+    /// reaches only measurement points of its own surface, so no light leaks
+    /// around a corner or through a (zero-thickness) wall to a coplanar floor.
+    pub groups: Vec<u32>,
+    pub lights: Vec<AreaLight>,
+}
+
+/// A square opening in an axis-aligned wall: centre (in the wall's two free
+/// coordinates) and side length; side 0 shuts it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hole {
+    pub c1: f64,
+    pub c2: f64,
+    pub side: f64,
+}
+
+impl PhotonScene {
+    fn empty(name: &str, width: usize, height: usize) -> PhotonScene {
+        PhotonScene {
+            name: name.to_string(),
+            camera: Camera::look_at(
+                // Slightly off the room's axis of symmetry, so that no pixel
+                // centre lands exactly on a corner edge of the room (where the
+                // hit could go to the chamber's coplanar wall behind it).
+                Vec3::new(0.5, 0.47, -1.2),
+                Vec3::new(0.5, 0.5, 0.5),
+                Vec3::new(0.0, 1.0, 0.0),
+                45.0,
+                width,
+                height,
+            ),
+            quads: Vec::new(),
+            surfaces: Vec::new(),
+            groups: Vec::new(),
+            lights: Vec::new(),
+        }
+    }
+
+    fn next_group(&self) -> u32 {
+        self.groups.last().map_or(0, |g| g + 1)
+    }
+
+    fn wall(&mut self, q: Quad, albedo: Vec3) {
+        let g = self.next_group();
+        self.wall_piece(q, albedo, g);
+    }
+
+    fn wall_piece(&mut self, q: Quad, albedo: Vec3, group: u32) {
+        self.quads.push(q);
+        self.surfaces.push(Surface::Diffuse { albedo });
+        self.groups.push(group);
+    }
+
+    /// A `size × size` light just below the ceiling `y = 1`, centred at
+    /// `(x, z)`, facing down; also a visible emitter face.
+    fn ceiling_light(&mut self, x: f64, z: f64, size: f64) {
+        let h = size / 2.0;
+        // edge_u × edge_v = (size,0,0) × (0,0,size) points along −y.
+        let quad = Quad::new(
+            Vec3::new(x - h, 1.0 - LIGHT_GAP, z - h),
+            Vec3::new(size, 0.0, 0.0),
+            Vec3::new(0.0, 0.0, size),
+        );
+        let radiance = Vec3::splat(LIGHT_RADIANCE);
+        self.lights.push(AreaLight { quad, radiance });
+        let g = self.next_group();
+        self.quads.push(quad);
+        self.surfaces.push(Surface::Emitter { radiance });
+        self.groups.push(g);
+    }
+
+    /// The wall `x = x` over `y, z ∈ [0,1]`, with a hole (centre `(y, z)`).
+    fn wall_x_with_hole(&mut self, x: f64, hole: Hole, albedo: Vec3) {
+        if hole.side <= 0.0 {
+            self.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, x), albedo);
+            return;
+        }
+        let (y0, y1) = (hole.c1 - hole.side / 2.0, hole.c1 + hole.side / 2.0);
+        let (z0, z1) = (hole.c2 - hole.side / 2.0, hole.c2 + hole.side / 2.0);
+        let g = self.next_group();
+        self.wall_piece(Quad::rect_yz(0.0, y0, 0.0, 1.0, x), albedo, g);
+        self.wall_piece(Quad::rect_yz(y1, 1.0, 0.0, 1.0, x), albedo, g);
+        self.wall_piece(Quad::rect_yz(y0, y1, 0.0, z0, x), albedo, g);
+        self.wall_piece(Quad::rect_yz(y0, y1, z1, 1.0, x), albedo, g);
+    }
+
+    /// Floor, ceiling and back of the camera room `[0,1]³`.
+    fn room_shell(&mut self) {
+        self.wall(Quad::rect_xz(0.0, 1.0, 0.0, 1.0, 0.0), WHITE);
+        self.wall(Quad::rect_xz(0.0, 1.0, 0.0, 1.0, 1.0), WHITE);
+        self.wall(Quad::rect_xy(0.0, 1.0, 0.0, 1.0, 1.0), WHITE);
+    }
+
+    /// A closed chamber `[x0,x1] × [0,1] × [0,1]` beside the room (its wall
+    /// towards the room is added by the caller), with a ceiling light.
+    fn chamber(&mut self, x0: f64, x1: f64, outer_x: f64, light_size: f64) {
+        self.wall(Quad::rect_xz(x0, x1, 0.0, 1.0, 0.0), WHITE);
+        self.wall(Quad::rect_xz(x0, x1, 0.0, 1.0, 1.0), WHITE);
+        self.wall(Quad::rect_xy(x0, x1, 0.0, 1.0, 1.0), WHITE);
+        self.wall(Quad::rect_xy(x0, x1, 0.0, 1.0, 0.0), WHITE);
+        self.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, outer_x), WHITE);
+        self.ceiling_light((x0 + x1) / 2.0, 0.5, light_size);
+    }
+
+    /// The easy scene: the light on the camera room's own ceiling.
+    pub fn open(width: usize, height: usize) -> PhotonScene {
+        let mut s = PhotonScene::empty("open", width, height);
+        s.room_shell();
+        s.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, 0.0), GREEN);
+        s.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, 1.0), RED);
+        s.ceiling_light(0.5, 0.5, 0.25);
+        s
+    }
+
+    /// The light in a closed chamber beside the room (x < 0), reaching it
+    /// only through a square hole of side `slit` centred at mid-height in the
+    /// green dividing wall `x = 0`.
+    pub fn slit(width: usize, height: usize, slit: f64) -> PhotonScene {
+        let mut s = PhotonScene::empty("slit", width, height);
+        s.room_shell();
+        s.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, 1.0), RED);
+        s.wall_x_with_hole(
+            0.0,
+            Hole {
+                c1: 0.5,
+                c2: 0.5,
+                side: slit,
+            },
+            GREEN,
+        );
+        s.chamber(-0.6, 0.0, -0.6, 0.3);
+        s
+    }
+
+    /// `slit` with the hole shut: no photon can reach the camera room.
+    pub fn closed(width: usize, height: usize) -> PhotonScene {
+        let mut s = PhotonScene::slit(width, height, 0.0);
+        s.name = "closed".into();
+        s
+    }
+
+    /// A chamber on each side, each with its own light; the left hole low and
+    /// near the front, the right one high and near the back. Both lights have
+    /// the same orientation, so the same light-local coordinates aim at
+    /// different places relative to the two holes: a path that switches light
+    /// (the light-choice coordinate crossing 1/2) is almost never visible.
+    pub fn two_slits(width: usize, height: usize, slit: f64) -> PhotonScene {
+        let mut s = PhotonScene::empty("two-slits", width, height);
+        s.room_shell();
+        s.wall_x_with_hole(
+            0.0,
+            Hole {
+                c1: 0.35,
+                c2: 0.35,
+                side: slit,
+            },
+            GREEN,
+        );
+        s.wall_x_with_hole(
+            1.0,
+            Hole {
+                c1: 0.65,
+                c2: 0.65,
+                side: slit,
+            },
+            RED,
+        );
+        s.chamber(-0.6, 0.0, -0.6, 0.3);
+        s.chamber(1.0, 1.6, 1.6, 0.3);
+        s
+    }
+
+    /// A scene by name: `open`, `slit`, `two-slits`, `closed`.
+    pub fn by_name(name: &str, width: usize, height: usize, slit: f64) -> Option<PhotonScene> {
+        match name {
+            "open" => Some(PhotonScene::open(width, height)),
+            "slit" => Some(PhotonScene::slit(width, height, slit)),
+            "two-slits" => Some(PhotonScene::two_slits(width, height, slit)),
+            "closed" => Some(PhotonScene::closed(width, height)),
+            _ => None,
+        }
+    }
+
+    /// A stable fingerprint of the scene (its `Debug` form prints every float
+    /// exactly), for reference caches.
+    pub fn fingerprint(&self) -> u64 {
+        format!("{self:?}")
+            .bytes()
+            .fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+                (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+            })
+    }
+}

@@ -1,0 +1,167 @@
+//! A photon path as a deterministic function of a point u of the unit
+//! hypercube (primary sample space), and the state that holds u.
+//!
+//! Coordinates, in the order the path consumes them:
+//! - light choice (only when the scene has more than one light): light ⌊n·u⌋;
+//! - emission: two for the position on the light, two for the cosine-weighted
+//!   direction;
+//! - per diffuse bounce: one Russian-roulette number (survive with probability
+//!   q = max ρ, flux × ρ/q) and two for the cosine-weighted new direction.
+//!   The roulette number is also the scattering choice: with diffuse-only
+//!   surfaces the only choices are "absorb" and "reflect diffusely" (a glass
+//!   surface would add a real choice coordinate here).
+//!
+//! A photon is deposited at every diffuse hit, including the first (the
+//! estimate is of all reflected light, direct included). Paths end at
+//! absorption, escape, a light's face, or after [`MAX_BOUNCES`] hits.
+
+use crate::render::geometry::{Ray, Vec3, closest_hit};
+use crate::rng::{Rng, uniform};
+
+use super::grid::MeasurementGrid;
+use super::scene::{PhotonScene, Surface};
+
+/// Diffuse hits after which a path is cut (the same bias for every method).
+pub const MAX_BOUNCES: usize = 16;
+/// Most coordinates a path can use: light choice, emission, 3 per bounce.
+pub const MAX_DIM: usize = 1 + 4 + 3 * MAX_BOUNCES;
+/// Offset of a new ray's origin, against self-intersection.
+const EPS: f64 = 1e-9;
+
+/// The next coordinate of u, created if the path needs one it has not seen.
+pub trait Coords {
+    fn next(&mut self) -> f64;
+}
+
+/// A fresh uniform point: every coordinate straight from the generator.
+pub struct Fresh<'a>(pub &'a mut Rng);
+
+impl Coords for Fresh<'_> {
+    #[inline(always)]
+    fn next(&mut self) -> f64 {
+        uniform(self.0)
+    }
+}
+
+/// A stored point u: coordinates beyond `u.len()` are drawn uniformly when
+/// first asked for and appended (lazy creation, exact because unused
+/// coordinates are independent uniforms under the target too).
+pub struct Lazy<'a> {
+    pub u: &'a mut Vec<f64>,
+    pub rng: &'a mut Rng,
+    pub k: usize,
+}
+
+impl Coords for Lazy<'_> {
+    #[inline(always)]
+    fn next(&mut self) -> f64 {
+        let k = self.k;
+        self.k += 1;
+        if k < self.u.len() {
+            self.u[k]
+        } else {
+            let x = uniform(self.rng);
+            self.u.push(x);
+            x
+        }
+    }
+}
+
+/// What one traced path did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PathInfo {
+    /// Coordinates of u the path used.
+    pub dims: usize,
+    /// Photons deposited (diffuse hits).
+    pub deposits: u32,
+    /// Deposits that reached at least one measurement point.
+    pub contributing: u32,
+    /// Index of the light the path started from.
+    pub light: usize,
+}
+
+impl PathInfo {
+    /// V(u): does any photon of the path contribute to any measurement point?
+    #[inline(always)]
+    pub fn visible(&self) -> bool {
+        self.contributing > 0
+    }
+}
+
+/// Orthonormal frame around unit `n` (Duff et al. 2017, branchless).
+#[inline(always)]
+fn frame(n: Vec3) -> (Vec3, Vec3) {
+    let sign = 1f64.copysign(n.z);
+    let a = -1.0 / (sign + n.z);
+    let b = n.x * n.y * a;
+    (
+        Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x),
+        Vec3::new(b, sign + n.y * n.y * a, -n.y),
+    )
+}
+
+/// Cosine-weighted direction about unit `n` from two uniforms.
+#[inline(always)]
+fn cosine_direction(n: Vec3, u1: f64, u2: f64) -> Vec3 {
+    let (t, b) = frame(n);
+    let r = u1.sqrt();
+    let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
+    t * (r * c) + b * (r * s) + n * (1.0 - u1).max(0.0).sqrt()
+}
+
+/// Trace the photon path of u (read through `coords`); every contribution
+/// "measurement point j receives radiance `value`" (unscaled by the number
+/// of paths) goes to `sink(j, value)`.
+#[inline]
+pub fn trace<C: Coords>(
+    scene: &PhotonScene,
+    grid: &MeasurementGrid,
+    coords: &mut C,
+    mut sink: impl FnMut(u32, Vec3),
+) -> PathInfo {
+    let mut info = PathInfo::default();
+    let n_lights = scene.lights.len();
+    let mut dims = 0;
+    let light = if n_lights > 1 {
+        dims += 1;
+        ((coords.next() * n_lights as f64) as usize).min(n_lights - 1)
+    } else {
+        0
+    };
+    info.light = light;
+    let l = &scene.lights[light];
+    let (a, b) = (coords.next(), coords.next());
+    let (d1, d2) = (coords.next(), coords.next());
+    dims += 4;
+    let n = l.quad.normal();
+    let mut ray = Ray::new(l.quad.point(a, b), cosine_direction(n, d1, d2));
+    // Φ of the chosen light over its choice probability 1/n.
+    let mut flux = l.power() * n_lights as f64;
+    for _ in 0..MAX_BOUNCES {
+        let Some((q, t)) = closest_hit(&scene.quads, &ray, EPS, f64::INFINITY) else {
+            break;
+        };
+        let Surface::Diffuse { albedo } = scene.surfaces[q] else {
+            break;
+        };
+        let p = ray.at(t);
+        info.deposits += 1;
+        let hits = grid.for_each_near(p, ray.d, scene.groups[q], |j, kernel| {
+            sink(j, flux * kernel)
+        });
+        info.contributing += (hits > 0) as u32;
+        let survive = albedo.max_component();
+        dims += 1;
+        if coords.next() >= survive {
+            break;
+        }
+        flux = flux * albedo * (1.0 / survive);
+        let nq = scene.quads[q].normal();
+        let facing = if nq.dot(ray.d) < 0.0 { nq } else { -nq };
+        let (u1, u2) = (coords.next(), coords.next());
+        dims += 2;
+        ray = Ray::new(p, cosine_direction(facing, u1, u2));
+    }
+    info.dims = dims;
+    info
+}
