@@ -3,11 +3,15 @@
 
 use crate::experiment::{Entry, entry};
 
+pub mod adaptive_photon;
 pub mod mutate_mix;
 
 /// Every experiment, in lecture order.
 pub fn all() -> Vec<Entry> {
-    vec![entry::<mutate_mix::MutateMix>()]
+    vec![
+        entry::<mutate_mix::MutateMix>(),
+        entry::<adaptive_photon::AdaptivePhoton>(),
+    ]
 }
 
 /// Names of every experiment, in lecture order.

@@ -18,7 +18,7 @@ pub enum PixelHit {
     Point(usize),
     /// A light's face (shown with its radiance, not estimated).
     Emitter(Vec3),
-    /// Nothing.
+    /// Nothing, or a black surface.
     Void,
 }
 
@@ -77,6 +77,10 @@ impl MeasurementGrid {
                     None => PixelHit::Void,
                     Some((q, p, n)) => match scene.surfaces[q] {
                         Surface::Emitter { radiance } => PixelHit::Emitter(radiance),
+                        // A black surface reflects nothing: no point to estimate.
+                        Surface::Diffuse { albedo } if albedo.max_component() <= 0.0 => {
+                            PixelHit::Void
+                        }
                         Surface::Diffuse { albedo } => {
                             let facing = if n.dot(ray.d) < 0.0 { n } else { -n };
                             points.push(MeasurementPoint {

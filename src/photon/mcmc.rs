@@ -22,7 +22,10 @@ use crate::engine::{Acceptance, Mutation, Proposal};
 use crate::error::{Error, Result};
 use crate::render::geometry::Vec3;
 use crate::rng::Rng;
-use crate::stats::ErrorPoint;
+use crate::stats::{ErrorPoint, Trace};
+
+/// Values kept of the chain's autocorrelation trace (thinned beyond).
+const TRACE_CAPACITY: usize = 1 << 15;
 
 use super::grid::MeasurementGrid;
 use super::scene::PhotonScene;
@@ -149,6 +152,9 @@ struct Path {
     u: Vec<f64>,
     contribs: Vec<Contribution>,
     info: PathInfo,
+    /// Σ luminance of the contributions (the scalar whose autocorrelation
+    /// measures how fast the chain forgets).
+    lum: f64,
 }
 
 impl Path {
@@ -157,6 +163,7 @@ impl Path {
             u: Vec::with_capacity(MAX_DIM),
             contribs: Vec::with_capacity(256),
             info: PathInfo::default(),
+            lum: 0.0,
         }
     }
     /// Trace the stored u (creating coordinates it lacks) and keep only the
@@ -171,6 +178,7 @@ impl Path {
         };
         self.info = trace(scene, grid, &mut c, |j, v| contribs.push((j, v)));
         self.u.truncate(self.info.dims);
+        self.lum = self.contribs.iter().map(|&(_, v)| super::lum(v)).sum();
     }
 }
 
@@ -307,6 +315,14 @@ pub struct VisibilityChain<'s> {
     pub recorded: u64,
     /// Iterations whose current path starts from light 0 (two-slits share).
     pub on_light0: u64,
+    /// Iterations whose current path starts from another light than the
+    /// previous iteration's.
+    pub light_switches: u64,
+    last_light: usize,
+    /// Σ luminance of the current path's contributions, per iteration
+    /// (thinned): its ESS is the chain's number of effectively independent
+    /// visible paths.
+    pub trace: Trace,
     /// Seconds spent finding the visible start.
     pub start_seconds: f64,
 }
@@ -342,6 +358,7 @@ impl<'s> VisibilityChain<'s> {
             }
         }
         let mutation = PrimaryMutation::new(config.theta);
+        let last_light = current.info.light;
         Ok(VisibilityChain {
             scene,
             grid,
@@ -357,6 +374,9 @@ impl<'s> VisibilityChain<'s> {
             stats: Acceptance::default(),
             recorded: 0,
             on_light0: 0,
+            light_switches: 0,
+            last_light,
+            trace: Trace::new(TRACE_CAPACITY),
             start_seconds: start.elapsed().as_secs_f64(),
         })
     }
@@ -411,7 +431,11 @@ impl<'s> VisibilityChain<'s> {
                 self.sum[j as usize] += v;
             }
             self.recorded += self.current.info.contributing as u64;
-            self.on_light0 += (self.current.info.light == 0) as u64;
+            let light = self.current.info.light;
+            self.light_switches += (light != self.last_light) as u64;
+            self.last_light = light;
+            self.on_light0 += (light == 0) as u64;
+            self.trace.push(self.current.lum);
             self.iterations += 1;
         }
     }

@@ -3,14 +3,14 @@
 //! leaving a hole in a wall, and the pinhole camera of [`crate::render::Camera`]
 //! that fixes the measurement points.
 //!
-//! Every scene shares the camera room `[0,1]³` (front face `z = 0` open, the
-//! camera outside it at `z = −1.2` looking in). What differs is where the light
-//! is:
+//! Every scene shares the camera room `[0,1] × [0,1] × [−1.3, 1]`, closed, the
+//! camera in it at `z = −1.2` looking at the far part. What differs is where
+//! the light is:
 //! - `open`: on the room's own ceiling, so nearly every photon path lands on a
 //!   surface the camera sees (V_c near 1);
 //! - `slit`: in a closed chamber beside the room, whose only opening into it
 //!   is a small square hole in the dividing wall (V_c ~ 1e-3);
-//! - `two-slits`: one such chamber on each side, each with its own light and
+//! - `two-slits`: a black chamber on each side, each with its own light and
 //!   its own hole at a different place, so the visible paths form two islands
 //!   in primary sample space (which light, and where its photons go);
 //! - `closed`: the `slit` scene with the hole shut (V_c = 0, for the error path).
@@ -26,6 +26,11 @@ const WHITE: Vec3 = Vec3::new(0.65, 0.65, 0.65);
 /// on the right.
 const RED: Vec3 = Vec3::new(0.63, 0.065, 0.05);
 const GREEN: Vec3 = Vec3::new(0.14, 0.45, 0.09);
+const BLACK: Vec3 = Vec3::ZERO;
+/// The camera room spans `z ∈ [FRONT, 1]`; the camera stands in it near the
+/// front wall and sees the part `z ≳ 0`, so paths are not lost through an
+/// open front.
+const FRONT: f64 = -1.3;
 /// Emitted radiance of every light (all channels).
 const LIGHT_RADIANCE: f64 = 10.0;
 /// Gap between a ceiling light and the ceiling, so the two never coincide.
@@ -77,6 +82,14 @@ pub struct Hole {
     pub c1: f64,
     pub c2: f64,
     pub side: f64,
+}
+
+impl Hole {
+    pub const NONE: Hole = Hole {
+        c1: 0.0,
+        c2: 0.0,
+        side: 0.0,
+    };
 }
 
 impl PhotonScene {
@@ -134,36 +147,39 @@ impl PhotonScene {
         self.groups.push(g);
     }
 
-    /// The wall `x = x` over `y, z ∈ [0,1]`, with a hole (centre `(y, z)`).
-    fn wall_x_with_hole(&mut self, x: f64, hole: Hole, albedo: Vec3) {
+    /// The side wall `x = x` of the camera room (`y ∈ [0,1]`, `z ∈ [FRONT,1]`),
+    /// with a hole (centre `(y, z)`); its pieces form one surface.
+    fn side_wall(&mut self, x: f64, hole: Hole, albedo: Vec3) {
+        let g = self.next_group();
         if hole.side <= 0.0 {
-            self.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, x), albedo);
+            self.wall_piece(Quad::rect_yz(0.0, 1.0, FRONT, 1.0, x), albedo, g);
             return;
         }
         let (y0, y1) = (hole.c1 - hole.side / 2.0, hole.c1 + hole.side / 2.0);
         let (z0, z1) = (hole.c2 - hole.side / 2.0, hole.c2 + hole.side / 2.0);
-        let g = self.next_group();
-        self.wall_piece(Quad::rect_yz(0.0, y0, 0.0, 1.0, x), albedo, g);
-        self.wall_piece(Quad::rect_yz(y1, 1.0, 0.0, 1.0, x), albedo, g);
-        self.wall_piece(Quad::rect_yz(y0, y1, 0.0, z0, x), albedo, g);
+        self.wall_piece(Quad::rect_yz(0.0, y0, FRONT, 1.0, x), albedo, g);
+        self.wall_piece(Quad::rect_yz(y1, 1.0, FRONT, 1.0, x), albedo, g);
+        self.wall_piece(Quad::rect_yz(y0, y1, FRONT, z0, x), albedo, g);
         self.wall_piece(Quad::rect_yz(y0, y1, z1, 1.0, x), albedo, g);
     }
 
-    /// Floor, ceiling and back of the camera room `[0,1]³`.
+    /// Floor, ceiling, back and front of the camera room.
     fn room_shell(&mut self) {
-        self.wall(Quad::rect_xz(0.0, 1.0, 0.0, 1.0, 0.0), WHITE);
-        self.wall(Quad::rect_xz(0.0, 1.0, 0.0, 1.0, 1.0), WHITE);
+        self.wall(Quad::rect_xz(0.0, 1.0, FRONT, 1.0, 0.0), WHITE);
+        self.wall(Quad::rect_xz(0.0, 1.0, FRONT, 1.0, 1.0), WHITE);
         self.wall(Quad::rect_xy(0.0, 1.0, 0.0, 1.0, 1.0), WHITE);
+        self.wall(Quad::rect_xy(0.0, 1.0, 0.0, 1.0, FRONT), WHITE);
     }
 
     /// A closed chamber `[x0,x1] × [0,1] × [0,1]` beside the room (its wall
-    /// towards the room is added by the caller), with a ceiling light.
-    fn chamber(&mut self, x0: f64, x1: f64, outer_x: f64, light_size: f64) {
-        self.wall(Quad::rect_xz(x0, x1, 0.0, 1.0, 0.0), WHITE);
-        self.wall(Quad::rect_xz(x0, x1, 0.0, 1.0, 1.0), WHITE);
-        self.wall(Quad::rect_xy(x0, x1, 0.0, 1.0, 1.0), WHITE);
-        self.wall(Quad::rect_xy(x0, x1, 0.0, 1.0, 0.0), WHITE);
-        self.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, outer_x), WHITE);
+    /// towards the room is the room's side wall), walls of albedo `albedo`,
+    /// with a ceiling light.
+    fn chamber(&mut self, x0: f64, x1: f64, outer_x: f64, albedo: Vec3, light_size: f64) {
+        self.wall(Quad::rect_xz(x0, x1, 0.0, 1.0, 0.0), albedo);
+        self.wall(Quad::rect_xz(x0, x1, 0.0, 1.0, 1.0), albedo);
+        self.wall(Quad::rect_xy(x0, x1, 0.0, 1.0, 1.0), albedo);
+        self.wall(Quad::rect_xy(x0, x1, 0.0, 1.0, 0.0), albedo);
+        self.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, outer_x), albedo);
         self.ceiling_light((x0 + x1) / 2.0, 0.5, light_size);
     }
 
@@ -171,20 +187,21 @@ impl PhotonScene {
     pub fn open(width: usize, height: usize) -> PhotonScene {
         let mut s = PhotonScene::empty("open", width, height);
         s.room_shell();
-        s.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, 0.0), GREEN);
-        s.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, 1.0), RED);
+        s.side_wall(0.0, Hole::NONE, GREEN);
+        s.side_wall(1.0, Hole::NONE, RED);
         s.ceiling_light(0.5, 0.5, 0.25);
         s
     }
 
-    /// The light in a closed chamber beside the room (x < 0), reaching it
-    /// only through a square hole of side `slit` centred at mid-height in the
-    /// green dividing wall `x = 0`.
+    /// The light in a closed white chamber beside the room (x < 0), reaching
+    /// it only through a square hole of side `slit` centred at mid-height in
+    /// the green dividing wall `x = 0`; photons may bounce in the chamber
+    /// before they find the hole.
     pub fn slit(width: usize, height: usize, slit: f64) -> PhotonScene {
         let mut s = PhotonScene::empty("slit", width, height);
         s.room_shell();
-        s.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, 1.0), RED);
-        s.wall_x_with_hole(
+        s.side_wall(1.0, Hole::NONE, RED);
+        s.side_wall(
             0.0,
             Hole {
                 c1: 0.5,
@@ -193,7 +210,7 @@ impl PhotonScene {
             },
             GREEN,
         );
-        s.chamber(-0.6, 0.0, -0.6, 0.3);
+        s.chamber(-0.6, 0.0, -0.6, WHITE, 0.3);
         s
     }
 
@@ -204,15 +221,18 @@ impl PhotonScene {
         s
     }
 
-    /// A chamber on each side, each with its own light; the left hole low and
-    /// near the front, the right one high and near the back. Both lights have
-    /// the same orientation, so the same light-local coordinates aim at
-    /// different places relative to the two holes: a path that switches light
-    /// (the light-choice coordinate crossing 1/2) is almost never visible.
+    /// A chamber on each side, each with its own light and black walls (so
+    /// only photons aimed straight at its hole get out, from the half of the
+    /// light a baffle leaves in view); the hole of the
+    /// x < 0 chamber low and near the front, the other high and near the
+    /// back. Both lights have the same orientation, so the light-local
+    /// coordinates of one hole's paths aim at a wall from the other light:
+    /// the visible paths are two islands of primary sample space, apart in
+    /// the light choice *and* the emission direction.
     pub fn two_slits(width: usize, height: usize, slit: f64) -> PhotonScene {
         let mut s = PhotonScene::empty("two-slits", width, height);
         s.room_shell();
-        s.wall_x_with_hole(
+        s.side_wall(
             0.0,
             Hole {
                 c1: 0.35,
@@ -221,7 +241,7 @@ impl PhotonScene {
             },
             GREEN,
         );
-        s.wall_x_with_hole(
+        s.side_wall(
             1.0,
             Hole {
                 c1: 0.65,
@@ -230,8 +250,15 @@ impl PhotonScene {
             },
             RED,
         );
-        s.chamber(-0.6, 0.0, -0.6, 0.3);
-        s.chamber(1.0, 1.6, 1.6, 0.3);
+        s.chamber(-0.6, 0.0, -0.6, BLACK, 0.3);
+        s.chamber(1.0, 1.6, 1.6, BLACK, 0.3);
+        // A black baffle hanging under each light's centre line: only the
+        // half of the light nearer the room sees the hole, so the islands
+        // also differ in the emission position (the near half of one light
+        // is the far half of the other in light-local coordinates).
+        for x in [-0.3, 1.3] {
+            s.wall(Quad::rect_yz(0.6, 1.0, 0.0, 1.0, x), BLACK);
+        }
         s
     }
 

@@ -54,6 +54,11 @@ pub struct RunOutcome {
     pub share_light0: f64,
     /// Mean luminance of the final estimate over the measurement points.
     pub final_mean: f64,
+    /// Effectively independent visible paths: the visible paths of uniform
+    /// tracing; a chain's iterations / τ of its contribution trace.
+    pub effective_paths: f64,
+    /// Times the chain's current path changed light.
+    pub light_switches: u64,
     pub final_estimate: Vec<Vec3>,
 }
 
@@ -114,6 +119,8 @@ fn run_method(s: &Study, method: Method, keep_estimates: bool, rng: Rng) -> Resu
                 recorded: u.recorded,
                 share_light0: u.visible_light0 as f64 / u.visible.max(1) as f64,
                 final_mean: mean_luminance(&final_estimate),
+                effective_paths: u.visible as f64,
+                light_switches: 0,
                 final_estimate,
             })
         }
@@ -165,6 +172,8 @@ fn run_method(s: &Study, method: Method, keep_estimates: bool, rng: Rng) -> Resu
                 recorded: c.recorded,
                 share_light0: c.on_light0 as f64 / c.iterations.max(1) as f64,
                 final_mean: mean_luminance(&final_estimate),
+                effective_paths: c.trace.ess(),
+                light_switches: c.light_switches,
                 final_estimate,
             })
         }
