@@ -351,7 +351,7 @@ impl Experiment for AdaptivePhoton {
         Params {
             resolution: if quick { 24 } else { 48 },
             radius: 0.05,
-            slit_side: 0.04,
+            slit_side: 0.03,
             two_slits_side: 0.08,
             fixed_thetas: vec![0.01, 0.1, 1.0],
             target_acceptance: photon::TARGET_ACCEPTANCE,
@@ -364,10 +364,10 @@ impl Experiment for AdaptivePhoton {
             image_scale: if quick { 8 } else { 4 },
             speedup_target: 10.0,
             slit: Budget {
-                uniform_paths: if quick { 300_000 } else { 3_000_000 },
-                chain_iterations: if quick { 80_000 } else { 800_000 },
+                uniform_paths: if quick { 1_000_000 } else { 10_000_000 },
+                chain_iterations: if quick { 200_000 } else { 2_000_000 },
                 runs: if quick { 2 } else { 4 },
-                reference_paths: if quick { 6_000_000 } else { 120_000_000 },
+                reference_paths: if quick { 20_000_000 } else { 400_000_000 },
             },
             two_slits: Budget {
                 uniform_paths: if quick { 200_000 } else { 2_000_000 },
@@ -803,14 +803,15 @@ fn scene_section(p: &Params, report: &mut Report, sc: &SceneRun) -> Result<()> {
             "V_c estimate",
             "traced paths that contribute",
             "path traces per recorded photon",
-            "independent visible paths per s",
+            "landing-point ESS per s",
         ],
         &rows,
     );
     report.text(
-        "\"Independent visible paths per s\": for uniform tracing its visible paths; for a chain its \
-         iterations divided by the integrated autocorrelation time τ of the luminance its current path \
-         contributes (Geyer's estimator on the thinned trace) — the chain's effective sample size.",
+        "\"Landing-point ESS per s\": for uniform tracing its visible paths; for a chain its \
+         iterations divided by the integrated autocorrelation time τ of where its current path's light lands \
+         (the luminance-weighted pixel column and row of its contributions, the larger τ of the two; Geyer's \
+         estimator) — the chain's effective sample size.",
     );
     Ok(())
 }
@@ -865,32 +866,45 @@ fn claims(
         },
     );
     report.heading("What limits the speed-up on `slit`");
+    let t_c = common_time(slit);
+    let mse_ratio = (error_at(uni, t_c) / error_at(ada, t_c)).powi(2);
+    let iter_rate = 1.0 / per_iter;
+    // The chain's error at equal time, converted into "independent visible
+    // paths per second" at uniform tracing's exchange rate, and the τ that
+    // would give it.
+    let equivalent = rate(uni) * mse_ratio;
+    let tau_eff = iter_rate / equivalent;
     report.text(&format!(
         "Uniform tracing's visible paths are independent: {u_rate} per second. The chain records a visible \
-         path every iteration, but successive ones are correlated: the integrated autocorrelation time of the \
-         luminance they contribute is τ ≈ {tau} iterations, so it yields {c_rate} independent visible paths per \
-         second — {ratio}× uniform's, which is what the error curves show. Three factors make that number: \
-         (1) 1/V_c = {inv_vc}, the waste uniform tracing pays; (2) cost: a chain iteration takes {per_iter} s \
-         against {per_path} s per uniform path ({cost}×), because it traces a uniform path and, unless that one \
-         is visible, a mutated one, and visible paths bounce longer in the camera room; (3) τ: the mutation \
-         moves every coordinate by ±ξ^(1/θ+1) with one θ for all, and θ must be small (final θ {theta}, \
-         acceptance {acc}) to keep the light's and the hole's coordinates inside the thin visible set, so the \
-         coordinates after the hole, which could move freely, barely move either; the chain re-mixes globally \
-         mainly through replica-exchange jumps, one per 1/V_c iterations. (1)/((2)·(3)) = {pred}. V_c itself, \
-         which scales the whole image, has a relative spread of {vc_spread} across the adaptive runs against a \
-         final rRMSE of {e_a}: not the limit here. A larger gain needs a smaller V_c at the same τ (the gain \
-         grows as 1/V_c), or a mutation that moves the unconstrained coordinates more.",
+         path every iteration ({iter_rate} per second), but successive ones are correlated. At equal time \
+         ({t_c} s) its MSE is {mse_ratio}× smaller than uniform's, i.e. it is worth {equiv} independent visible \
+         paths per second: an effective autocorrelation time of τ ≈ {tau_eff} iterations (where the light of \
+         the current path lands in the image decorrelates faster, τ ≈ {tau} — presumably the bright direct patch, which \
+         dominates the error, moves slowest). The factors: (1) 1/V_c = {inv_vc}, the waste uniform tracing pays; \
+         (2) cost: a chain iteration takes {per_iter} s against {per_path} s per uniform path ({cost}×): it \
+         traces a uniform path and, unless that one is visible, a mutated one, and visible paths bounce on in the \
+         camera room while most uniform paths die on the chamber's black walls; (3) τ: the mutation moves every \
+         coordinate independently by ±ξ^(1/θ+1) with one θ for all, and θ must stay small (final θ {theta}, \
+         acceptance {acc}) to keep the emission coordinates inside the small visible window, so the coordinates \
+         after the hole, which could move freely, move little too; replica exchange re-starts the chain once per \
+         1/V_c iterations. (1)/((2)·τ) = {pred}. V_c, which scales the whole image, has a relative spread of \
+         {vc_spread} across the adaptive runs against a final rRMSE of {e_a}: not the limit here. The gain grows \
+         as 1/V_c at a given τ; with the paper's per-coordinate mutation the cost factor and τ leave it short of \
+         10× at this V_c.",
         u_rate = num(rate(uni)),
+        iter_rate = num(iter_rate),
+        t_c = num(t_c),
+        mse_ratio = num(mse_ratio),
+        equiv = num(equivalent),
+        tau_eff = num(tau_eff),
         tau = num(tau),
-        c_rate = num(rate(ada)),
-        ratio = num(rate(ada) / rate(uni)),
         inv_vc = num(1.0 / slit.reference.vc()),
         per_iter = num(per_iter),
         per_path = num(per_path),
         cost = num(per_iter / per_path),
         theta = num(ada.mean_of(|r| r.chain.last().map_or(f64::NAN, |c| c.theta))),
         acc = num(ada.mean_of(|r| r.chain.last().map_or(f64::NAN, |c| c.acceptance))),
-        pred = num(1.0 / slit.reference.vc() / (per_iter / per_path) / tau),
+        pred = num(1.0 / slit.reference.vc() / (per_iter / per_path) / tau_eff),
         vc_spread = num(vc_spread),
         e_a = num(ada.curve.last().error),
     ));
@@ -898,10 +912,10 @@ fn claims(
         "slit_speedup",
         serde_json::json!({
             "factor": factor,
-            "tau_iterations": tau,
+            "tau_effective_iterations": tau_eff,
+            "tau_landing_point_iterations": tau,
+            "mse_ratio_at_equal_time": mse_ratio,
             "cost_per_iteration_over_uniform_path": per_iter / per_path,
-            "independent_visible_paths_per_s_ratio": rate(ada) / rate(uni),
-            "predicted_gain": 1.0 / slit.reference.vc() / (per_iter / per_path) / tau,
         }),
     );
 

@@ -58,6 +58,7 @@ fn wrap_around_never_yields_one() {
 
 /// Like a photon path that must pass a hole: V(u) = 1 iff two of six
 /// coordinates lie in [0, 0.05); the other four are free.
+#[allow(clippy::ptr_arg)] // the engine's Target<S> is Fn(&S) with S = Vec<f64>
 fn box_target(u: &Vec<f64>) -> f64 {
     (u[0] < 0.05 && u[1] < 0.05) as u8 as f64
 }
@@ -94,7 +95,7 @@ fn adaptation_converges_near_target_acceptance() {
     // Without adaptation (θ stuck at its start 1) the same test fails.
     let (a1, _, _) = acceptance_after(PrimaryMutation::new(Theta::Fixed(1.0)), steps);
     assert!((a1 - 0.234).abs() > 0.1, "fixed θ = 1: acceptance {a1}");
-    assert!(<PrimaryMutation as Mutation<Vec<f64>>>::SYMMETRIC);
+    const { assert!(<PrimaryMutation as Mutation<Vec<f64>>>::SYMMETRIC) };
 }
 
 fn open_scene() -> (PhotonScene, MeasurementGrid) {

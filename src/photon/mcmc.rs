@@ -25,7 +25,7 @@ use crate::rng::Rng;
 use crate::stats::{ErrorPoint, Trace};
 
 /// Values kept of the chain's autocorrelation trace (thinned beyond).
-const TRACE_CAPACITY: usize = 1 << 15;
+const TRACE_CAPACITY: usize = 1 << 19;
 
 use super::grid::MeasurementGrid;
 use super::scene::PhotonScene;
@@ -152,9 +152,11 @@ struct Path {
     u: Vec<f64>,
     contribs: Vec<Contribution>,
     info: PathInfo,
-    /// Σ luminance of the contributions (the scalar whose autocorrelation
-    /// measures how fast the chain forgets).
-    lum: f64,
+    /// Luminance-weighted mean pixel column and row of the contributions:
+    /// where the path's light lands, whose autocorrelation measures how fast
+    /// the chain forgets (the total luminance would not: every visible
+    /// photon carries about the same flux).
+    centroid: (f64, f64),
 }
 
 impl Path {
@@ -163,7 +165,7 @@ impl Path {
             u: Vec::with_capacity(MAX_DIM),
             contribs: Vec::with_capacity(256),
             info: PathInfo::default(),
-            lum: 0.0,
+            centroid: (0.0, 0.0),
         }
     }
     /// Trace the stored u (creating coordinates it lacks) and keep only the
@@ -178,7 +180,18 @@ impl Path {
         };
         self.info = trace(scene, grid, &mut c, |j, v| contribs.push((j, v)));
         self.u.truncate(self.info.dims);
-        self.lum = self.contribs.iter().map(|&(_, v)| super::lum(v)).sum();
+        let (mut w, mut cx, mut cy) = (0.0, 0.0, 0.0);
+        for &(j, v) in &self.contribs {
+            let (y, px) = (super::lum(v), grid.points[j as usize].pixel);
+            w += y;
+            cx += y * (px % grid.width) as f64;
+            cy += y * (px / grid.width) as f64;
+        }
+        self.centroid = if w > 0.0 {
+            (cx / w, cy / w)
+        } else {
+            (0.0, 0.0)
+        };
     }
 }
 
@@ -319,10 +332,10 @@ pub struct VisibilityChain<'s> {
     /// previous iteration's.
     pub light_switches: u64,
     last_light: usize,
-    /// Σ luminance of the current path's contributions, per iteration
-    /// (thinned): its ESS is the chain's number of effectively independent
-    /// visible paths.
-    pub trace: Trace,
+    /// Where the current path's light lands (pixel column and row), per
+    /// iteration (thinned): the smaller ESS of the two is the chain's number
+    /// of effectively independent visible paths.
+    pub trace: (Trace, Trace),
     /// Seconds spent finding the visible start.
     pub start_seconds: f64,
 }
@@ -376,7 +389,7 @@ impl<'s> VisibilityChain<'s> {
             on_light0: 0,
             light_switches: 0,
             last_light,
-            trace: Trace::new(TRACE_CAPACITY),
+            trace: (Trace::new(TRACE_CAPACITY), Trace::new(TRACE_CAPACITY)),
             start_seconds: start.elapsed().as_secs_f64(),
         })
     }
@@ -389,6 +402,12 @@ impl<'s> VisibilityChain<'s> {
     /// Path traces so far (start search, uniform chain and mutations).
     pub fn paths_traced(&self) -> u64 {
         self.uniform_samples + self.mutation.mutations
+    }
+
+    /// Effectively independent visible paths: the smaller ESS of the two
+    /// centroid traces.
+    pub fn effective_paths(&self) -> f64 {
+        self.trace.0.ess().min(self.trace.1.ess())
     }
 
     /// Traced paths that were visible.
@@ -435,7 +454,8 @@ impl<'s> VisibilityChain<'s> {
             self.light_switches += (light != self.last_light) as u64;
             self.last_light = light;
             self.on_light0 += (light == 0) as u64;
-            self.trace.push(self.current.lum);
+            self.trace.0.push(self.current.centroid.0);
+            self.trace.1.push(self.current.centroid.1);
             self.iterations += 1;
         }
     }

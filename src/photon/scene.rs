@@ -8,8 +8,8 @@
 //! the light is:
 //! - `open`: on the room's own ceiling, so nearly every photon path lands on a
 //!   surface the camera sees (V_c near 1);
-//! - `slit`: in a closed chamber beside the room, whose only opening into it
-//!   is a small square hole in the dividing wall (V_c ~ 1e-3);
+//! - `slit`: in a closed black chamber beside the room, whose only opening
+//!   into it is a small square hole in the dividing wall (V_c ~ 1e-4–1e-3);
 //! - `two-slits`: a black chamber on each side, each with its own light and
 //!   its own hole at a different place, so the visible paths form two islands
 //!   in primary sample space (which light, and where its photons go);
@@ -27,6 +27,10 @@ const WHITE: Vec3 = Vec3::new(0.65, 0.65, 0.65);
 const RED: Vec3 = Vec3::new(0.63, 0.065, 0.05);
 const GREEN: Vec3 = Vec3::new(0.14, 0.45, 0.09);
 const BLACK: Vec3 = Vec3::ZERO;
+/// Side of the small lamp of `slit`: nearly a point, so the visible set is
+/// mostly a window of emission directions, not a thin sheet coupling the
+/// emission point with the direction.
+const SLIT_LAMP: f64 = 0.05;
 /// The camera room spans `z ∈ [FRONT, 1]`; the camera stands in it near the
 /// front wall and sees the part `z ≳ 0`, so paths are not lost through an
 /// open front.
@@ -193,10 +197,11 @@ impl PhotonScene {
         s
     }
 
-    /// The light in a closed white chamber beside the room (x < 0), reaching
+    /// The light in a closed black chamber beside the room (x < 0), reaching
     /// it only through a square hole of side `slit` centred at mid-height in
-    /// the green dividing wall `x = 0`; photons may bounce in the chamber
-    /// before they find the hole.
+    /// the green dividing wall `x = 0`: only photons emitted straight at the
+    /// hole get in (a pinhole image of the light on the floor, then indirect
+    /// light in the room).
     pub fn slit(width: usize, height: usize, slit: f64) -> PhotonScene {
         let mut s = PhotonScene::empty("slit", width, height);
         s.room_shell();
@@ -210,7 +215,7 @@ impl PhotonScene {
             },
             GREEN,
         );
-        s.chamber(-0.6, 0.0, -0.6, WHITE, 0.3);
+        s.chamber(-0.6, 0.0, -0.6, BLACK, SLIT_LAMP);
         s
     }
 

@@ -172,7 +172,7 @@ fn run_method(s: &Study, method: Method, keep_estimates: bool, rng: Rng) -> Resu
                 recorded: c.recorded,
                 share_light0: c.on_light0 as f64 / c.iterations.max(1) as f64,
                 final_mean: mean_luminance(&final_estimate),
-                effective_paths: c.trace.ess(),
+                effective_paths: c.effective_paths(),
                 light_switches: c.light_switches,
                 final_estimate,
             })
