@@ -3,6 +3,7 @@
 
 use crate::experiment::{Entry, entry};
 
+pub mod adaptive_photon;
 pub mod ergodicity;
 pub mod exponential_mutation;
 pub mod integration;
@@ -20,6 +21,7 @@ pub fn all() -> Vec<Entry> {
         entry::<startup_bias::StartupBias>(),
         entry::<motion_blur::MotionBlur>(),
         entry::<exponential_mutation::ExponentialMutation>(),
+        entry::<adaptive_photon::AdaptivePhoton>(),
         entry::<stability::Stability>(),
     ]
 }
