@@ -583,7 +583,8 @@ impl Experiment for AdaptivePhoton {
         // --- Verdicts.
         claims(p, report, &slit, &two, &open, &vc_rows)?;
         match closed_result {
-            Err(Error::BadInput(msg)) => report.claim(
+            // Timed: the evidence quotes the seconds it took.
+            Err(Error::BadInput(msg)) => report.timed_claim(
                 "V_c = 0 is a clear error in bounded time, not an endless loop",
                 true,
                 format!(
@@ -592,7 +593,7 @@ impl Experiment for AdaptivePhoton {
                 ),
             ),
             Err(e) => return Err(e),
-            Ok(_) => report.claim(
+            Ok(_) => report.timed_claim(
                 "V_c = 0 is a clear error in bounded time, not an endless loop",
                 false,
                 "the closed scene produced a visible path",

@@ -13,8 +13,8 @@ pub struct Claim {
     pub claim: String,
     pub holds: bool,
     pub evidence: String,
-    /// The verdict rests on wall-clock times, so it may differ between runs
-    /// and thread counts of the same seed (everything else may not).
+    /// The verdict or its evidence rests on wall-clock times, so it may differ
+    /// between runs and thread counts of the same seed (nothing else may).
     pub wall_clock: bool,
 }
 
@@ -84,7 +84,7 @@ impl Report {
         self.push_claim(claim.into(), holds, evidence.into(), false);
     }
 
-    /// A claim whose verdict rests on measured run times.
+    /// A claim whose verdict or evidence rests on measured run times.
     pub fn timed_claim(
         &mut self,
         claim: impl Into<String>,
