@@ -115,11 +115,11 @@ impl Experiment for MutateMix {
             panel_bins: 50,
             mix_uniform: 0.1,
             walk_width: 0.1,
-            runs: if quick { 24 } else { 200 },
+            runs: if quick { 24 } else { 100 },
             mutations: if quick { 100_000 } else { 10_000_000 },
             error_bins: 100,
             sweep: vec![0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 0.9, 1.0],
-            sweep_runs: if quick { 16 } else { 64 },
+            sweep_runs: if quick { 16 } else { 32 },
             ess_mutations: if quick { 100_000 } else { 1_000_000 },
         }
     }
