@@ -6,22 +6,24 @@
 //! the mutation should be robust to the choice of its range (slide 44).
 //!
 //! Same scene, reference, regions, budgets and measurements as `motion-blur`
-//! (whose helpers this file uses). Three sweeps, all at the same total number
-//! of samples: the fixed-size perturbation of slide 41 over a range of sizes
-//! `s`; the exponential mutation over windows of fixed ratio centred
-//! (geometrically) on the same sizes `s`; and the exponential mutation with
-//! its window centred on the slide-41 size and the ratio rmax/rmin varied
-//! from 1 (a fixed radius) to 10⁶. Time steps follow the pixel steps along
+//! (the shared `[setup]` is `crate::image_setup::ImageSetup`; tables, curves
+//! and JSON use motion-blur's helpers). Three sweeps, all at the same total
+//! number of samples: the fixed-size perturbation of slide 41 over a range
+//! of sizes `s`; the exponential mutation over windows of fixed ratio
+//! centred (geometrically) on the same sizes `s`; and the exponential
+//! mutation with its window centred on the slide-41 size and the ratio
+//! rmax/rmin varied from 1 (a fixed radius) to 10⁶. Time steps follow the pixel steps along
 //! slide 43's path (`image_mlt::time_step_for`), capped at the shutter 1.
 
 use serde::{Deserialize, Serialize};
 
 use super::motion_blur::{
-    BRIGHT, DIM, RMSE, ROW_HEADERS, result_json, row, series, stratified_spps, study,
+    BRIGHT, DIM, RMSE, ROW_HEADERS, result_json, row, series, stratified_spps,
 };
 use crate::error::{Result, ensure};
 use crate::experiment::{Ctx, Experiment, Validate};
 use crate::image_mlt::{ExpScale, Local, Method, Strategy, time_step_for};
+use crate::image_setup::ImageSetup;
 use crate::plot::{Line, LineChart};
 use crate::report::{Report, num};
 
@@ -30,22 +32,9 @@ pub struct ExponentialMutation;
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
-    /// Film width in pixels.
-    pub width: usize,
-    /// Film height in pixels.
-    pub height: usize,
-    /// Pixel filter h_j: 0 = box, > 0 = tent of this radius in pixels.
-    pub filter_radius: f64,
-    /// Samples per pixel of the stratified reference image.
-    pub reference_spp: usize,
-    /// Samples per pixel of every comparison (curves run to twice as many).
-    pub spp: usize,
-    /// Independent Metropolis chains.
-    pub chains: usize,
-    /// Stratified samples per pixel for b = ∫Y and the start-up (slide 37).
-    pub startup_spp: usize,
-    /// Probability of the "completely new (u, v, t)" mutation.
-    pub p_new: f64,
+    /// The `[setup]` table shared by both image experiments: film, filter,
+    /// budgets, start-up, p_new, region threshold, exposure, checkpoints.
+    pub setup: ImageSetup,
     /// The exponential mutation's radius range in pixels (default: slide
     /// 43's two pixel steps)…
     pub rmin: f64,
@@ -63,55 +52,11 @@ pub struct Params {
     pub centred_ratio: f64,
     /// Ratios rmax/rmin of the ratio sweep, centred on `fixed_du`.
     pub ratios: Vec<f64>,
-    /// Luminance threshold of the moving-object mask (see `motion-blur`).
-    pub bright_threshold: f64,
-    /// PNG exposure: radiance × exposure, clamped to [0, 1], sRGB.
-    pub exposure: f64,
-    /// Error maps: |Y − Y_ref| at which the colour map saturates.
-    pub error_map_max: f64,
-    /// Checkpoints per factor of ten of camera samples.
-    pub per_decade: usize,
 }
 
 impl Validate for Params {
     fn validate(&self) -> Result<()> {
-        ensure((8..=4096).contains(&self.width), || {
-            format!("width must be in 8..=4096, got {}", self.width)
-        })?;
-        ensure((8..=4096).contains(&self.height), || {
-            format!("height must be in 8..=4096, got {}", self.height)
-        })?;
-        ensure(
-            self.filter_radius >= 0.0 && self.filter_radius <= 8.0,
-            || {
-                format!(
-                    "filter_radius must be 0 (box) or a tent radius in (0, 8], got {}",
-                    self.filter_radius
-                )
-            },
-        )?;
-        ensure(self.spp >= 2 && self.spp <= 65_536, || {
-            format!("spp must be in 2..=65536, got {}", self.spp)
-        })?;
-        ensure(self.reference_spp >= 4 * self.spp, || {
-            format!(
-                "reference_spp must be >= 4·spp = {}, got {}",
-                4 * self.spp,
-                self.reference_spp
-            )
-        })?;
-        ensure((1..=4096).contains(&self.chains), || {
-            format!("chains must be in 1..=4096, got {}", self.chains)
-        })?;
-        ensure(self.startup_spp >= 1 && self.startup_spp < self.spp, || {
-            format!(
-                "startup_spp must be in 1..spp = {}, got {}",
-                self.spp, self.startup_spp
-            )
-        })?;
-        ensure((0.0..=1.0).contains(&self.p_new), || {
-            format!("p_new must be a probability in [0, 1], got {}", self.p_new)
-        })?;
+        self.setup.validate()?;
         ExpScale::new(self.rmin, self.rmax, self.tmin, self.tmax)
             .map_err(crate::error::Error::bad)?;
         for (k, v) in [("fixed_du", self.fixed_du), ("fixed_dt", self.fixed_dt)] {
@@ -139,18 +84,7 @@ impl Validate for Params {
                 format!("ratios must be in [1, 1e12], got {r}")
             })?;
         }
-        for (k, v) in [
-            ("bright_threshold", self.bright_threshold),
-            ("exposure", self.exposure),
-            ("error_map_max", self.error_map_max),
-        ] {
-            ensure(v > 0.0 && v.is_finite(), || {
-                format!("{k} must be > 0 and finite, got {v}")
-            })?;
-        }
-        ensure((1..=20).contains(&self.per_decade), || {
-            format!("per_decade must be in 1..=20, got {}", self.per_decade)
-        })
+        Ok(())
     }
 }
 
@@ -170,14 +104,7 @@ impl Experiment for ExponentialMutation {
 
     fn params(quick: bool) -> Params {
         Params {
-            width: if quick { 96 } else { 192 },
-            height: if quick { 64 } else { 128 },
-            filter_radius: 1.0,
-            reference_spp: if quick { 1024 } else { 8192 },
-            spp: if quick { 16 } else { 64 },
-            chains: 32,
-            startup_spp: if quick { 4 } else { 8 },
-            p_new: 0.1,
+            setup: ImageSetup::defaults(quick),
             rmin: 0.5,
             rmax: 80.0,
             tmin: 0.001,
@@ -187,36 +114,21 @@ impl Experiment for ExponentialMutation {
             sizes: vec![0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 80.0],
             centred_ratio: 160.0,
             ratios: vec![1.0, 4.0, 16.0, 160.0, 1e3, 1e4, 1e6],
-            bright_threshold: 0.01,
-            exposure: 1.0,
-            error_map_max: 0.25,
-            per_decade: 4,
         }
     }
 
     fn run(p: &Params, ctx: &Ctx, report: &mut Report) -> Result<()> {
-        let (study, _) = study(
-            ctx,
-            p.width,
-            p.height,
-            p.filter_radius,
-            p.reference_spp,
-            p.spp,
-            p.chains,
-            p.startup_spp,
-            p.bright_threshold,
-            p.per_decade,
-        )?;
+        let (study, _) = p.setup.study(ctx)?;
         let scene = &study.scene;
         let eq = study.equal;
         let bar = ctx.progress(
             3 + 2 * p.sizes.len() as u64 + p.ratios.len() as u64,
             Self::NAME,
         );
-        let strat = study.stratified(&stratified_spps(p.spp), ctx.seed_for("stratified"));
+        let strat = study.stratified(&stratified_spps(p.setup.spp), ctx.seed_for("stratified"));
         bar.inc(1);
-        let fixed = |du: f64, dt: f64| Strategy::new(scene, p.p_new, Local::Fixed { du, dt });
-        let expo = |e: ExpScale| Strategy::new(scene, p.p_new, Local::Exp(e));
+        let fixed = |du: f64, dt: f64| Strategy::new(scene, p.setup.p_new, Local::Fixed { du, dt });
+        let expo = |e: ExpScale| Strategy::new(scene, p.setup.p_new, Local::Exp(e));
         let scale =
             ExpScale::new(p.rmin, p.rmax, p.tmin, p.tmax).map_err(crate::error::Error::bad)?;
         let exp_name = format!(
@@ -266,11 +178,11 @@ impl Experiment for ExponentialMutation {
 
         // --- Images.
         let dir = report.dir().to_path_buf();
-        let emax = p.error_map_max;
-        let img_ref = study.save_image(&dir, "reference", &study.reference, p.exposure)?;
-        let img_strat = study.save_image(&dir, "stratified", &strat.film, p.exposure)?;
-        let img_fix = study.save_image(&dir, "fixed", &fix.film, p.exposure)?;
-        let img_exp = study.save_image(&dir, "exponential", &exp.film, p.exposure)?;
+        let emax = p.setup.error_map_max;
+        let img_ref = study.save_image(&dir, "reference", &study.reference, p.setup.exposure)?;
+        let img_strat = study.save_image(&dir, "stratified", &strat.film, p.setup.exposure)?;
+        let img_fix = study.save_image(&dir, "fixed", &fix.film, p.setup.exposure)?;
+        let img_exp = study.save_image(&dir, "exponential", &exp.film, p.setup.exposure)?;
         let err_strat = study.save_error_map(&dir, "error_stratified", &strat.film, emax)?;
         let err_fix = study.save_error_map(&dir, "error_fixed", &fix.film, emax)?;
         let err_exp = study.save_error_map(&dir, "error_exponential", &exp.film, emax)?;
@@ -324,7 +236,7 @@ impl Experiment for ExponentialMutation {
         );
         let strat_e = strat.at_samples(eq).1;
         let fig_sweep = LineChart::new(
-            format!("RMSE at {} spp-equivalent vs mutation size", p.spp),
+            format!("RMSE at {} spp-equivalent vs mutation size", p.setup.spp),
             "size s (px): fixed ±s, or exponential window centred on s",
             "whole-image RMSE",
         )
@@ -396,12 +308,15 @@ impl Experiment for ExponentialMutation {
              Exponential mutation: (du, dv) = r(sin θ, cos θ), r = rmax·e^(−ln(rmax/rmin)ξ), θ = 2πξ', \
              dt = ±tmax·e^(−ln(tmax/tmin)ξ''), all symmetric; proposals leaving Ω are rejected (L = 0 there). \
              Images: exposure {} (radiance × {}, clamped, sRGB); error maps |Y − Y_ref| from 0 (black) to ≥ {emax} (pale yellow).",
-            p.reference_spp, p.spp, eq, p.startup_spp, p.chains, p.p_new, p.exposure, p.exposure
+            p.setup.reference_spp, p.setup.spp, eq, p.setup.startup_spp, p.setup.chains, p.setup.p_new, p.setup.exposure, p.setup.exposure
         ));
         report.heading("Images at the same total number of samples");
         report.figures_side_by_side(&[
-            (img_ref, format!("reference ({} spp)", p.reference_spp)),
-            (img_strat, format!("stratified, {} spp", p.spp)),
+            (
+                img_ref,
+                format!("reference ({} spp)", p.setup.reference_spp),
+            ),
+            (img_strat, format!("stratified, {} spp", p.setup.spp)),
             (img_fix, fix.name.clone()),
             (img_exp, exp_name.clone()),
         ]);

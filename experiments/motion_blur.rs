@@ -21,38 +21,19 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, ensure};
 use crate::experiment::{Ctx, Experiment, Validate};
-use crate::image_mlt::{
-    ImageStudy, Local, Method, Metrics, MltSettings, Regions, Strategy, filter_from_radius,
-    reference_image, time_step_for,
-};
+use crate::image_mlt::{Local, Method, Metrics, Strategy, time_step_for};
+use crate::image_setup::ImageSetup;
 use crate::plot::{Line, LineChart};
-use crate::render::Scene;
 use crate::report::{Report, num};
-use crate::stats::checkpoints;
 
 pub struct MotionBlur;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
-    /// Film width in pixels (the default scene is framed for 3:2).
-    pub width: usize,
-    /// Film height in pixels.
-    pub height: usize,
-    /// Pixel filter h_j: 0 = box, > 0 = tent of this radius in pixels.
-    pub filter_radius: f64,
-    /// Samples per pixel of the stratified reference image.
-    pub reference_spp: usize,
-    /// Samples per pixel of the equal-samples comparison (slide 42); the
-    /// curves run to twice as many, so equal run time can be interpolated.
-    pub spp: usize,
-    /// Independent Metropolis chains (results do not depend on the threads).
-    pub chains: usize,
-    /// Stratified samples per pixel estimating b = ∫Y and proposing the
-    /// start states (slide 37); part of Metropolis's sample budget.
-    pub startup_spp: usize,
-    /// Probability of the "completely new (u, v, t)" mutation.
-    pub p_new: f64,
+    /// The `[setup]` table shared by both image experiments: film, filter,
+    /// budgets, start-up, p_new, region threshold, exposure, checkpoints.
+    pub setup: ImageSetup,
     /// Slide 41's perturbation: u and v by up to ± du pixels…
     pub du: f64,
     /// …and t by up to ± dt.
@@ -66,59 +47,14 @@ pub struct Params {
     /// Pixel steps of the sweep; each with time step `time_step_for(du)`,
     /// the geometric path through slide 43's two settings.
     pub sweep_du: Vec<f64>,
-    /// Luminance above which a pixel of a render of the moving objects
-    /// alone counts as reached by them (the "bright" region, see
-    /// `Regions::moving`); the other lit pixels are the "dim" region.
-    pub bright_threshold: f64,
-    /// PNG exposure: radiance × exposure, clamped to [0, 1], sRGB.
-    pub exposure: f64,
-    /// Second, brighter exposure that shows the dim floor's noise.
+    /// Second, brighter exposure than `setup.exposure` that shows the dim
+    /// floor's noise.
     pub dim_exposure: f64,
-    /// Error maps: |Y − Y_ref| at which the colour map saturates.
-    pub error_map_max: f64,
-    /// Checkpoints per factor of ten of camera samples.
-    pub per_decade: usize,
 }
 
 impl Validate for Params {
     fn validate(&self) -> Result<()> {
-        ensure((8..=4096).contains(&self.width), || {
-            format!("width must be in 8..=4096, got {}", self.width)
-        })?;
-        ensure((8..=4096).contains(&self.height), || {
-            format!("height must be in 8..=4096, got {}", self.height)
-        })?;
-        ensure(
-            self.filter_radius >= 0.0 && self.filter_radius <= 8.0,
-            || {
-                format!(
-                    "filter_radius must be 0 (box) or a tent radius in (0, 8], got {}",
-                    self.filter_radius
-                )
-            },
-        )?;
-        ensure(self.spp >= 2 && self.spp <= 65_536, || {
-            format!("spp must be in 2..=65536, got {}", self.spp)
-        })?;
-        ensure(self.reference_spp >= 4 * self.spp, || {
-            format!(
-                "reference_spp must be >= 4·spp = {}, got {}",
-                4 * self.spp,
-                self.reference_spp
-            )
-        })?;
-        ensure((1..=4096).contains(&self.chains), || {
-            format!("chains must be in 1..=4096, got {}", self.chains)
-        })?;
-        ensure(self.startup_spp >= 1 && self.startup_spp < self.spp, || {
-            format!(
-                "startup_spp must be in 1..spp = {}, got {}",
-                self.spp, self.startup_spp
-            )
-        })?;
-        ensure((0.0..=1.0).contains(&self.p_new), || {
-            format!("p_new must be a probability in [0, 1], got {}", self.p_new)
-        })?;
+        self.setup.validate()?;
         for (k, v) in [
             ("du", self.du),
             ("dt", self.dt),
@@ -126,6 +62,7 @@ impl Validate for Params {
             ("big_dt", self.big_dt),
             ("small_du", self.small_du),
             ("small_dt", self.small_dt),
+            ("dim_exposure", self.dim_exposure),
         ] {
             ensure(v > 0.0 && v.is_finite(), || {
                 format!("{k} must be > 0 and finite, got {v}")
@@ -139,24 +76,7 @@ impl Validate for Params {
                 format!("sweep_du values must be > 0 and finite, got {d}")
             })?;
         }
-        ensure(self.bright_threshold > 0.0, || {
-            format!(
-                "bright_threshold must be > 0, got {}",
-                self.bright_threshold
-            )
-        })?;
-        for (k, v) in [
-            ("exposure", self.exposure),
-            ("dim_exposure", self.dim_exposure),
-            ("error_map_max", self.error_map_max),
-        ] {
-            ensure(v > 0.0 && v.is_finite(), || {
-                format!("{k} must be > 0 and finite, got {v}")
-            })?;
-        }
-        ensure((1..=20).contains(&self.per_decade), || {
-            format!("per_decade must be in 1..=20, got {}", self.per_decade)
-        })
+        Ok(())
     }
 }
 
@@ -165,62 +85,6 @@ pub const RMSE: fn(&Metrics) -> f64 = |m| m.rmse;
 pub const REL_MSE: fn(&Metrics) -> f64 = |m| m.rel_mse;
 pub const BRIGHT: fn(&Metrics) -> f64 = |m| m.rmse_bright;
 pub const DIM: fn(&Metrics) -> f64 = |m| m.rmse_dim;
-
-/// The scene, reference, regions and checkpoints shared by `motion-blur` and
-/// `exponential-mutation`.
-#[allow(clippy::too_many_arguments)]
-pub fn study(
-    ctx: &Ctx,
-    width: usize,
-    height: usize,
-    filter_radius: f64,
-    reference_spp: usize,
-    spp: usize,
-    chains: usize,
-    startup_spp: usize,
-    bright_threshold: f64,
-    per_decade: usize,
-) -> Result<(ImageStudy, f64)> {
-    let scene = Scene::default_motion_blur(width, height);
-    let filter = filter_from_radius(filter_radius);
-    // The reference seed does not depend on the experiment, so both
-    // experiments share one cached image.
-    let (reference, seconds) = reference_image(
-        "motion-blur",
-        &scene,
-        reference_spp,
-        filter,
-        crate::rng::derive_seed(ctx.seed, 0x7e7e),
-    )?;
-    let regions = Regions::moving(
-        &scene,
-        &reference,
-        16,
-        bright_threshold,
-        crate::rng::derive_seed(ctx.seed, 0x7e7f),
-    );
-    let px = (width * height) as u64;
-    let equal = spp as u64 * px;
-    let mut marks = checkpoints(px * (startup_spp as u64 + 1), 2 * equal, per_decade);
-    marks.push(equal);
-    marks.sort_unstable();
-    marks.dedup();
-    Ok((
-        ImageStudy {
-            scene,
-            reference,
-            regions,
-            settings: MltSettings {
-                chains,
-                startup_spp,
-                filter,
-            },
-            marks,
-            equal,
-        },
-        seconds,
-    ))
-}
 
 /// Stratified spp 1, 2, 4, … up to 2·spp, always including spp.
 pub fn stratified_spps(spp: usize) -> Vec<usize> {
@@ -297,14 +161,7 @@ impl Experiment for MotionBlur {
 
     fn params(quick: bool) -> Params {
         Params {
-            width: if quick { 96 } else { 192 },
-            height: if quick { 64 } else { 128 },
-            filter_radius: 1.0,
-            reference_spp: if quick { 1024 } else { 8192 },
-            spp: if quick { 16 } else { 64 },
-            chains: 32,
-            startup_spp: if quick { 4 } else { 8 },
-            p_new: 0.1,
+            setup: ImageSetup::defaults(quick),
             du: 8.0,
             dt: 0.01,
             big_du: 80.0,
@@ -312,35 +169,20 @@ impl Experiment for MotionBlur {
             small_du: 0.5,
             small_dt: 0.001,
             sweep_du: vec![0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 80.0],
-            bright_threshold: 0.01,
-            exposure: 1.0,
             dim_exposure: 12.0,
-            error_map_max: 0.25,
-            per_decade: 4,
         }
     }
 
     fn run(p: &Params, ctx: &Ctx, report: &mut Report) -> Result<()> {
-        let (study, ref_seconds) = study(
-            ctx,
-            p.width,
-            p.height,
-            p.filter_radius,
-            p.reference_spp,
-            p.spp,
-            p.chains,
-            p.startup_spp,
-            p.bright_threshold,
-            p.per_decade,
-        )?;
+        let (study, ref_seconds) = p.setup.study(ctx)?;
         let scene = &study.scene;
-        let px = (p.width * p.height) as u64;
+        let px = p.setup.pixels();
         let bar = ctx.progress(4 + p.sweep_du.len() as u64, Self::NAME);
 
         // --- Slide 42: stratified vs Metropolis (slide 41's mutations).
-        let strat = study.stratified(&stratified_spps(p.spp), ctx.seed_for("stratified"));
+        let strat = study.stratified(&stratified_spps(p.setup.spp), ctx.seed_for("stratified"));
         bar.inc(1);
-        let fixed = |du: f64, dt: f64| Strategy::new(scene, p.p_new, Local::Fixed { du, dt });
+        let fixed = |du: f64, dt: f64| Strategy::new(scene, p.setup.p_new, Local::Fixed { du, dt });
         let mlt_name = format!("Metropolis ±{} px ±{} t", p.du, p.dt);
         let mlt = study.metropolis(&mlt_name, &fixed(p.du, p.dt), ctx.seed_for("metropolis"))?;
         bar.inc(1);
@@ -372,17 +214,18 @@ impl Experiment for MotionBlur {
 
         // --- Images.
         let dir = report.dir().to_path_buf();
-        let emax = p.error_map_max;
-        let img_ref = study.save_image(&dir, "reference", &study.reference, p.exposure)?;
-        let img_strat = study.save_image(&dir, "stratified", &strat.film, p.exposure)?;
-        let img_mlt = study.save_image(&dir, "metropolis", &mlt.film, p.exposure)?;
+        let emax = p.setup.error_map_max;
+        let img_ref = study.save_image(&dir, "reference", &study.reference, p.setup.exposure)?;
+        let img_strat = study.save_image(&dir, "stratified", &strat.film, p.setup.exposure)?;
+        let img_mlt = study.save_image(&dir, "metropolis", &mlt.film, p.setup.exposure)?;
         let dim_ref = study.save_image(&dir, "reference_dim", &study.reference, p.dim_exposure)?;
         let dim_strat = study.save_image(&dir, "stratified_dim", &strat.film, p.dim_exposure)?;
         let dim_mlt = study.save_image(&dir, "metropolis_dim", &mlt.film, p.dim_exposure)?;
         let err_strat = study.save_error_map(&dir, "error_stratified", &strat.film, emax)?;
         let err_mlt = study.save_error_map(&dir, "error_metropolis", &mlt.film, emax)?;
-        let img_big = study.save_image(&dir, "metropolis_big", &big.film, p.exposure)?;
-        let img_small = study.save_image(&dir, "metropolis_small", &small.film, p.exposure)?;
+        let img_big = study.save_image(&dir, "metropolis_big", &big.film, p.setup.exposure)?;
+        let img_small =
+            study.save_image(&dir, "metropolis_small", &small.film, p.setup.exposure)?;
         let err_big = study.save_error_map(&dir, "error_big", &big.film, emax)?;
         let err_small = study.save_error_map(&dir, "error_small", &small.film, emax)?;
         study.save_exr(&dir, "reference", &study.reference)?;
@@ -451,7 +294,7 @@ impl Experiment for MotionBlur {
             sweep.iter().map(|(du, _, m)| (*du, m.rate_of(1))).collect();
         let strat_e = strat.at_samples(study.equal).1;
         let fig_sweep = LineChart::new(
-            format!("Step-size sweep: RMSE at {} spp-equivalent", p.spp),
+            format!("Step-size sweep: RMSE at {} spp-equivalent", p.setup.spp),
             "perturbation size du (pixels; dt on slide 43's path)",
             "RMSE of pixel luminance",
         )
@@ -501,7 +344,7 @@ impl Experiment for MotionBlur {
         report.result(
             "regions",
             serde_json::json!({
-                "bright_threshold": p.bright_threshold,
+                "bright_threshold": p.setup.bright_threshold,
                 "bright_pixels": study.regions.bright_pixels(),
                 "dim_pixels": study.regions.dim_pixels(),
                 "pixels": px,
@@ -521,30 +364,33 @@ impl Experiment for MotionBlur {
              Images: exposure {ex} (radiance × {ex}, clamped, sRGB), {ex2} for the dim views; error maps show \
              |Y − Y_ref| from 0 (black) to ≥ {emax} (pale yellow). HDR copies: `reference.exr`, \
              `stratified.exr`, `metropolis.exr`.",
-            w = p.width,
-            h = p.height,
-            filter = if p.filter_radius > 0.0 { format!("tent, radius {} px", p.filter_radius) } else { "box".into() },
-            rs = p.reference_spp,
-            spp = p.spp,
+            w = p.setup.width,
+            h = p.setup.height,
+            filter = if p.setup.filter_radius > 0.0 { format!("tent, radius {} px", p.setup.filter_radius) } else { "box".into() },
+            rs = p.setup.reference_spp,
+            spp = p.setup.spp,
             n = study.equal,
-            su = p.startup_spp,
-            chains = p.chains,
-            pn = p.p_new,
+            su = p.setup.startup_spp,
+            chains = p.setup.chains,
+            pn = p.setup.p_new,
             nb = study.regions.bright_pixels(),
             nd = study.regions.dim_pixels(),
-            th = p.bright_threshold,
+            th = p.setup.bright_threshold,
             threads = ctx.threads,
-            ex = p.exposure,
+            ex = p.setup.exposure,
             ex2 = p.dim_exposure,
         ));
         report.heading("Slide 42: stratified vs Metropolis, same total number of samples");
         report.figures_side_by_side(&[
             (
                 img_ref.clone(),
-                format!("reference ({} spp)", p.reference_spp),
+                format!("reference ({} spp)", p.setup.reference_spp),
             ),
-            (img_strat, format!("stratified, {} spp", p.spp)),
-            (img_mlt, format!("{mlt_name}, {} spp-equivalent", p.spp)),
+            (img_strat, format!("stratified, {} spp", p.setup.spp)),
+            (
+                img_mlt,
+                format!("{mlt_name}, {} spp-equivalent", p.setup.spp),
+            ),
         ]);
         report.figures_side_by_side(&[
             (dim_ref, format!("reference, exposure {}", p.dim_exposure)),
@@ -587,7 +433,7 @@ impl Experiment for MotionBlur {
             "**Equal run time** ({} s, the stratified {} spp render): Metropolis RMSE {} (bright {}, dim {}), \
              relative MSE {}; stratified RMSE {} (bright {}, dim {}), relative MSE {}. \
              Metropolis image total vs reference: {:+.2}% (the error of b̂ and of the chains' share of border pixels).",
-            num(t_equal), p.spp,
+            num(t_equal), p.setup.spp,
             fmt_opt(mlt_at_t(RMSE)), fmt_opt(mlt_at_t(BRIGHT)), fmt_opt(mlt_at_t(DIM)), fmt_opt(mlt_at_t(REL_MSE)),
             num(strat_e.rmse), num(strat_e.rmse_bright), num(strat_e.rmse_dim), num(strat_e.rel_mse),
             100.0 * b_err,

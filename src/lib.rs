@@ -6,6 +6,7 @@ pub mod engine;
 pub mod estimators;
 pub mod expr;
 pub mod image_mlt;
+pub mod image_setup;
 pub mod mutations;
 pub mod quadrature;
 pub mod render;

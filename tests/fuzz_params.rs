@@ -21,13 +21,19 @@ fn chance(rng: &mut Rng, p: f64) -> bool {
     uniform(rng) < p
 }
 
-/// Every key any experiment takes, plus the experiment names.
+/// Every key any experiment takes (a table's keys also dotted, as
+/// `setup.spp`), plus the experiment names.
 fn known_keys() -> Vec<String> {
     let mut keys = Vec::new();
     for e in metro::experiments::all() {
         keys.push(e.name.to_string());
         let t: toml::Table = toml::from_str(&(e.params_toml)(true)).unwrap();
-        keys.extend(t.keys().cloned());
+        for (k, v) in &t {
+            keys.push(k.clone());
+            if let toml::Value::Table(sub) = v {
+                keys.extend(sub.keys().map(|s| format!("{k}.{s}")));
+            }
+        }
     }
     keys
 }

@@ -233,6 +233,38 @@ fn bad_exponential_parameters_are_bad_input() {
     }
 }
 
+/// The shared `[setup]` table: set through dotted keys, checked with the
+/// key named as the user typed it, unknown keys refused, in both experiments.
+#[test]
+fn image_setup_keys_are_set_and_checked() {
+    let all = metro::experiments::all();
+    for name in ["motion-blur", "exponential-mutation"] {
+        let e = all.iter().find(|e| e.name == name).unwrap();
+        let t = metro::experiment::parse_set("setup.spp=32").unwrap();
+        let p = (e.resolve)(true, &t).unwrap();
+        assert_eq!(p["setup"]["spp"], 32, "{name}");
+        assert_eq!(p["setup"]["width"], 96, "{name}");
+        for (set, key) in [
+            ("setup.spp=1", "setup.spp"),
+            ("setup.startup_spp=16", "setup.startup_spp"),
+            ("setup.reference_spp=32", "setup.reference_spp"),
+            ("setup.width=4", "setup.width"),
+            ("setup.p_new=1.5", "setup.p_new"),
+            ("setup.bright_threshold=inf", "setup.bright_threshold"),
+            ("setup.exposure=0", "setup.exposure"),
+            ("setup.per_decade=0", "setup.per_decade"),
+            ("setup.spp=\"x\"", "setup.spp"),
+            ("setup.bogus=1", "bogus"),
+            ("spp=32", "spp"),
+        ] {
+            let t = metro::experiment::parse_set(set).unwrap();
+            let err = (e.resolve)(true, &t).unwrap_err();
+            assert_eq!(err.exit_code(), 2, "{name} {set}: {err}");
+            assert!(err.to_string().contains(key), "{name} {set}: {err}");
+        }
+    }
+}
+
 #[test]
 fn quick_runs_produce_complete_reports() {
     let dir = std::env::temp_dir().join(format!("metro-image-quick-{}", std::process::id()));
