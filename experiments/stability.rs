@@ -17,17 +17,31 @@
 //!   number of steps, with an L1 error that keeps falling.
 //! - Mutation extremes: exponential steps with rmin/rmax = 1e-15 and
 //!   rmin = rmax; wrap-around on [0, 1) that never gives 1.0.
+//! - Images (slides 37–44): an all-black scene, b = 0, gives an exactly black
+//!   Metropolis image; a single pixel of radiance 1e4 against black matches
+//!   its stratified reference.
+//! - Photons (slides 66–71): V_c = 0 gives a one-line error after exactly
+//!   `start_tries` tries.
 
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use crate::engine::{Acceptance, Chain, Mutation, Recorder, Target, run_parallel};
-use crate::error::{Result, ensure};
+use crate::error::{Error, Result, ensure};
 use crate::experiment::{Ctx, Experiment, Validate};
+use crate::image_mlt::{
+    ExpScale, Local, Luminance, MltSettings, Shaded, StartUp, Strategy, Traced, filter_from_radius,
+    render_metropolis,
+};
 use crate::mutations::{Mixture, Step1D, WrapWalk, wrap01};
+use crate::photon::mcmc::THETA_FLOOR;
+use crate::photon::{
+    ChainConfig, MeasurementGrid, PhotonScene, TARGET_ACCEPTANCE, Theta, Uniform, VisibilityChain,
+};
 use crate::plot::{Corner, HistPanel, Line, LineChart, save_histograms};
+use crate::render::{Film, Scene, luminance, render_stratified};
 use crate::report::{Report, num};
-use crate::rng::{Rng, uniform};
+use crate::rng::{Rng, derive_seed, stream, uniform};
 use crate::stats::{
     Histogram, Trace, chi_square, gelman_rubin, l1_error, mean, mean_ci95, reference_masses,
 };
@@ -88,6 +102,38 @@ pub struct Params {
     pub extreme_ratio: f64,
     /// Proposals drawn in each mutation-extremes case.
     pub extreme_proposals: u64,
+    /// Film size [width, height] in pixels of both image cases.
+    pub image_size: [usize; 2],
+    /// Pixel filter of the image cases: 0 = box, > 0 = tent of this radius.
+    pub image_filter_radius: f64,
+    /// Metropolis chains of each image.
+    pub image_chains: usize,
+    /// Metropolis steps of each image, over all chains (one camera sample each).
+    pub image_steps: u64,
+    /// Probability of a completely new (u, v, t) in the image mutation.
+    pub image_p_new: f64,
+    /// [rmin, rmax] in pixels of the image mutation's exponential step (slide 44).
+    pub image_r: [f64; 2],
+    /// [min, max] of its shutter-time step |dt|.
+    pub image_dt: [f64; 2],
+    /// Start-up candidates per pixel of the all-black scene.
+    pub black_startup_spp: usize,
+    /// Start-up candidates per pixel of the single-bright-pixel scene: b̂,
+    /// and with it the bright pixel, is as good as this stratified estimate.
+    pub bright_startup_spp: usize,
+    /// Samples per pixel of that scene's stratified reference.
+    pub bright_reference_spp: usize,
+    /// Largest relative MSE of the bright-pixel image against its reference.
+    pub bright_rel_mse_limit: f64,
+    /// Largest relative error of the bright pixel's luminance.
+    pub bright_pixel_tolerance: f64,
+    /// Resolution of the measurement grid of the closed photon scene (V_c = 0).
+    pub closed_resolution: usize,
+    /// Radius R of its measurement points.
+    pub closed_radius: f64,
+    /// Uniform samples the photon chain tries for a visible start before it
+    /// declares V_c = 0 (the bound on the error's time).
+    pub closed_start_tries: u64,
 }
 
 impl Validate for Params {
@@ -218,8 +264,96 @@ impl Validate for Params {
                 "extreme_proposals must be >= 1000, got {}",
                 self.extreme_proposals
             )
-        })
+        })?;
+        let [w, h] = self.image_size;
+        ensure((1..=4096).contains(&w) && (1..=4096).contains(&h), || {
+            format!("image_size must be [width, height] in 1..=4096, got [{w}, {h}]")
+        })?;
+        ensure((0.0..=8.0).contains(&self.image_filter_radius), || {
+            format!(
+                "image_filter_radius must be 0 (box) or a tent radius in (0, 8], got {}",
+                self.image_filter_radius
+            )
+        })?;
+        ensure((1..=4096).contains(&self.image_chains), || {
+            format!(
+                "image_chains must be in 1..=4096, got {}",
+                self.image_chains
+            )
+        })?;
+        ensure(self.image_steps >= self.image_chains as u64, || {
+            format!(
+                "image_steps must be >= image_chains = {}, got {}",
+                self.image_chains, self.image_steps
+            )
+        })?;
+        ensure((0.0..=1.0).contains(&self.image_p_new), || {
+            format!(
+                "image_p_new must be a probability in [0, 1], got {}",
+                self.image_p_new
+            )
+        })?;
+        let [r0, r1] = self.image_r;
+        let [t0, t1] = self.image_dt;
+        ExpScale::new(r0, r1, 1.0, 1.0).map_err(|e| {
+            Error::bad(format!(
+                "image_r must be [rmin, rmax] with 0 < rmin <= rmax: {e}"
+            ))
+        })?;
+        ExpScale::new(1.0, 1.0, t0, t1).map_err(|e| {
+            Error::bad(format!(
+                "image_dt must be [min, max] with 0 < min <= max: {e}"
+            ))
+        })?;
+        for (name, spp) in [
+            ("black_startup_spp", self.black_startup_spp),
+            ("bright_startup_spp", self.bright_startup_spp),
+            ("bright_reference_spp", self.bright_reference_spp),
+        ] {
+            ensure((1..=1 << 20).contains(&spp), || {
+                format!("{name} must be in 1..=1048576, got {spp}")
+            })?;
+        }
+        ensure(
+            self.bright_rel_mse_limit > 0.0 && self.bright_rel_mse_limit.is_finite(),
+            || {
+                format!(
+                    "bright_rel_mse_limit must be > 0 and finite, got {}",
+                    self.bright_rel_mse_limit
+                )
+            },
+        )?;
+        ensure(
+            self.bright_pixel_tolerance > 0.0 && self.bright_pixel_tolerance < 1.0,
+            || {
+                format!(
+                    "bright_pixel_tolerance must be in (0, 1), got {}",
+                    self.bright_pixel_tolerance
+                )
+            },
+        )?;
+        ensure((1..=1024).contains(&self.closed_resolution), || {
+            format!(
+                "closed_resolution must be in 1..=1024, got {}",
+                self.closed_resolution
+            )
+        })?;
+        positive("closed_radius", self.closed_radius)?;
+        ensure(
+            (1..=1_000_000_000).contains(&self.closed_start_tries),
+            || {
+                format!(
+                    "closed_start_tries must be in 1..=1000000000, got {}",
+                    self.closed_start_tries
+                )
+            },
+        )
     }
+}
+
+/// The image mutation's exponential step from `image_r` and `image_dt`.
+fn image_scale(p: &Params) -> std::result::Result<ExpScale, String> {
+    ExpScale::new(p.image_r[0], p.image_r[1], p.image_dt[0], p.image_dt[1])
 }
 
 impl Experiment for Stability {
@@ -255,12 +389,27 @@ impl Experiment for Stability {
             long_drift_limit: 1e-12,
             extreme_ratio: 1e-15,
             extreme_proposals: if quick { 1_000_000 } else { 10_000_000 },
+            image_size: [16, 12],
+            image_filter_radius: 1.0,
+            image_chains: 8,
+            image_steps: if quick { 200_000 } else { 4_000_000 },
+            image_p_new: 0.1,
+            image_r: [0.05, 8.0],
+            image_dt: [1e-3, 0.5],
+            black_startup_spp: 16,
+            bright_startup_spp: if quick { 4096 } else { 16384 },
+            bright_reference_spp: if quick { 16384 } else { 65536 },
+            bright_rel_mse_limit: 2.5e-3,
+            bright_pixel_tolerance: 0.05,
+            closed_resolution: 16,
+            closed_radius: 0.08,
+            closed_start_tries: if quick { 20_000 } else { 1_000_000 },
         }
     }
 
     fn run(p: &Params, ctx: &Ctx, report: &mut Report) -> Result<()> {
         let mut table = Table::default();
-        let bar = ctx.progress(5, Self::NAME);
+        let bar = ctx.progress(7, Self::NAME);
         let mix = |other: Step1D| {
             Mixture::new(vec![
                 (p.mix_uniform, Step1D::uniform(0.0, 1.0)),
@@ -725,6 +874,11 @@ impl Experiment for Stability {
             json!({"tried": w.tried, "outside": w.bad, "naive_equal_one": w.naive_ones}),
         );
         bar.inc(1);
+
+        image_cases(p, ctx, &mut table)?;
+        bar.inc(1);
+        photon_case(p, ctx, &mut table)?;
+        bar.inc(1);
         bar.finish_and_clear();
 
         // --- Figures.
@@ -955,11 +1109,30 @@ impl Experiment for Stability {
             (fig_long, "L1 error along one long chain".into()),
             (fig_drift, "accumulated weight against steps".into()),
         ]);
-        report.text(
-            "Not yet covered (they need experiments being built in parallel): an all-black scene \
-             (b = 0) giving a black image rather than NaN, and a single very bright pixel \
-             (`motion-blur`); V_c = 0 giving a clear error in bounded time (`adaptive-photon`).",
-        );
+        report.heading("Images and photons");
+        let [w, h] = p.image_size;
+        report.text(&format!(
+            "The image cases render {w}×{h} films by Metropolis sampling of (u, v, t) \
+             (`image_mlt::render_metropolis`: {chains} chains, {steps} steps in all, {pn} new (u, v, t), \
+             else an exponential step r ∈ [{r0}, {r1}] px; filter {filter}). `Scene::black` has no light, \
+             so b = 0; `Scene::single_bright_pixel` is a sphere of radiance 1e4 and diameter 0.3 px in \
+             the middle pixel of a black frame, compared with a stratified render of {rspp} samples per \
+             pixel. The photon case starts the adaptive photon chain on the `closed` scene (the `slit` \
+             scene with its hole shut) with a bound of {tries} uniform tries; its time is in the table \
+             (and under timing keys in results.json) but the verdict does not use it.",
+            chains = p.image_chains,
+            steps = sci(p.image_steps as f64),
+            pn = p.image_p_new,
+            r0 = p.image_r[0],
+            r1 = p.image_r[1],
+            filter = if p.image_filter_radius > 0.0 {
+                format!("tent of radius {} px", p.image_filter_radius)
+            } else {
+                "box".into()
+            },
+            rspp = p.bright_reference_spp,
+            tries = p.closed_start_tries,
+        ));
 
         let groups = [
             (
@@ -981,6 +1154,14 @@ impl Experiment for Stability {
             (
                 "mutation extremes",
                 "Extreme exponential steps stay in [rmin, rmax] without NaN, and wrap-around never gives 1.0",
+            ),
+            (
+                "images",
+                "Metropolis images stay finite: an all-black scene (b̂ = 0) gives an exactly black image, and a single very bright pixel matches its stratified reference with the dark pixels left at 0",
+            ),
+            (
+                "photons",
+                "V_c = 0 is a clear one-line error after exactly start_tries tries, not an endless loop",
             ),
         ];
         for (group, claim) in groups {
@@ -1423,6 +1604,240 @@ fn wrap_check(n: u64, seed: u64) -> WrapCheck {
     w
 }
 
+/// Pixels of `film` with a NaN or infinite channel, and pixels not exactly 0.
+fn pixel_counts(film: &Film) -> (usize, usize) {
+    let px = film.pixels();
+    (
+        px.iter()
+            .filter(|p| p.iter().any(|c| !c.is_finite()))
+            .count(),
+        px.iter().filter(|p| p.iter().any(|&c| c != 0.0)).count(),
+    )
+}
+
+/// `image_mlt::Splat` without its `Y > 0` guard: `w · L / Y` as written,
+/// which on a black scene is `0 · (1/0)` = NaN.
+struct UnguardedSplat {
+    film: Film,
+}
+
+impl Recorder<Shaded> for UnguardedSplat {
+    fn record(&mut self, s: &Shaded, w: f64) {
+        if w > 0.0 {
+            self.film.splat(s.x.u, s.x.v, s.l, w / luminance(s.l));
+        }
+    }
+}
+
+/// Chain 0 of `render_metropolis(scene, ..., seed)` (same start-up, start
+/// and stream) for `steps` steps, recorded by [`UnguardedSplat`] and scaled
+/// by `b̂ / steps`.
+fn unguarded_image(
+    scene: &Scene,
+    strategy: &Strategy,
+    settings: &MltSettings,
+    steps: u64,
+    seed: u64,
+) -> Result<Film> {
+    let start = StartUp::stratified(scene, settings.startup_spp, derive_seed(seed, 0));
+    let mut rng = stream(derive_seed(seed, 1), 0);
+    let x0 = start.draw(scene, &mut rng);
+    let traced = Traced {
+        scene,
+        m: *strategy,
+    };
+    let mut chain = Chain::new(&Luminance, traced, x0, rng)?;
+    let mut rec = UnguardedSplat {
+        film: Film::new(scene.width(), scene.height(), settings.filter),
+    };
+    chain.run(steps, &mut rec)?;
+    rec.film.scale(start.b / steps as f64);
+    Ok(rec.film)
+}
+
+/// The two image rows: an all-black scene and a single bright pixel.
+fn image_cases(p: &Params, ctx: &Ctx, table: &mut Table) -> Result<()> {
+    let [w, h] = p.image_size;
+    let filter = filter_from_radius(p.image_filter_radius);
+    let scale = image_scale(p).map_err(Error::bad)?;
+    let settings = |startup_spp| MltSettings {
+        chains: p.image_chains,
+        startup_spp,
+        filter,
+    };
+    let chains = p.image_chains as u64;
+    let steps = p.image_steps / chains * chains;
+    let pixels = w * h;
+
+    // b = 0: b̂ = 0 exactly, and the image must be 0, not 0/0.
+    let black = Scene::black(w, h);
+    let strategy = Strategy::new(&black, p.image_p_new, Local::Exp(scale));
+    let s = settings(p.black_startup_spp);
+    let samples = (pixels * p.black_startup_spp) as u64 + p.image_steps;
+    let seed = ctx.seed_for("black scene");
+    let run = render_metropolis(&black, &strategy, &s, &[samples], seed, |_| ())?;
+    let (nonfinite, nonzero) = pixel_counts(&run.film);
+    let naive = unguarded_image(&black, &strategy, &s, steps / chains, seed)?;
+    let (naive_nonfinite, _) = pixel_counts(&naive);
+    table.row(
+        "images",
+        format!("all-black scene (b = 0), {w}×{h}, Metropolis"),
+        "b̂ = 0 and every pixel exactly 0 — no NaN, no inf — after every step ran; the splat w·L/Y without its Y > 0 guard is shown to give NaN on the same chain".into(),
+        format!(
+            "b̂ = {}; {} of {} steps ran (acceptance {}); pixels ≠ 0: {nonzero} of {pixels}, NaN/inf: {nonfinite}; unguarded splat: {naive_nonfinite} NaN/inf pixels",
+            num(run.b),
+            run.steps,
+            steps,
+            num(run.acceptance.rate())
+        ),
+        run.b == 0.0 && run.steps == steps && nonzero == 0 && nonfinite == 0 && naive_nonfinite > 0,
+        json!({"b_hat": run.b, "steps": run.steps, "pixels": pixels, "nonzero_pixels": nonzero,
+               "nonfinite_pixels": nonfinite, "unguarded_nonfinite_pixels": naive_nonfinite}),
+    );
+
+    // One pixel of radiance 1e4: its value is b̂ times the chain's share of
+    // weight there, so both the start-up and the chain must be right.
+    let bright = Scene::single_bright_pixel(w, h);
+    let reference = render_stratified(
+        &bright,
+        p.bright_reference_spp,
+        filter,
+        ctx.seed_for("bright reference"),
+    );
+    let strategy = Strategy::new(&bright, p.image_p_new, Local::Exp(scale));
+    let y_ref = reference.luminance_image();
+    let dark: Vec<bool> = y_ref.iter().map(|&y| y == 0.0).collect();
+    let (ci, ck) = (w / 2, h / 2);
+    let centre = ck * w + ci;
+    let seed = ctx.seed_for("bright pixel");
+    // Judged as the rows are: relative MSE, the bright pixel, the dark pixels.
+    let judge = |film: &Film| {
+        let y = film.luminance_image();
+        let rel_mse = film.relative_mse(&reference);
+        let pixel_error = (y[centre] - y_ref[centre]).abs() / y_ref[centre];
+        let dark_max = y
+            .iter()
+            .zip(&dark)
+            .filter(|&(_, &d)| d)
+            .map(|(v, _)| v.abs())
+            .fold(0.0f64, f64::max);
+        let (nonfinite, _) = pixel_counts(film);
+        let pass = rel_mse < p.bright_rel_mse_limit
+            && pixel_error < p.bright_pixel_tolerance
+            && dark_max == 0.0
+            && nonfinite == 0;
+        (y[centre], rel_mse, pixel_error, dark_max, nonfinite, pass)
+    };
+    let render = |startup_spp: usize| {
+        let samples = (pixels * startup_spp) as u64 + p.image_steps;
+        render_metropolis(
+            &bright,
+            &strategy,
+            &settings(startup_spp),
+            &[samples],
+            seed,
+            |_| (),
+        )
+    };
+    let run = render(p.bright_startup_spp)?;
+    let (y, rel_mse, pixel_error, dark_max, nonfinite, good) = judge(&run.film);
+    // The check must be able to fail: one start-up candidate per pixel
+    // (the bright pixel hit with probability ~7%) leaves b̂ far off.
+    let coarse = render(1)?;
+    let (_, coarse_rel_mse, coarse_error, _, _, coarse_pass) = judge(&coarse.film);
+    let dark_pixels = dark.iter().filter(|&&d| d).count();
+    table.row(
+        "images",
+        format!("single pixel of radiance 1e4 against black, {w}×{h}, Metropolis"),
+        format!(
+            "matches the stratified reference: relative MSE < {}, bright pixel within {}%; the {dark_pixels} pixels black in the reference exactly 0; no NaN/inf; a start-up of 1 candidate per pixel is rejected by the same check",
+            sci(p.bright_rel_mse_limit),
+            100.0 * p.bright_pixel_tolerance
+        ),
+        format!(
+            "relative MSE {}; bright pixel Y {} vs {} (error {}%); largest Y (in magnitude) on the dark pixels {}; NaN/inf {nonfinite}; b̂ = {}, acceptance new (u,v,t) {}, local {}; 1-candidate start-up: b̂ = {}, relative MSE {}, pixel error {}% → {}",
+            sci(rel_mse),
+            num(y),
+            num(y_ref[centre]),
+            num(100.0 * pixel_error),
+            num(dark_max),
+            num(run.b),
+            sci(run.acceptance.rate_of(0)),
+            num(run.acceptance.rate_of(1)),
+            num(coarse.b),
+            sci(coarse_rel_mse),
+            num(100.0 * coarse_error),
+            if coarse_pass { "passed (the check is too weak)" } else { "rejected" }
+        ),
+        good && !coarse_pass,
+        json!({"rel_mse": rel_mse, "bright_pixel": y, "bright_pixel_reference": y_ref[centre],
+               "bright_pixel_rel_error": pixel_error, "dark_pixels": dark_pixels, "dark_max": dark_max,
+               "nonfinite_pixels": nonfinite, "b_hat": run.b, "acceptance_new": run.acceptance.rate_of(0),
+               "acceptance_local": run.acceptance.rate_of(1), "coarse_b_hat": coarse.b,
+               "coarse_rel_mse": coarse_rel_mse, "coarse_pixel_rel_error": coarse_error}),
+    );
+    Ok(())
+}
+
+/// V_c = 0: the photon chain's start-up on the `closed` scene.
+fn photon_case(p: &Params, ctx: &Ctx, table: &mut Table) -> Result<()> {
+    let res = p.closed_resolution;
+    let scene = PhotonScene::closed(res, res);
+    let grid = MeasurementGrid::new(&scene, p.closed_radius);
+    let bound = p.closed_start_tries;
+    let config = ChainConfig {
+        theta: Theta::Adaptive {
+            target: TARGET_ACCEPTANCE,
+            floor: THETA_FLOOR,
+        },
+        replica_exchange: true,
+        start_tries: bound,
+    };
+    let seed = ctx.seed_for("closed");
+    let clock = std::time::Instant::now();
+    let result = VisibilityChain::new(&scene, &grid, config, stream(seed, 0));
+    let seconds = clock.elapsed().as_secs_f64();
+    let (kind, msg) = match &result {
+        Err(Error::BadInput(m)) => ("BadInput (exit code 2)", m.clone()),
+        Err(e) => ("another error", e.to_string()),
+        Ok(_) => ("no error: a visible start was found", String::new()),
+    };
+    // The message reports the chain's own try counter: "... in N uniform samples".
+    let words: Vec<&str> = msg.split_whitespace().collect();
+    let tries = words
+        .windows(3)
+        .find(|w| w[1] == "uniform" && w[2] == "samples")
+        .and_then(|w| w[0].parse::<u64>().ok());
+    // Independent evidence that V_c is 0 there: as many uniform photon paths.
+    let mut u = Uniform::new(&scene, &grid, stream(seed, 1));
+    u.run(bound);
+    let bad_input = matches!(result, Err(Error::BadInput(_)));
+    let one_line = !msg.is_empty() && !msg.contains('\n');
+    table.row(
+        "photons",
+        format!("V_c = 0: adaptive photon chain on `closed`, start_tries = {bound}"),
+        format!(
+            "a one-line BadInput error after exactly {bound} uniform tries (bounded, not an endless loop); uniform tracing of {bound} paths finds none visible"
+        ),
+        format!(
+            "{kind} after {} tries: \"{msg}\"; uniform tracing: {} of {} paths visible",
+            tries.map_or("an unreported number of".into(), |t| t.to_string()),
+            u.visible,
+            u.paths
+        ),
+        bad_input && one_line && tries == Some(bound) && u.visible == 0,
+        json!({"start_tries": bound, "tries": tries, "bad_input": bad_input, "one_line": one_line,
+               "message": msg, "uniform_paths": u.paths, "uniform_visible": u.visible,
+               "error_after_s": seconds, "per_try_s": seconds / bound as f64}),
+    );
+    table.wall_time(format!(
+        "error after {} s ({} µs per try)",
+        num(seconds),
+        num(1e6 * seconds / bound as f64)
+    ));
+    Ok(())
+}
+
 /// `1e-6`-style label for a parameter value.
 fn sci(x: f64) -> String {
     let e = x.abs().log10();
@@ -1447,6 +1862,10 @@ struct Row {
     case: String,
     expected: String,
     measured: String,
+    /// What the row measured on the clock: shown with `measured`, kept out of
+    /// it (and under a timing key) so `strip_timing` sets it aside.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    wall_time: Option<String>,
     pass: bool,
     values: serde_json::Value,
 }
@@ -1466,9 +1885,17 @@ impl Table {
             case,
             expected,
             measured,
+            wall_time: None,
             pass,
             values,
         });
+    }
+
+    /// Clock readings of the last row (never part of its verdict).
+    fn wall_time(&mut self, text: String) {
+        if let Some(r) = self.rows.last_mut() {
+            r.wall_time = Some(text);
+        }
     }
 
     fn markdown_rows(&self) -> Vec<Vec<String>> {
@@ -1479,7 +1906,10 @@ impl Table {
                     r.group.clone(),
                     r.case.clone(),
                     r.expected.clone(),
-                    r.measured.clone(),
+                    match &r.wall_time {
+                        Some(t) => format!("{}; {t}", r.measured),
+                        None => r.measured.clone(),
+                    },
                     if r.pass { "✅ pass" } else { "❌ fail" }.into(),
                 ]
             })

@@ -350,11 +350,13 @@ impl<'s> VisibilityChain<'s> {
         let mut tries = 0;
         loop {
             if tries == config.start_tries {
+                // The counter itself, not the bound, so the message reports
+                // what was done (the stability experiment reads it back).
                 return Err(Error::bad(format!(
                     "scene `{}`: no photon path reaches a measurement point in {} uniform samples \
                      (V_c = 0, or below ~{:.0e}); open the scene up, enlarge the radius or raise start_tries",
                     scene.name,
-                    config.start_tries,
+                    tries,
                     3.0 / config.start_tries.max(1) as f64
                 )));
             }
