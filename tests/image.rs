@@ -3,6 +3,8 @@
 //! counts, the exponential mutation's radius density, and complete --quick
 //! reports.
 
+mod common;
+
 use metro::engine::{Chain, Mutation, Recorder};
 use metro::image_mlt::{
     ExpScale, Local, Luminance, MltSettings, Shaded, Splat, StartUp, Strategy, Traced, Uvt,
@@ -278,24 +280,8 @@ fn quick_runs_produce_complete_reports() {
         let e = all.iter().find(|e| e.name == name).unwrap();
         let v = metro::runner::run_one(e, &toml::Table::new(), &ctx, &dir).unwrap();
         let folder = dir.join(name);
-        let readme = std::fs::read_to_string(folder.join("README.md")).unwrap();
-        let json: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(folder.join("results.json")).unwrap())
-                .unwrap();
+        let (readme, json, _) = common::read_report(&folder);
         assert_eq!(v["experiment"], name);
-        for key in [
-            "experiment",
-            "slides",
-            "seed",
-            "quick",
-            "threads",
-            "params",
-            "elapsed_s",
-            "claims",
-            "series",
-        ] {
-            assert!(json.get(key).is_some(), "{name}: results.json lacks {key}");
-        }
         assert!(json["claims"].as_array().unwrap().len() >= 5);
         assert!(
             json["series"]["rmse_vs_time:stratified"]
@@ -304,11 +290,6 @@ fn quick_runs_produce_complete_reports() {
                 .len()
                 >= 3
         );
-        // Every figure the README names exists.
-        for part in readme.split("src=\"").skip(1) {
-            let file = part.split('"').next().unwrap();
-            assert!(folder.join(file).exists(), "{name}: missing {file}");
-        }
         assert!(readme.contains("### Verdicts"));
     }
     std::fs::remove_dir_all(&dir).unwrap();

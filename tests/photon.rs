@@ -2,6 +2,8 @@
 //! (slides 66–71). Fixed seeds throughout; each statistical test is shown to
 //! reject a deliberately broken variant.
 
+mod common;
+
 use metro::engine::{Chain, Mutation};
 use metro::error::Error;
 use metro::experiment::Ctx;
@@ -227,22 +229,7 @@ fn quick_run_writes_a_complete_report() {
     };
     metro::runner::run_one(entry, &toml::Table::new(), &ctx, &out).unwrap();
     let dir = out.join("adaptive-photon");
-    let readme = std::fs::read_to_string(dir.join("README.md")).unwrap();
-    let results: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("results.json")).unwrap()).unwrap();
-    for key in [
-        "experiment",
-        "slides",
-        "seed",
-        "quick",
-        "threads",
-        "params",
-        "elapsed_s",
-        "claims",
-        "series",
-    ] {
-        assert!(results.get(key).is_some(), "results.json lacks {key}");
-    }
+    let (_readme, results, shown) = common::read_report(&dir);
     let claims = results["claims"].as_array().unwrap();
     assert!(claims.len() >= 10, "{} claims", claims.len());
     for c in claims {
@@ -255,19 +242,6 @@ fn quick_run_writes_a_complete_report() {
             "no uniform curve for {scene}"
         );
         assert!(series.contains_key(&format!("error_vs_time:{scene}:adaptive")));
-    }
-    // Every image the README shows exists.
-    let mut shown = 0;
-    for part in readme
-        .split("src=\"")
-        .skip(1)
-        .chain(readme.split("](").skip(1))
-    {
-        let file = part.split(['"', ')']).next().unwrap();
-        if file.ends_with(".png") {
-            assert!(dir.join(file).exists(), "missing {file}");
-            shown += 1;
-        }
     }
     assert!(shown >= 20, "{shown} images");
     let _ = std::fs::remove_dir_all(&out);

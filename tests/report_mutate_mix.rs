@@ -1,5 +1,7 @@
 //! `metro run mutate-mix --quick` writes a complete report, atomically.
 
+mod common;
+
 use std::process::Command;
 
 #[test]
@@ -32,21 +34,7 @@ fn quick_run_writes_figures_results_and_index() {
         let len = std::fs::metadata(dir.join(f)).map(|m| m.len()).unwrap_or(0);
         assert!(len > 1000, "{f} missing or tiny ({len} bytes)");
     }
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("results.json")).unwrap()).unwrap();
-    for key in [
-        "experiment",
-        "slides",
-        "seed",
-        "quick",
-        "threads",
-        "params",
-        "elapsed_s",
-        "claims",
-        "series",
-    ] {
-        assert!(v.get(key).is_some(), "results.json lacks {key}");
-    }
+    let (md, v, _) = common::read_report(&dir);
     assert_eq!(v["experiment"], "mutate-mix");
     assert_eq!(v["quick"], true);
     let claims = v["claims"].as_array().unwrap();
@@ -62,7 +50,6 @@ fn quick_run_writes_figures_results_and_index() {
             .all(|w| w[1][0].as_f64() >= w[0][0].as_f64()),
         "time increases"
     );
-    let md = std::fs::read_to_string(dir.join("README.md")).unwrap();
     assert!(md.contains("### Verdicts") && md.contains("histograms.png"));
     let index = std::fs::read_to_string(out.join("README.md")).unwrap();
     assert!(index.contains("mutate-mix/README.md"));
