@@ -76,6 +76,18 @@ pub trait Recorder<S> {
     /// Called once per step with the chain's state after the accept decision.
     #[inline(always)]
     fn end_step(&mut self, _x: &S) {}
+    /// What the recorder derives from a state alone (a histogram's bin). The
+    /// chain computes it once per proposal and carries the current state's, so
+    /// it is never computed twice for one state; 0 for recorders without one.
+    #[inline(always)]
+    fn key(&self, _x: &S) -> usize {
+        0
+    }
+    /// [`Recorder::record_pair`] given `kx = self.key(x)`, `ky = self.key(y)`.
+    #[inline(always)]
+    fn record_pair_keyed(&mut self, x: &S, _kx: usize, wx: f64, y: &S, _ky: usize, wy: f64) {
+        self.record_pair(x, wx, y, wy);
+    }
 }
 
 impl<S> Recorder<S> for () {
@@ -113,6 +125,14 @@ impl<S, R: Recorder<S> + ?Sized> Recorder<S> for &mut R {
     #[inline(always)]
     fn end_step(&mut self, x: &S) {
         (**self).end_step(x);
+    }
+    #[inline(always)]
+    fn key(&self, x: &S) -> usize {
+        (**self).key(x)
+    }
+    #[inline(always)]
+    fn record_pair_keyed(&mut self, x: &S, kx: usize, wx: f64, y: &S, ky: usize, wy: f64) {
+        (**self).record_pair_keyed(x, kx, wx, y, ky, wy);
     }
 }
 
@@ -301,6 +321,7 @@ where
         let mut fx = self.fx;
         let mut rng = self.rng.clone();
         let mut stats = self.stats;
+        let mut kx = rec.key(&x);
         let mut result = Ok(());
         let mut done = 0;
         while done < n {
@@ -320,7 +341,8 @@ where
                 acceptance_general(fx, fy, forward, reverse)
             };
             // record(x, 1 - a); record(x', a)
-            rec.record_pair(&x, 1.0 - a, &y, a);
+            let ky = rec.key(&y);
+            rec.record_pair_keyed(&x, kx, 1.0 - a, &y, ky, a);
             // if random() < a: x = x'. (The form ξ·f(x) <= f(x') would keep the
             // division off the chain's critical path, but rounds to a few levels
             // for a subnormal f(x), as `stability` found; measured, the loop is
@@ -332,6 +354,7 @@ where
             stats.accepted[k] += accepted as u64;
             self.mutation.observe(kind, accepted);
             fx = if accepted { fy } else { fx };
+            kx = if accepted { ky } else { kx };
             x = if accepted { y } else { x };
             rec.end_step(&x);
             done += 1;

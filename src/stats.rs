@@ -94,7 +94,12 @@ impl Histogram {
     /// Two records at once (an expected-values pair), counted together.
     #[inline(always)]
     pub fn add_pair(&mut self, x: f64, wx: f64, y: f64, wy: f64) {
-        let (kx, ky) = (self.slot(x), self.slot(y));
+        self.add_pair_at(self.slot(x), wx, self.slot(y), wy);
+    }
+
+    /// [`Histogram::add_pair`] at slots already computed.
+    #[inline(always)]
+    fn add_pair_at(&mut self, kx: usize, wx: f64, ky: usize, wy: f64) {
         self.block[kx] += wx;
         self.block[ky] += wy;
         self.block_records += 2;
@@ -178,6 +183,14 @@ impl Recorder<f64> for Histogram {
     #[inline(always)]
     fn record_pair(&mut self, x: &f64, wx: f64, y: &f64, wy: f64) {
         self.add_pair(*x, wx, *y, wy);
+    }
+    #[inline(always)]
+    fn key(&self, x: &f64) -> usize {
+        self.slot(*x)
+    }
+    #[inline(always)]
+    fn record_pair_keyed(&mut self, _x: &f64, kx: usize, wx: f64, _y: &f64, ky: usize, wy: f64) {
+        self.add_pair_at(kx, wx, ky, wy);
     }
 }
 
