@@ -17,6 +17,8 @@ pub struct Histogram {
     hi: f64,
     scale: f64,
     bins: usize,
+    /// bins − 1, as the upper clamp of a bin index.
+    last_bin: f64,
     /// Short sums per bin, plus one last slot that collects weight outside [lo, hi].
     block: Vec<f64>,
     block_records: u32,
@@ -36,6 +38,7 @@ impl Histogram {
             hi,
             scale: bins as f64 / (hi - lo),
             bins,
+            last_bin: (bins - 1) as f64,
             block: vec![0.0; bins + 1],
             block_records: 0,
             total: vec![(0.0, 0.0); bins + 1],
@@ -70,15 +73,17 @@ impl Histogram {
     #[inline(always)]
     fn slot(&self, x: f64) -> usize {
         let t = (x - self.lo) * self.scale;
-        if t >= 0.0 && x <= self.hi {
-            // SAFETY: t is not NaN (t >= 0) and t <= bins·(1 + ε) < 2^31
-            // (x <= hi, bins < 2^31 checked in `new`), so it fits an i32.
-            let i = unsafe { t.to_int_unchecked::<i32>() } as usize;
-            // x == hi belongs to the last bin.
-            i.min(self.bins - 1)
-        } else {
-            self.bins
-        }
+        let inside = t >= 0.0 && x <= self.hi;
+        // t is zeroed outside, so the conversion is defined for every x, and
+        // clamped in floating point: ⌊min(t, bins − 1)⌋ = min(⌊t⌋, bins − 1) as
+        // ⌊·⌋ is monotone (x == hi belongs to the last bin). Measured faster
+        // in `metro bench` than branching to the outside slot first.
+        let t = if inside { t } else { 0.0 };
+        let t = if t < self.last_bin { t } else { self.last_bin };
+        // SAFETY: 0 <= t <= bins − 1 < 2^31 (bins < 2^31 checked in `new`), so
+        // it fits an i32.
+        let i = unsafe { t.to_int_unchecked::<i32>() } as usize;
+        if inside { i } else { self.bins }
     }
 
     #[inline(always)]
