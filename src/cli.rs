@@ -292,7 +292,7 @@ fn run(args: RunArgs) -> Result<()> {
         None => toml::Table::new(),
     };
     for s in &args.sets {
-        merge(&mut overrides, &parse_set(s)?, "");
+        merge(&mut overrides, &parse_set(s)?);
     }
     for (k, v) in &overrides {
         if names.contains(&k.as_str()) && !v.is_table() {

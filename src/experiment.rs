@@ -106,13 +106,13 @@ pub fn resolve<E: Experiment>(quick: bool, overrides: &toml::Table) -> Result<E:
             .map_err(|e: toml::de::Error| friendly(&one_line(e.message())))
     };
     let mut table = defaults.clone();
-    merge(&mut table, overrides, "");
+    merge(&mut table, overrides);
     let p = match parse(table) {
         Ok(p) => p,
         Err(msg) => {
             let culprit = leaves(overrides, "").into_iter().find_map(|(key, v)| {
                 let mut t = defaults.clone();
-                merge(&mut t, &nested(&key, v.clone()), "");
+                merge(&mut t, &nested(&key, v.clone()));
                 parse(t).err().map(|m| (key, v, m))
             });
             return Err(match culprit {
@@ -199,10 +199,10 @@ fn friendly(msg: &str) -> String {
 }
 
 /// Overlay `top` on `base`, table by table.
-pub fn merge(base: &mut toml::Table, top: &toml::Table, _path: &str) {
+pub fn merge(base: &mut toml::Table, top: &toml::Table) {
     for (k, v) in top {
         match (base.get_mut(k), v) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(t)) => merge(b, t, k),
+            (Some(toml::Value::Table(b)), toml::Value::Table(t)) => merge(b, t),
             _ => {
                 base.insert(k.clone(), v.clone());
             }

@@ -21,7 +21,7 @@ pub fn overrides_for(name: &str, all: &toml::Table, names: &[&str]) -> toml::Tab
         }
     }
     if let Some(toml::Value::Table(section)) = all.get(name) {
-        merge(&mut out, section, name);
+        merge(&mut out, section);
     }
     out
 }

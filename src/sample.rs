@@ -179,13 +179,14 @@ pub fn run(args: SampleArgs) -> Result<()> {
         args.mutations.clone()
     };
     let mut labels = Vec::new();
+    let mut bases: Vec<String> = Vec::new();
     let mut weighted = Vec::new();
     for s in &specs {
         let (label, w, m) = parse_mutation(s, lo, hi)?;
-        let n = labels
-            .iter()
-            .filter(|l: &&String| l.starts_with(&label))
-            .count();
+        // Repeats of one spec get #2, #3, ...; a spec that merely starts the
+        // same way (walk:0.1 vs walk:0.15) is another mutation.
+        let n = bases.iter().filter(|b| **b == label).count();
+        bases.push(label.clone());
         labels.push(if n == 0 {
             label
         } else {
