@@ -13,7 +13,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::engine::{Chain, Recorder};
-use crate::error::{Result, ensure};
+use crate::error::{Result, ensure, ensure_in, ensure_probabilities};
 use crate::experiment::{Ctx, Experiment, Validate};
 use crate::mutations::{Mixture, Step1D};
 use crate::oned::{Interval, L1Outcome, L1Study, Start};
@@ -80,20 +80,14 @@ impl Validate for Params {
         ensure(self.panel_mutations >= 1, || {
             "panel_mutations must be >= 1".into()
         })?;
-        ensure((1..=10_000).contains(&self.panel_bins), || {
-            format!("panel_bins must be in 1..=10000, got {}", self.panel_bins)
-        })?;
+        ensure_in("panel_bins", self.panel_bins, 1, 10_000)?;
         ensure((0.0..=1.0).contains(&self.panel_fix), || {
             format!("panel_fix must be in [0, 1], got {}", self.panel_fix)
         })?;
         ensure(!self.sweep.is_empty() && self.sweep.len() <= 9, || {
             "sweep must list 1 to 9 probabilities".into()
         })?;
-        for &p in &self.sweep {
-            ensure((0.0..=1.0).contains(&p), || {
-                format!("sweep values must be probabilities in [0, 1], got {p}")
-            })?;
-        }
+        ensure_probabilities("sweep", &self.sweep)?;
         ensure(self.runs >= 2, || {
             format!("runs must be >= 2, got {}", self.runs)
         })?;

@@ -10,7 +10,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Result, ensure};
+use crate::error::{Result, ensure, ensure_in, ensure_probabilities};
 use crate::experiment::{Ctx, Experiment, Validate};
 use crate::mutations::{Mix2, Uniform, Walk};
 use crate::oned::{Interval, L1Outcome, L1Study, Start, ess_per_step};
@@ -51,9 +51,7 @@ impl Validate for Params {
         ensure(self.panel_mutations >= 1, || {
             "panel_mutations must be >= 1".into()
         })?;
-        ensure((1..=10_000).contains(&self.panel_bins), || {
-            format!("panel_bins must be in 1..=10000, got {}", self.panel_bins)
-        })?;
+        ensure_in("panel_bins", self.panel_bins, 1, 10_000)?;
         ensure((0.0..=1.0).contains(&self.mix_uniform), || {
             format!(
                 "mix_uniform must be a probability in [0, 1], got {}",
@@ -76,17 +74,11 @@ impl Validate for Params {
                 self.mutations
             )
         })?;
-        ensure((1..=10_000).contains(&self.error_bins), || {
-            format!("error_bins must be in 1..=10000, got {}", self.error_bins)
-        })?;
+        ensure_in("error_bins", self.error_bins, 1, 10_000)?;
         ensure(!self.sweep.is_empty(), || {
             "sweep must list at least one probability".into()
         })?;
-        for &p in &self.sweep {
-            ensure((0.0..=1.0).contains(&p), || {
-                format!("sweep values must be probabilities in [0, 1], got {p}")
-            })?;
-        }
+        ensure_probabilities("sweep", &self.sweep)?;
         ensure(self.ess_mutations >= 1000, || {
             format!("ess_mutations must be >= 1000, got {}", self.ess_mutations)
         })

@@ -59,3 +59,25 @@ pub fn ensure(ok: bool, msg: impl FnOnce() -> String) -> Result<()> {
         Err(Error::BadInput(msg()))
     }
 }
+
+/// `Err(BadInput)` naming `name` unless `lo <= value <= hi`.
+pub fn ensure_in<T: PartialOrd + std::fmt::Display>(
+    name: &str,
+    value: T,
+    lo: T,
+    hi: T,
+) -> Result<()> {
+    ensure(value >= lo && value <= hi, || {
+        format!("{name} must be in {lo}..={hi}, got {value}")
+    })
+}
+
+/// `Err(BadInput)` naming `name` unless every value is a probability.
+pub fn ensure_probabilities(name: &str, values: &[f64]) -> Result<()> {
+    for &p in values {
+        ensure((0.0..=1.0).contains(&p), || {
+            format!("{name} values must be probabilities in [0, 1], got {p}")
+        })?;
+    }
+    Ok(())
+}

@@ -200,7 +200,7 @@ fn fuzz_library(n: usize, seed: u64, dir: &Path) -> (usize, usize) {
             Err(e) => check_error(&e, &arg),
             Ok(t) => {
                 let mut overrides = toml::Table::new();
-                merge(&mut overrides, &t, "");
+                merge(&mut overrides, &t);
                 for r in resolve_all(&overrides, i % 2 == 0) {
                     match r {
                         Ok(_) => accepted += 1,

@@ -130,11 +130,7 @@ fn interrupted_run_keeps_report(signal: &str) {
 
     // The next run replaces the report and removes the leftovers.
     quick_run(&out);
-    let hidden: Vec<String> = names(&out)
-        .into_iter()
-        .filter(|n| n.starts_with('.'))
-        .collect();
-    assert!(hidden.is_empty(), "left behind: {hidden:?}");
+    assert_nothing_hidden(&out);
 }
 
 #[test]
@@ -181,11 +177,7 @@ fn a_report_moved_aside_by_a_killed_run_is_restored() {
         "the old report was not put back as it was"
     );
     quick_run(&out);
-    let hidden: Vec<String> = names(&out)
-        .into_iter()
-        .filter(|n| n.starts_with('.'))
-        .collect();
-    assert!(hidden.is_empty(), "left behind: {hidden:?}");
+    assert_nothing_hidden(&out);
 }
 
 /// Folders of a run that is still going are not touched.
@@ -202,4 +194,13 @@ fn a_live_runs_folder_is_left_alone() {
     assert!(kept, "a live run's folder was removed");
     metro::runner::clean_stale(&out, "mutate-mix").unwrap();
     assert!(!live.exists(), "a dead run's folder was kept");
+}
+
+/// No hidden (temporary or moved-aside) entries are left in `out`.
+fn assert_nothing_hidden(out: &Path) {
+    let hidden: Vec<String> = names(out)
+        .into_iter()
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "left behind: {hidden:?}");
 }
