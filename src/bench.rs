@@ -51,6 +51,48 @@ pub fn f1_chain(steps: u64, rng: crate::rng::Rng) -> Histogram {
     hist
 }
 
+/// The best and the median of repeated measurements of one configuration.
+///
+/// On a shared machine the same binary's throughput swings by a quarter from
+/// one run to the next (other work on the host takes the core's shared
+/// resources), so a single run says little: the best of several interleaved
+/// runs estimates the uncontended speed, the median the typical one.
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchSummary {
+    pub mutations: u64,
+    pub threads: usize,
+    /// The fastest run's wall-clock seconds and rate.
+    pub seconds: f64,
+    pub mutations_per_s: f64,
+    pub best_of: usize,
+    pub median_mutations_per_s: f64,
+}
+
+impl BenchSummary {
+    /// Summary of `runs`, all of one thread count; None when there are none.
+    pub fn of(runs: &[BenchResult]) -> Option<BenchSummary> {
+        let best = runs
+            .iter()
+            .max_by(|a, b| a.mutations_per_s.total_cmp(&b.mutations_per_s))?;
+        let mut rates: Vec<f64> = runs.iter().map(|r| r.mutations_per_s).collect();
+        rates.sort_by(f64::total_cmp);
+        let n = rates.len();
+        let median = if n % 2 == 1 {
+            rates[n / 2]
+        } else {
+            0.5 * (rates[n / 2 - 1] + rates[n / 2])
+        };
+        Some(BenchSummary {
+            mutations: best.mutations,
+            threads: best.threads,
+            seconds: best.seconds,
+            mutations_per_s: best.mutations_per_s,
+            best_of: n,
+            median_mutations_per_s: median,
+        })
+    }
+}
+
 /// Time `mutations` f1 mutations split over `threads` chains in parallel.
 pub fn bench_f1(mutations: u64, threads: usize, seed: u64) -> BenchResult {
     let threads = threads.max(1);
@@ -164,5 +206,33 @@ pub fn bench_metropolis_image(samples: u64, threads: usize, seed: u64) -> Camera
         samples: done,
         seconds,
         samples_per_s: done as f64 / seconds,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(threads: usize, rate: f64) -> BenchResult {
+        BenchResult {
+            mutations: 1000,
+            threads,
+            seconds: 1000.0 / rate,
+            mutations_per_s: rate,
+            cpu_seconds: None,
+            mutations_per_cpu_s: None,
+        }
+    }
+
+    #[test]
+    fn summary_takes_the_fastest_run_and_the_median() {
+        let odd = [run(1, 3.0), run(1, 9.0), run(1, 5.0)];
+        let s = BenchSummary::of(&odd).unwrap();
+        assert_eq!((s.mutations_per_s, s.median_mutations_per_s), (9.0, 5.0));
+        assert_eq!((s.best_of, s.threads), (3, 1));
+        assert!((s.seconds - 1000.0 / 9.0).abs() < 1e-12);
+        let even = [run(2, 4.0), run(2, 2.0)];
+        assert_eq!(BenchSummary::of(&even).unwrap().median_mutations_per_s, 3.0);
+        assert!(BenchSummary::of(&[]).is_none());
     }
 }

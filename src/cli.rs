@@ -88,6 +88,12 @@ struct BenchArgs {
     /// (0 skips the image benchmarks).
     #[arg(long, default_value_t = 20_000_000)]
     camera_samples: u64,
+    /// Measure the f1 chain this many times, alternating the thread counts,
+    /// then print one more line per thread count with the best run and the
+    /// median rate (`best_of`, `median_mutations_per_s`): on a shared
+    /// machine one run can be a quarter off.
+    #[arg(long, default_value_t = 1)]
+    repeat: usize,
 }
 
 /// Entry point: returns the process exit code.
@@ -134,6 +140,12 @@ pub fn emit(text: &str) -> Result<()> {
         ))),
         _ => Ok(()),
     }
+}
+
+/// One JSON line on stdout.
+fn emit_json<T: serde::Serialize>(value: &T) -> Result<()> {
+    let line = serde_json::to_string(value).map_err(|e| Error::failed(e.to_string()))?;
+    emit(&(line + "\n"))
 }
 
 /// Help and version go to stdout as clap writes them; a usage error becomes
@@ -217,15 +229,25 @@ fn dispatch(cli: Cli) -> Result<()> {
             if all > 1 {
                 counts.push(all);
             }
-            for &t in &counts {
-                let r = with_threads(Some(t), |t| {
-                    crate::bench::bench_f1(args.mutations, t, args.seed)
-                })?;
-                emit(
-                    &(serde_json::to_string(&r).map_err(|e| Error::failed(e.to_string()))?
-                        + "
-"),
-                )?;
+            if args.repeat == 0 {
+                return Err(Error::bad("--repeat must be >= 1, got 0"));
+            }
+            let mut runs: Vec<Vec<crate::bench::BenchResult>> = vec![Vec::new(); counts.len()];
+            for _ in 0..args.repeat {
+                for (i, &t) in counts.iter().enumerate() {
+                    let r = with_threads(Some(t), |t| {
+                        crate::bench::bench_f1(args.mutations, t, args.seed)
+                    })?;
+                    emit_json(&r)?;
+                    runs[i].push(r);
+                }
+            }
+            if args.repeat > 1 {
+                for r in &runs {
+                    if let Some(s) = crate::bench::BenchSummary::of(r) {
+                        emit_json(&s)?;
+                    }
+                }
             }
             if args.camera_samples > 0 {
                 for &t in &counts {
@@ -236,10 +258,7 @@ fn dispatch(cli: Cli) -> Result<()> {
                         ]
                     })?;
                     for r in rs {
-                        println!(
-                            "{}",
-                            serde_json::to_string(&r).map_err(|e| Error::failed(e.to_string()))?
-                        );
+                        emit_json(&r)?;
                     }
                 }
             }

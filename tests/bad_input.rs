@@ -255,6 +255,7 @@ fn bad_command_lines_are_one_line_errors() {
         (vec!["bench", "--mutations", "-5"], vec!["--mutations"]),
         (vec!["bench", "--mutations", "lots"], vec!["--mutations"]),
         (vec!["bench", "--seed", "x"], vec!["--seed"]),
+        (vec!["bench", "--repeat", "0"], vec!["--repeat", ">= 1"]),
         (vec!["frobnicate"], vec!["frobnicate"]),
     ];
     for (args, names) in &cases {
@@ -317,4 +318,43 @@ fn good_input_still_works_and_dry_run_runs_nothing() {
     assert!(metro(&["list"]).status.success());
     assert!(metro(&["--help"]).status.success());
     assert!(metro(&["run", "--help"]).status.success());
+}
+
+#[test]
+fn bench_repeat_prints_every_run_then_the_best_and_median() {
+    let r = metro(&[
+        "bench",
+        "--mutations",
+        "1000",
+        "--camera-samples",
+        "0",
+        "--repeat",
+        "3",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&r.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("a JSON line"))
+        .collect();
+    let counts = if std::thread::available_parallelism().map_or(1, |n| n.get()) > 1 {
+        2
+    } else {
+        1
+    };
+    assert_eq!(lines.len(), 3 * counts + counts);
+    let (runs, summaries) = lines.split_at(3 * counts);
+    for s in summaries {
+        assert_eq!(s["best_of"], 3);
+        let threads = &s["threads"];
+        let rates: Vec<f64> = runs
+            .iter()
+            .filter(|r| &r["threads"] == threads)
+            .map(|r| r["mutations_per_s"].as_f64().unwrap())
+            .collect();
+        let best = rates.iter().cloned().fold(f64::MIN, f64::max);
+        assert_eq!(s["mutations_per_s"].as_f64(), Some(best));
+        let median = s["median_mutations_per_s"].as_f64().unwrap();
+        assert!(rates.iter().filter(|&&x| x <= median).count() >= 2);
+        assert!(rates.iter().filter(|&&x| x >= median).count() >= 2);
+    }
 }
