@@ -27,7 +27,7 @@ use crate::plot::{Line, LineChart};
 use crate::render::geometry::Vec3;
 use crate::report::{Report, num};
 use crate::rng::stream;
-use crate::stats::{ErrorCurve, checkpoints, mean_ci95};
+use crate::stats::{ErrorCurve, checkpoints, mean_ci95, rank_quantile};
 
 pub struct AdaptivePhoton;
 
@@ -652,9 +652,8 @@ fn scene_section(p: &Params, report: &mut Report, sc: &SceneRun) -> Result<()> {
     // Images at (about) the uniform run's final time: each method's
     // checkpoint of run 0 nearest to it in log time.
     let exposure = {
-        let mut y: Vec<f64> = ref_values.iter().map(|&v| photon::lum(v)).collect();
-        y.sort_by(f64::total_cmp);
-        let q = y[((y.len() as f64 * 0.98) as usize).min(y.len() - 1)];
+        let y: Vec<f64> = ref_values.iter().map(|&v| photon::lum(v)).collect();
+        let q = rank_quantile(&y, 0.98);
         if q > 0.0 { 0.8 / q } else { 1.0 }
     };
     let t_eq = uni.runs[0].curve.last().expect("checkpoints").seconds;
@@ -670,7 +669,7 @@ fn scene_section(p: &Params, report: &mut Report, sc: &SceneRun) -> Result<()> {
     )];
     let mut errors = Vec::new();
     let mut picked: Vec<(usize, Vec<Vec3>)> = Vec::new();
-    for (k, o) in sc.outcomes.iter().enumerate() {
+    for o in &sc.outcomes {
         let run0 = &o.runs[0];
         let i = (0..run0.curve.len())
             .min_by(|&a, &b| {
@@ -679,18 +678,15 @@ fn scene_section(p: &Params, report: &mut Report, sc: &SceneRun) -> Result<()> {
             })
             .expect("checkpoints");
         picked.push((i, run0.estimates[i].clone()));
-        let _ = k;
     }
     let err_max = {
-        let (i, est) = &picked[0];
-        let _ = i;
-        let mut e: Vec<f64> = est
+        let e: Vec<f64> = picked[0]
+            .1
             .iter()
             .zip(&ref_values)
             .map(|(&a, &b)| (photon::lum(a) - photon::lum(b)).abs())
             .collect();
-        e.sort_by(f64::total_cmp);
-        e[((e.len() as f64 * 0.98) as usize).min(e.len() - 1)].max(1e-30)
+        rank_quantile(&e, 0.98).max(1e-30)
     };
     for (o, (i, est)) in sc.outcomes.iter().zip(&picked) {
         let pt = o.runs[0].curve[*i];

@@ -74,21 +74,14 @@ impl BenchSummary {
         let best = runs
             .iter()
             .max_by(|a, b| a.mutations_per_s.total_cmp(&b.mutations_per_s))?;
-        let mut rates: Vec<f64> = runs.iter().map(|r| r.mutations_per_s).collect();
-        rates.sort_by(f64::total_cmp);
-        let n = rates.len();
-        let median = if n % 2 == 1 {
-            rates[n / 2]
-        } else {
-            0.5 * (rates[n / 2 - 1] + rates[n / 2])
-        };
+        let rates: Vec<f64> = runs.iter().map(|r| r.mutations_per_s).collect();
         Some(BenchSummary {
             mutations: best.mutations,
             threads: best.threads,
             seconds: best.seconds,
             mutations_per_s: best.mutations_per_s,
-            best_of: n,
-            median_mutations_per_s: median,
+            best_of: rates.len(),
+            median_mutations_per_s: crate::stats::median(&rates),
         })
     }
 }

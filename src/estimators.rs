@@ -154,14 +154,8 @@ pub fn rmse_curve(runs: &[Vec<ErrorPoint>], truth: f64) -> ErrorCurve {
         .collect();
     let mut c = ErrorCurve::average(&squared);
     for (i, p) in c.points.iter_mut().enumerate() {
-        let mut t: Vec<f64> = runs.iter().map(|r| r[i].seconds).collect();
-        t.sort_by(f64::total_cmp);
-        let k = t.len() / 2;
-        p.seconds = if t.len() % 2 == 1 {
-            t[k]
-        } else {
-            0.5 * (t[k - 1] + t[k])
-        };
+        let t: Vec<f64> = runs.iter().map(|r| r[i].seconds).collect();
+        p.seconds = crate::stats::median(&t);
     }
     for (p, se) in c.points.iter_mut().zip(c.std_error.iter_mut()) {
         p.error = p.error.sqrt();

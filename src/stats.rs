@@ -214,6 +214,29 @@ pub fn sum(values: &[f64]) -> f64 {
     s + c
 }
 
+/// Median (the mean of the middle two for an even count); NaN when empty.
+pub fn median(values: &[f64]) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let k = v.len() / 2;
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[k],
+        _ => 0.5 * (v[k - 1] + v[k]),
+    }
+}
+
+/// The value at rank ⌊q·n⌋ (clamped to the largest) of `values` in
+/// ascending order, for q in [0, 1]; NaN when empty.
+pub fn rank_quantile(values: &[f64], q: f64) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => f64::NAN,
+        n => v[((n as f64 * q) as usize).min(n - 1)],
+    }
+}
+
 pub fn mean(values: &[f64]) -> f64 {
     if values.is_empty() {
         f64::NAN
@@ -658,6 +681,18 @@ impl ErrorCurve {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn median_and_rank_quantile() {
+        assert_eq!(median(&[3.0, 9.0, 5.0]), 5.0);
+        assert_eq!(median(&[4.0, 2.0]), 3.0);
+        assert!(median(&[]).is_nan());
+        let v: Vec<f64> = (0..100).rev().map(f64::from).collect();
+        assert_eq!(rank_quantile(&v, 0.98), 98.0);
+        assert_eq!(rank_quantile(&v, 1.0), 99.0);
+        assert_eq!(rank_quantile(&v, 0.0), 0.0);
+        assert!(rank_quantile(&[], 0.5).is_nan());
+    }
 
     #[test]
     fn histogram_edges_and_out_of_range() {
