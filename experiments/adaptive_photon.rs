@@ -16,18 +16,18 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::run_parallel;
-use crate::error::{Error, Result, ensure};
-use crate::experiment::{Ctx, Experiment, Validate};
-use crate::photon::{
+use metro::engine::run_parallel;
+use metro::error::{Error, Result, ensure};
+use metro::experiment::{Ctx, Experiment, Validate};
+use metro::photon::{
     self, ChainConfig, MeasurementGrid, Method, PhotonScene, Reference, RunOutcome, Study, Theta,
     VisibilityChain,
 };
-use crate::plot::{Line, LineChart};
-use crate::render::geometry::Vec3;
-use crate::report::{Report, num};
-use crate::rng::stream;
-use crate::stats::{ErrorCurve, checkpoints, mean_ci95, rank_quantile};
+use metro::plot::{Line, LineChart};
+use metro::render::geometry::Vec3;
+use metro::report::{Report, num};
+use metro::rng::stream;
+use metro::stats::{ErrorCurve, checkpoints, mean_ci95, rank_quantile};
 
 pub struct AdaptivePhoton;
 
@@ -830,7 +830,7 @@ fn claims(
     let per_iter = ada.curve.last().seconds / ada.curve.last().steps as f64;
     let per_path = t_u / uni.curve.last().steps as f64;
     let vcs: Vec<f64> = ada.runs.iter().map(|r| r.vc).collect();
-    let vc_spread = crate::stats::variance(&vcs).sqrt() / crate::stats::mean(&vcs);
+    let vc_spread = metro::stats::variance(&vcs).sqrt() / metro::stats::mean(&vcs);
     let tau =
         ada.mean_of(|r| r.curve.last().expect("checkpoints").steps as f64 / r.effective_paths);
     let rate = |o: &Outcome| {

@@ -12,15 +12,15 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::{Chain, Recorder};
-use crate::error::{Result, ensure, ensure_in, ensure_probabilities};
-use crate::experiment::{Ctx, Experiment, Validate};
-use crate::mutations::{Mixture, Step1D};
-use crate::oned::{Interval, L1Outcome, L1Study, Start};
-use crate::plot::{Corner, HistPanel, Line, LineChart, save_histograms};
-use crate::report::{Report, num};
-use crate::stats::{Histogram, checkpoints, l1_error, mean, mean_ci95};
-use crate::targets::{F1Gap, f1, f1_gap, f1_gap_integral, f1_mass};
+use metro::engine::{Chain, Recorder};
+use metro::error::{Result, ensure, ensure_in, ensure_probabilities};
+use metro::experiment::{Ctx, Experiment, Validate};
+use metro::mutations::{Mixture, Step1D};
+use metro::oned::{Interval, L1Outcome, L1Study, Start};
+use metro::plot::{Corner, HistPanel, Line, LineChart, save_histograms};
+use metro::report::{Report, num};
+use metro::stats::{Histogram, checkpoints, l1_error, mean, mean_ci95};
+use metro::targets::{F1Gap, f1, f1_gap, f1_gap_integral, f1_mass};
 
 pub struct Ergodicity;
 
@@ -242,7 +242,7 @@ impl Experiment for Ergodicity {
         ];
         let mut panels = Vec::new();
         for (name, on_gap, pu) in panel_cases {
-            let rng = crate::rng::stream(ctx.seed_for(&format!("panel {name}")), 0);
+            let rng = metro::rng::stream(ctx.seed_for(&format!("panel {name}")), 0);
             let m = strategy(pu, p.walk_width);
             let mut rec = (Histogram::new(0.0, 1.0, p.panel_bins), Sides::new(p.x0));
             if on_gap {

@@ -6,7 +6,7 @@
 //! the mutation should be robust to the choice of its range (slide 44).
 //!
 //! Same scene, reference, regions, budgets and measurements as `motion-blur`
-//! (the shared `[setup]` is `crate::image_setup::ImageSetup`; tables, curves
+//! (the shared `[setup]` is `metro::image_setup::ImageSetup`; tables, curves
 //! and JSON use motion-blur's helpers). Three sweeps, all at the same total
 //! number of samples: the fixed-size perturbation of slide 41 over a range
 //! of sizes `s`; the exponential mutation over windows of fixed ratio
@@ -17,15 +17,15 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::motion_blur::{
+use crate::motion_blur::{
     BRIGHT, DIM, RMSE, ROW_HEADERS, result_json, row, series, stratified_spps,
 };
-use crate::error::{Result, ensure};
-use crate::experiment::{Ctx, Experiment, Validate};
-use crate::image_mlt::{ExpScale, Local, Method, Strategy, time_step_for};
-use crate::image_setup::ImageSetup;
-use crate::plot::{Line, LineChart};
-use crate::report::{Report, num};
+use metro::error::{Result, ensure};
+use metro::experiment::{Ctx, Experiment, Validate};
+use metro::image_mlt::{ExpScale, Local, Method, Strategy, time_step_for};
+use metro::image_setup::ImageSetup;
+use metro::plot::{Line, LineChart};
+use metro::report::{Report, num};
 
 pub struct ExponentialMutation;
 
@@ -58,7 +58,7 @@ impl Validate for Params {
     fn validate(&self) -> Result<()> {
         self.setup.validate()?;
         ExpScale::new(self.rmin, self.rmax, self.tmin, self.tmax)
-            .map_err(crate::error::Error::bad)?;
+            .map_err(metro::error::Error::bad)?;
         for (k, v) in [("fixed_du", self.fixed_du), ("fixed_dt", self.fixed_dt)] {
             ensure(v > 0.0 && v.is_finite(), || {
                 format!("{k} must be > 0 and finite, got {v}")
@@ -130,7 +130,7 @@ impl Experiment for ExponentialMutation {
         let fixed = |du: f64, dt: f64| Strategy::new(scene, p.setup.p_new, Local::Fixed { du, dt });
         let expo = |e: ExpScale| Strategy::new(scene, p.setup.p_new, Local::Exp(e));
         let scale =
-            ExpScale::new(p.rmin, p.rmax, p.tmin, p.tmax).map_err(crate::error::Error::bad)?;
+            ExpScale::new(p.rmin, p.rmax, p.tmin, p.tmax).map_err(metro::error::Error::bad)?;
         let exp_name = format!(
             "exponential r ∈ [{}, {}] px, |dt| ∈ [{}, {}]",
             p.rmin, p.rmax, p.tmin, p.tmax
@@ -221,7 +221,7 @@ impl Experiment for ExponentialMutation {
             series(report, key, m);
         }
         let at_eq =
-            |v: &[(f64, Method)], f: fn(&crate::image_mlt::Metrics) -> f64| -> Vec<(f64, f64)> {
+            |v: &[(f64, Method)], f: fn(&metro::image_mlt::Metrics) -> f64| -> Vec<(f64, f64)> {
                 v.iter()
                     .map(|(s, m)| (*s, f(&m.at_samples(eq).1)))
                     .collect()

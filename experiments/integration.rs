@@ -14,17 +14,17 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::{Chain, run_parallel};
-use crate::error::{Error, Result, ensure};
-use crate::estimators::{MeanOf, monte_carlo, resampled_start, rmse_curve, uniform_draw};
-use crate::experiment::{Ctx, Experiment, Validate};
-use crate::mutations::{Mixture, Step1D};
-use crate::oned::Interval;
-use crate::plot::{Corner, Line, LineChart};
-use crate::quadrature::integrate_with_hints;
-use crate::report::{Report, num};
-use crate::stats::{ErrorCurve, ErrorPoint, checkpoints};
-use crate::targets::f1;
+use metro::engine::{Chain, run_parallel};
+use metro::error::{Error, Result, ensure};
+use metro::estimators::{MeanOf, monte_carlo, resampled_start, rmse_curve, uniform_draw};
+use metro::experiment::{Ctx, Experiment, Validate};
+use metro::mutations::{Mixture, Step1D};
+use metro::oned::Interval;
+use metro::plot::{Corner, Line, LineChart};
+use metro::quadrature::integrate_with_hints;
+use metro::report::{Report, num};
+use metro::stats::{ErrorCurve, ErrorPoint, checkpoints};
+use metro::targets::f1;
 
 pub struct Integration;
 

@@ -11,7 +11,7 @@
 //! perturbation of `u, v` by up to ±8 pixels and `t` by up to ±0.01 — and
 //! splats expected values (slide 15); `b = ∫ Y dΩ` comes from stratified
 //! standard Monte Carlo, whose samples are also slide 37's start-up
-//! candidates (`crate::image_mlt`). Both methods are measured against a long
+//! candidates (`metro::image_mlt`). Both methods are measured against a long
 //! stratified reference at the same checkpoints: RMSE and relative MSE of the
 //! luminance, for the whole image and for its bright (streak) and dim
 //! (floor) regions, against camera samples and against wall-clock run time.
@@ -19,12 +19,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Result, ensure};
-use crate::experiment::{Ctx, Experiment, Validate};
-use crate::image_mlt::{Local, Method, Metrics, Strategy, time_step_for};
-use crate::image_setup::ImageSetup;
-use crate::plot::{Line, LineChart};
-use crate::report::{Report, num};
+use metro::error::{Result, ensure};
+use metro::experiment::{Ctx, Experiment, Validate};
+use metro::image_mlt::{Local, Method, Metrics, Strategy, time_step_for};
+use metro::image_setup::ImageSetup;
+use metro::plot::{Line, LineChart};
+use metro::report::{Report, num};
 
 pub struct MotionBlur;
 

@@ -10,14 +10,14 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Result, ensure, ensure_in, ensure_probabilities};
-use crate::experiment::{Ctx, Experiment, Validate};
-use crate::mutations::{Mix2, Uniform, Walk};
-use crate::oned::{Interval, L1Outcome, L1Study, Start, ess_per_step};
-use crate::plot::{HistPanel, Line, LineChart, save_histograms};
-use crate::report::{Report, num};
-use crate::stats::{Histogram, checkpoints, l1_error, mean_ci95};
-use crate::targets::{f1, f1_mass, f1_pdf};
+use metro::error::{Result, ensure, ensure_in, ensure_probabilities};
+use metro::experiment::{Ctx, Experiment, Validate};
+use metro::mutations::{Mix2, Uniform, Walk};
+use metro::oned::{Interval, L1Outcome, L1Study, Start, ess_per_step};
+use metro::plot::{HistPanel, Line, LineChart, save_histograms};
+use metro::report::{Report, num};
+use metro::stats::{Histogram, checkpoints, l1_error, mean_ci95};
+use metro::targets::{f1, f1_mass, f1_pdf};
 
 pub struct MutateMix;
 
@@ -145,10 +145,10 @@ impl Experiment for MutateMix {
         // --- The slides' three panels: one run of 10,000 mutations each.
         let mut panels = Vec::new();
         for (name, m) in &strategies {
-            let mut rng = crate::rng::stream(ctx.seed_for(&format!("panel {name}")), 0);
+            let mut rng = metro::rng::stream(ctx.seed_for(&format!("panel {name}")), 0);
             let x0 = start.draw(&mut rng);
             let mut hist = Histogram::new(0.0, 1.0, p.panel_bins);
-            let mut chain = crate::engine::Chain::new(&target, *m, x0, rng)?;
+            let mut chain = metro::engine::Chain::new(&target, *m, x0, rng)?;
             chain.run(p.panel_mutations, &mut hist)?;
             let exact = bin_masses(p.panel_bins);
             let l1 = l1_error(&hist.masses(), &exact);

@@ -26,26 +26,26 @@
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-use crate::engine::{Acceptance, Chain, Mutation, Recorder, Target, run_parallel};
-use crate::error::{Error, Result, ensure};
-use crate::experiment::{Ctx, Experiment, Validate};
-use crate::image_mlt::{
+use metro::engine::{Acceptance, Chain, Mutation, Recorder, Target, run_parallel};
+use metro::error::{Error, Result, ensure};
+use metro::experiment::{Ctx, Experiment, Validate};
+use metro::image_mlt::{
     ExpScale, Local, Luminance, MltSettings, Shaded, StartUp, Strategy, Traced, filter_from_radius,
     render_metropolis,
 };
-use crate::mutations::{Mixture, Step1D, WrapWalk, wrap01};
-use crate::photon::mcmc::THETA_FLOOR;
-use crate::photon::{
+use metro::mutations::{Mixture, Step1D, WrapWalk, wrap01};
+use metro::photon::mcmc::THETA_FLOOR;
+use metro::photon::{
     ChainConfig, MeasurementGrid, PhotonScene, TARGET_ACCEPTANCE, Theta, Uniform, VisibilityChain,
 };
-use crate::plot::{Corner, HistPanel, Line, LineChart, save_histograms};
-use crate::render::{Film, Scene, luminance, render_stratified};
-use crate::report::{Report, num};
-use crate::rng::{Rng, derive_seed, stream, uniform};
-use crate::stats::{
+use metro::plot::{Corner, HistPanel, Line, LineChart, save_histograms};
+use metro::render::{Film, Scene, luminance, render_stratified};
+use metro::report::{Report, num};
+use metro::rng::{Rng, derive_seed, stream, uniform};
+use metro::stats::{
     Histogram, Trace, chi_square, gelman_rubin, l1_error, mean, mean_ci95, reference_masses,
 };
-use crate::targets::{f1, f1_mass};
+use metro::targets::{f1, f1_mass};
 
 pub struct Stability;
 
@@ -1216,7 +1216,7 @@ fn own_masses(f: impl Fn(f64) -> f64, bins: usize) -> Vec<f64> {
         let x = (i as f64 + 0.5) / n as f64;
         m[((x * bins as f64) as usize).min(bins - 1)] += f(x);
     }
-    let total = crate::stats::sum(&m);
+    let total = metro::stats::sum(&m);
     m.iter().map(|v| v / total).collect()
 }
 
@@ -1298,7 +1298,7 @@ impl Case<'_> {
             let first = chain.stats.total_accepted();
             chain.run(self.steps - 1, &mut rec)?;
             let (hist, (trace, watch)) = rec;
-            Ok::<_, crate::engine::InvalidTarget>((hist, trace, watch, chain.stats, first))
+            Ok::<_, metro::engine::InvalidTarget>((hist, trace, watch, chain.stats, first))
         });
         let mut out = Outcome {
             l1: Vec::new(),
@@ -1316,7 +1316,7 @@ impl Case<'_> {
         };
         for r in runs {
             let (hist, trace, watch, stats, first): (Histogram, Trace, Watch, Acceptance, u64) =
-                r.map_err(crate::error::Error::from)?;
+                r.map_err(metro::error::Error::from)?;
             out.l1.push(l1_error(&hist.masses(), self.reference));
             out.run_masses.push(hist.masses());
             out.ess_per_step.push(trace.ess() / self.steps as f64);
@@ -1432,7 +1432,7 @@ fn long_chain(
     seed: u64,
 ) -> Result<Vec<LongPoint>> {
     let target = Interval01(f1);
-    let mut rng = crate::rng::stream(seed, 0);
+    let mut rng = metro::rng::stream(seed, 0);
     let x0 = uniform(&mut rng);
     let mut rec = (
         Histogram::new(0.0, 1.0, p.bins),
@@ -1442,7 +1442,7 @@ fn long_chain(
         },
     );
     let mut chain = Chain::new(&target, mutation.clone(), x0, rng)?;
-    let mut marks = crate::stats::checkpoints(1000, p.long_mutations, 2);
+    let mut marks = metro::stats::checkpoints(1000, p.long_mutations, 2);
     marks.retain(|&m| m <= p.long_mutations);
     let mut out = Vec::new();
     for m in marks {
@@ -1452,7 +1452,7 @@ fn long_chain(
             steps: chain.steps,
             l1: l1_error(&h.masses(), exact),
             total: h.total_weight() + h.outside(),
-            naive: crate::stats::sum(&rec.1.sums),
+            naive: metro::stats::sum(&rec.1.sums),
             records: h.records(),
         });
     }
@@ -1495,7 +1495,7 @@ struct ExtremeDraws {
 }
 
 fn extreme_proposals(m: &Step1D, rmin: f64, rmax: f64, n: u64, seed: u64) -> ExtremeDraws {
-    let mut rng = crate::rng::stream(seed, 0);
+    let mut rng = metro::rng::stream(seed, 0);
     let decades = ((rmax / rmin).log10().round() as usize).max(1);
     let mut counts = vec![0.0; decades];
     let mut d = ExtremeDraws {
@@ -1543,7 +1543,7 @@ struct WrapCheck {
 }
 
 fn wrap_check(n: u64, seed: u64) -> WrapCheck {
-    let mut rng = crate::rng::stream(seed, 0);
+    let mut rng = metro::rng::stream(seed, 0);
     let mut w = WrapCheck {
         tried: 0,
         walk_tried: 0,
@@ -1842,7 +1842,7 @@ fn photon_case(p: &Params, ctx: &Ctx, table: &mut Table) -> Result<()> {
 fn sci(x: f64) -> String {
     let e = x.abs().log10();
     if x == 0.0 || !x.is_finite() || (-3.0..4.0).contains(&e) {
-        return crate::plot::format_number(x);
+        return metro::plot::format_number(x);
     }
     let s = format!("{x:.2e}");
     let (m, exp) = s.split_once('e').unwrap_or((&s, "0"));

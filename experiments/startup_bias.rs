@@ -22,17 +22,17 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::{Chain, run_parallel};
-use crate::error::{Result, ensure};
-use crate::estimators::{BiasMse, MeanOf, resampled_start, two_sided_z, uniform_draw};
-use crate::experiment::{Ctx, Experiment, Validate};
-use crate::mutations::{Mixture, Step1D};
-use crate::plot::{Corner, Line, LineChart};
-use crate::quadrature::integrate_with_hints;
-use crate::report::{Report, num};
-use crate::rng::Rng;
-use crate::stats::checkpoints;
-use crate::targets::{F1Gap, f1_gap, f1_gap_integral};
+use metro::engine::{Chain, run_parallel};
+use metro::error::{Result, ensure};
+use metro::estimators::{BiasMse, MeanOf, resampled_start, two_sided_z, uniform_draw};
+use metro::experiment::{Ctx, Experiment, Validate};
+use metro::mutations::{Mixture, Step1D};
+use metro::plot::{Corner, Line, LineChart};
+use metro::quadrature::integrate_with_hints;
+use metro::report::{Report, num};
+use metro::rng::Rng;
+use metro::stats::checkpoints;
+use metro::targets::{F1Gap, f1_gap, f1_gap_integral};
 
 pub struct StartupBias;
 

@@ -6,7 +6,7 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::error::{Error, Result};
 use crate::experiment::{Ctx, merge, parse_set, read_config};
-use crate::experiments;
+use crate::experiment::Entry;
 use crate::runner::{overrides_for, run_one, write_index};
 
 /// Default seed of every run: the year of the lecture.
@@ -96,8 +96,8 @@ struct BenchArgs {
     repeat: usize,
 }
 
-/// Entry point: returns the process exit code.
-pub fn main() -> i32 {
+/// Entry point over the experiments `registry` lists: returns the process exit code.
+pub fn main(registry: fn() -> Vec<Entry>) -> i32 {
     std::panic::set_hook(Box::new(|info| {
         let msg = info
             .payload()
@@ -118,7 +118,7 @@ pub fn main() -> i32 {
         Ok(c) => c,
         Err(e) => return clap_error(&e),
     };
-    match std::panic::catch_unwind(|| dispatch(cli)) {
+    match std::panic::catch_unwind(|| dispatch(cli, registry)) {
         Ok(Ok(())) => 0,
         Ok(Err(e)) => {
             // One line whatever a key or value held (TOML keys may quote "\n").
@@ -198,10 +198,10 @@ pub fn with_threads<T: Send>(
     Ok(pool.install(|| f(n)))
 }
 
-fn dispatch(cli: Cli) -> Result<()> {
+fn dispatch(cli: Cli, registry: fn() -> Vec<Entry>) -> Result<()> {
     match cli.command {
         Command::List => {
-            for e in experiments::all() {
+            for e in registry() {
                 emit(&format!(
                     "{:<22} slides {:<8} {}\n",
                     e.name, e.slides, e.summary
@@ -210,12 +210,12 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Params { name, quick } => {
-            let all = experiments::all();
+            let all = registry();
             let e = find(&all, &name)?;
             emit(&(e.params_toml)(quick))?;
             Ok(())
         }
-        Command::Run(args) => run(args),
+        Command::Run(args) => run(args, &registry()),
         Command::Sample(args) => crate::sample::run(args),
         Command::Bench(args) => {
             if args.mutations < 1000 {
@@ -280,9 +280,8 @@ fn find<'a>(
     })
 }
 
-fn run(args: RunArgs) -> Result<()> {
+fn run(args: RunArgs, all: &[Entry]) -> Result<()> {
     thread_count(args.threads)?;
-    let all = experiments::all();
     let names: Vec<&str> = all.iter().map(|e| e.name).collect();
     let selected: Vec<&crate::experiment::Entry> = if args.names.iter().any(|n| n == "all") {
         if args.names.len() > 1 {

@@ -17,8 +17,6 @@ pub mod targets;
 pub mod cli;
 pub mod error;
 pub mod experiment;
-#[path = "../experiments/mod.rs"]
-pub mod experiments;
 pub mod oned;
 pub mod photon;
 pub mod plot;

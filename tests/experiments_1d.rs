@@ -4,7 +4,7 @@
 use metro::engine::Chain;
 use metro::estimators::{BiasMse, MeanOf, resampled_start, two_sided_z, uniform_draw};
 use metro::experiment::Experiment;
-use metro::experiments::startup_bias::{Setup, StartupBias, Strategy, estimates, g};
+use metro_experiments::startup_bias::{Setup, StartupBias, Strategy, estimates, g};
 use metro::rng::{Rng, stream, uniform};
 
 const RUNS: usize = 20_000;

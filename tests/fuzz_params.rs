@@ -25,7 +25,7 @@ fn chance(rng: &mut Rng, p: f64) -> bool {
 /// `setup.spp`), plus the experiment names.
 fn known_keys() -> Vec<String> {
     let mut keys = Vec::new();
-    for e in metro::experiments::all() {
+    for e in metro_experiments::all() {
         keys.push(e.name.to_string());
         let t: toml::Table = toml::from_str(&(e.params_toml)(true)).unwrap();
         for (k, v) in &t {
@@ -167,7 +167,7 @@ fn config_text(rng: &mut Rng) -> String {
 
 /// Resolve `overrides` for every experiment, as `metro run all` would.
 fn resolve_all(overrides: &toml::Table, quick: bool) -> Vec<Result<serde_json::Value, Error>> {
-    let all = metro::experiments::all();
+    let all = metro_experiments::all();
     let names: Vec<&str> = all.iter().map(|e| e.name).collect();
     all.iter()
         .map(|e| (e.resolve)(quick, &overrides_for(e.name, overrides, &names)))
@@ -253,7 +253,7 @@ fn parameter_parser_survives_random_input() {
 fn binary_survives_random_parameters() {
     let d = tmp("bin");
     let mut rng = stream(7, 0);
-    let names: Vec<&str> = metro::experiments::all().iter().map(|e| e.name).collect();
+    let names: Vec<&str> = metro_experiments::all().iter().map(|e| e.name).collect();
     let cfg = d.join("c.toml");
     let mut tried = 0;
     for i in 0..150 {

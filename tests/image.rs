@@ -222,7 +222,7 @@ fn exponential_radius_edge_cases() {
 
 #[test]
 fn bad_exponential_parameters_are_bad_input() {
-    let all = metro::experiments::all();
+    let all = metro_experiments::all();
     let e = all
         .iter()
         .find(|e| e.name == "exponential-mutation")
@@ -239,7 +239,7 @@ fn bad_exponential_parameters_are_bad_input() {
 /// key named as the user typed it, unknown keys refused, in both experiments.
 #[test]
 fn image_setup_keys_are_set_and_checked() {
-    let all = metro::experiments::all();
+    let all = metro_experiments::all();
     for name in ["motion-blur", "exponential-mutation"] {
         let e = all.iter().find(|e| e.name == name).unwrap();
         let t = metro::experiment::parse_set("setup.spp=32").unwrap();
@@ -276,7 +276,7 @@ fn quick_runs_produce_complete_reports() {
         threads: 2,
     };
     for name in ["motion-blur", "exponential-mutation"] {
-        let all = metro::experiments::all();
+        let all = metro_experiments::all();
         let e = all.iter().find(|e| e.name == name).unwrap();
         let v = metro::runner::run_one(e, &toml::Table::new(), &ctx, &dir).unwrap();
         let folder = dir.join(name);

@@ -217,7 +217,7 @@ fn same_seed_same_estimate() {
 fn quick_run_writes_a_complete_report() {
     let out = std::env::temp_dir().join(format!("metro-photon-test-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let entries = metro::experiments::all();
+    let entries = metro_experiments::all();
     let entry = entries
         .iter()
         .find(|e| e.name == "adaptive-photon")

@@ -1,7 +1,7 @@
 //! One file per slide result. Each reads like a lab notebook: parameters,
 //! run, figures, numbers, verdict.
 
-use crate::experiment::{Entry, entry};
+use metro::experiment::{Entry, entry};
 
 pub mod adaptive_photon;
 pub mod ergodicity;
