@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use crate::error::{Error, Result};
-use crate::experiment::{Ctx, merge, parse_set, read_config};
 use crate::experiment::Entry;
+use crate::experiment::{Ctx, merge, parse_set, read_config};
 use crate::runner::{overrides_for, run_one, write_index};
 
 /// Default seed of every run: the year of the lecture.
@@ -293,7 +293,7 @@ fn run(args: RunArgs, all: &[Entry]) -> Result<()> {
     } else {
         let mut v = Vec::new();
         for n in &args.names {
-            let e = find(&all, n)?;
+            let e = find(all, n)?;
             if !v
                 .iter()
                 .any(|x: &&crate::experiment::Entry| x.name == e.name)

@@ -4,8 +4,8 @@
 use metro::engine::Chain;
 use metro::estimators::{BiasMse, MeanOf, resampled_start, two_sided_z, uniform_draw};
 use metro::experiment::Experiment;
-use metro_experiments::startup_bias::{Setup, StartupBias, Strategy, estimates, g};
 use metro::rng::{Rng, stream, uniform};
+use metro_experiments::startup_bias::{Setup, StartupBias, Strategy, estimates, g};
 
 const RUNS: usize = 20_000;
 
