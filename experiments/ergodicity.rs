@@ -12,117 +12,72 @@
 
 use serde::{Deserialize, Serialize};
 
+use metro::curve::{checkpoints, vs_time};
 use metro::engine::{Chain, Recorder};
-use metro::error::{Result, ensure, ensure_in, ensure_probabilities};
-use metro::experiment::{Ctx, Experiment, Validate};
-use metro::mutations::{Mixture, Step1D};
-use metro::oned::{Interval, L1Outcome, L1Study, Start};
+use metro::error::Result;
+use metro::experiment::{Ctx, Experiment, RunOf};
+use metro::mutations::{Mix2, Uniform, Walk, uniform_or_walk};
+use metro::oned::{Interval, L1Outcome, L1Study, Recording, Start};
+use metro::params::{in_range, left_open, list, open, probability};
 use metro::plot::{Corner, HistPanel, Line, LineChart, save_histograms};
-use metro::report::{Report, num};
-use metro::stats::{Histogram, checkpoints, l1_error, mean, mean_ci95};
+use metro::report::{Report, num, pm};
+use metro::stats::interval::{self, bonferroni, mean_at};
+use metro::stats::{Histogram, l1_error, mean};
 use metro::targets::{F1Gap, f1, f1_gap, f1_gap_integral, f1_mass};
+use metro::verdict::{Claim, Test};
 
-pub struct Ergodicity;
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Params {
-    /// Width of mutate2: x' = x + width·(ξ − 0.5) (slide 25: 0.1).
-    pub walk_width: f64,
-    /// Start of every chain, on the left of x = 0.5.
-    pub x0: f64,
-    /// Half-width h of the gap target's zero band |x − 0.5| < h; the walk
-    /// cannot cross it when 2h > width/2.
-    pub gap_half_width: f64,
-    /// Mutations of each histogram panel (slides 28–29: 10,000).
-    pub panel_mutations: u64,
-    /// Bins of the histogram panels.
-    pub panel_bins: usize,
-    /// Probability of mutate1 in the panel of slide 30's fix.
-    pub panel_fix: f64,
-    /// Probabilities of mutate1 (uniform x') swept on the gap target.
-    pub sweep: Vec<f64>,
-    /// Independent runs of each case.
-    pub runs: usize,
-    /// Mutations of each run.
-    pub mutations: u64,
-    /// Bins of the histogram whose L1 error is measured.
-    pub error_bins: usize,
-    /// Chain length at which the L1 goal is checked.
-    pub goal_mutations: u64,
-    /// The L1 error every p >= 0.01 should reach by `goal_mutations`.
-    pub l1_goal: f64,
-}
-
-impl Validate for Params {
-    fn validate(&self) -> Result<()> {
-        ensure(self.walk_width > 0.0 && self.walk_width < 1.0, || {
-            format!("walk_width must be in (0, 1), got {}", self.walk_width)
-        })?;
-        ensure(
-            self.gap_half_width > 0.0 && self.gap_half_width < 0.5,
-            || {
-                format!(
-                    "gap_half_width must be in (0, 0.5), got {}",
-                    self.gap_half_width
-                )
-            },
-        )?;
-        ensure(
-            self.x0 >= 0.0 && self.x0 < 0.5 - self.gap_half_width,
-            || {
-                format!(
-                    "x0 must be in [0, 0.5 − gap_half_width) (left of the gap), got {}",
-                    self.x0
-                )
-            },
-        )?;
-        ensure(self.panel_mutations >= 1, || {
-            "panel_mutations must be >= 1".into()
-        })?;
-        ensure_in("panel_bins", self.panel_bins, 1, 10_000)?;
-        ensure((0.0..=1.0).contains(&self.panel_fix), || {
-            format!("panel_fix must be in [0, 1], got {}", self.panel_fix)
-        })?;
-        ensure(!self.sweep.is_empty() && self.sweep.len() <= 9, || {
-            "sweep must list 1 to 9 probabilities".into()
-        })?;
-        ensure_probabilities("sweep", &self.sweep)?;
-        ensure(self.runs >= 2, || {
-            format!("runs must be >= 2, got {}", self.runs)
-        })?;
-        ensure(self.mutations >= 1000, || {
-            format!("mutations must be >= 1000, got {}", self.mutations)
-        })?;
-        ensure((2..=10_000).contains(&self.error_bins), || {
-            format!("error_bins must be in 2..=10000, got {}", self.error_bins)
-        })?;
-        ensure(
-            (100..=self.mutations).contains(&self.goal_mutations),
-            || {
-                format!(
-                    "goal_mutations must be in 100..=mutations, got {}",
-                    self.goal_mutations
-                )
-            },
-        )?;
-        ensure(self.l1_goal > 0.0 && self.l1_goal <= 2.0, || {
-            format!("l1_goal must be in (0, 2], got {}", self.l1_goal)
-        })
+metro::params! {
+    /// Parameters of `ergodicity`.
+    pub struct Params (quick) {
+        /// Width of mutate2: x' = x + width·(ξ − 0.5) (slide 25: 0.1).
+        walk_width: f64 = 0.1, open(0.0, 1.0);
+        /// Start of every chain, on the left of x = 0.5.
+        x0: f64 = 0.1, in_range(0.0, 0.5);
+        /// Half-width h of the gap target's zero band |x − 0.5| < h; the walk
+        /// cannot cross it when 2h > width/2.
+        gap_half_width: f64 = 0.1, open(0.0, 0.5);
+        /// Mutations of each histogram panel (slides 28–29: 10,000).
+        panel_mutations: u64 = 10_000, in_range(1, 1_000_000_000);
+        /// Bins of the histogram panels.
+        panel_bins: usize = 50, in_range(1, 10_000);
+        /// Probability of mutate1 in the panel of slide 30's fix.
+        panel_fix: f64 = 0.01, probability();
+        /// Probabilities of mutate1 (uniform x') swept on the gap target.
+        sweep: Vec<f64> = vec![0.0, 0.001, 0.01, 0.1, 0.5, 1.0], list(1, 9, probability());
+        /// Independent runs of each case.
+        runs: usize = if quick { 16 } else { 48 }, in_range(3, 100_000);
+        /// Mutations of each run.
+        mutations: u64 = if quick { 1_000_000 } else { 10_000_000 }, in_range(1_000, 10_000_000_000);
+        /// Bins of the histogram whose L1 error is measured.
+        error_bins: usize = 100, in_range(2, 10_000);
+        /// Chain length at which the L1 goal is checked.
+        goal_mutations: u64 = 1_000_000, in_range(100, 10_000_000_000);
+        /// The L1 error every p >= 0.01 should reach by `goal_mutations`.
+        l1_goal: f64 = 0.05, left_open(0.0, 2.0);
+        /// How close to 0.5 slide 30's fix must bring the start-side mass.
+        mass_tolerance: f64 = 0.05, open(0.0, 0.5);
+    }
+    check(p) {
+        if p.x0 >= 0.5 - p.gap_half_width {
+            return Err(format!(
+                "x0 must be left of the gap, below 0.5 − gap_half_width = {}, got {}",
+                0.5 - p.gap_half_width,
+                p.x0
+            ));
+        }
+        if p.goal_mutations > p.mutations {
+            return Err(format!(
+                "goal_mutations must be <= mutations = {}, got {}",
+                p.mutations, p.goal_mutations
+            ));
+        }
+        Ok(())
     }
 }
 
-/// mutate1 with probability `p`, mutate2 otherwise (components of zero
-/// probability left out).
-fn strategy(p: f64, walk_width: f64) -> Mixture<Step1D> {
-    let parts: Vec<(f64, Step1D)> = [
-        (p, Step1D::uniform(0.0, 1.0)),
-        (1.0 - p, Step1D::walk(walk_width)),
-    ]
-    .into_iter()
-    .filter(|(w, _)| *w > 0.0)
-    .collect();
-    Mixture::new(parts).expect("probabilities validated")
+/// mutate1 with probability `p`, mutate2 otherwise.
+fn strategy(p: f64, walk_width: f64) -> Mix2<Uniform, Walk> {
+    uniform_or_walk(p, 0.0, 1.0, walk_width)
 }
 
 /// Expected-values mass on each side of x = 0.5, and crossings of the
@@ -163,26 +118,77 @@ impl Recorder<f64> for Sides {
     }
 }
 
-/// One case: its error curve and, per run and checkpoint, (start-side mass,
-/// crossings).
-struct Case {
-    name: String,
-    outcome: L1Outcome,
-    sides: Vec<Vec<(f64, u64)>>,
+/// The two targets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Target {
+    F1,
+    Gap,
+}
+
+/// One histogram panel: one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Panel {
+    pub target: Target,
+    pub p_uniform: f64,
+    pub density: Vec<f64>,
+    pub crossings: u64,
+    pub l1: f64,
+}
+
+/// One case's runs: the L1 curve and, per run and checkpoint, the
+/// start-side mass and the crossings so far.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Case {
+    pub target: Target,
+    pub p_uniform: f64,
+    pub outcome: L1Outcome,
+    pub sides: Vec<Vec<(f64, u64)>>,
 }
 
 impl Case {
-    /// Mean start-side mass ± 95% CI at checkpoint `i`.
-    fn mass(&self, i: usize) -> (f64, f64) {
-        mean_ci95(&self.sides.iter().map(|r| r[i].0).collect::<Vec<_>>())
+    fn name(&self) -> String {
+        match self.target {
+            Target::F1 => "f1, mutate2 only".into(),
+            Target::Gap => format!("gap, P(mutate1) = {}", self.p_uniform),
+        }
+    }
+    /// Each run's start-side mass at checkpoint `i`.
+    fn masses(&self, i: usize) -> Vec<f64> {
+        self.sides.iter().map(|r| r[i].0).collect()
     }
     fn crossings(&self, i: usize) -> f64 {
         mean(&self.sides.iter().map(|r| r[i].1 as f64).collect::<Vec<_>>())
     }
-    /// Fraction of runs that have crossed at least once by checkpoint `i`.
-    fn crossed(&self, i: usize) -> f64 {
-        self.sides.iter().filter(|r| r[i].1 > 0).count() as f64 / self.sides.len() as f64
+    /// Runs that have crossed at least once by checkpoint `i`.
+    fn crossed(&self, i: usize) -> usize {
+        self.sides.iter().filter(|r| r[i].1 > 0).count()
     }
+}
+
+/// Everything `ergodicity` measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Measurements {
+    pub panels: Vec<Panel>,
+    /// f1 with mutate2 only, then the gap target for each swept P(mutate1).
+    pub cases: Vec<Case>,
+}
+
+pub struct Ergodicity;
+
+fn edges(bins: usize) -> Vec<f64> {
+    (0..=bins).map(|k| k as f64 / bins as f64).collect()
+}
+
+/// Exact bin probabilities of f1 or of the gap target.
+fn exact(target: Target, bins: usize, h: f64) -> Vec<f64> {
+    let i_gap = f1_gap_integral(0.0, 1.0, h);
+    edges(bins)
+        .windows(2)
+        .map(|w| match target {
+            Target::F1 => f1_mass(w[0], w[1]),
+            Target::Gap => f1_gap_integral(w[0], w[1], h) / i_gap,
+        })
+        .collect()
 }
 
 impl Experiment for Ergodicity {
@@ -190,25 +196,9 @@ impl Experiment for Ergodicity {
     const SLIDES: &'static str = "28–30";
     const SUMMARY: &'static str = "mutate2 alone: ergodic but slow on f1, not ergodic on a target with a zero gap; periodic uniform x' (slide 30) fixes it — side masses, crossings, L1 error vs time for the mutate1 probability";
     type Params = Params;
+    type Measurements = Measurements;
 
-    fn params(quick: bool) -> Params {
-        Params {
-            walk_width: 0.1,
-            x0: 0.1,
-            gap_half_width: 0.1,
-            panel_mutations: 10_000,
-            panel_bins: 50,
-            panel_fix: 0.01,
-            sweep: vec![0.0, 0.001, 0.01, 0.1, 0.5, 1.0],
-            runs: if quick { 16 } else { 64 },
-            mutations: if quick { 1_000_000 } else { 10_000_000 },
-            error_bins: 100,
-            goal_mutations: 1_000_000,
-            l1_goal: 0.05,
-        }
-    }
-
-    fn run(p: &Params, ctx: &Ctx, report: &mut Report) -> Result<()> {
+    fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         let h = p.gap_half_width;
         let f1_target = Interval {
             lo: 0.0,
@@ -216,76 +206,247 @@ impl Experiment for Ergodicity {
             f: f1,
         };
         let gap = F1Gap { h };
-        let i_gap = f1_gap_integral(0.0, 1.0, h);
         let bar = ctx.progress(3 + 1 + p.sweep.len() as u64, Self::NAME);
 
         // --- The slides' histograms: one run of 10,000 mutations each.
-        let edges_of =
-            |bins: usize| -> Vec<f64> { (0..=bins).map(|k| k as f64 / bins as f64).collect() };
-        let f1_masses = |bins: usize| -> Vec<f64> {
-            edges_of(bins)
-                .windows(2)
-                .map(|w| f1_mass(w[0], w[1]))
-                .collect()
-        };
-        let gap_masses = |bins: usize| -> Vec<f64> {
-            edges_of(bins)
-                .windows(2)
-                .map(|w| f1_gap_integral(w[0], w[1], h) / i_gap)
-                .collect()
-        };
-        let fine: Vec<f64> = (0..=400).map(|i| i as f64 / 400.0).collect();
-        let panel_cases: [(&str, bool, f64); 3] = [
-            ("f1, mutate2 only", false, 0.0),
-            ("gap target, mutate2 only", true, 0.0),
-            ("gap target, fix", true, p.panel_fix),
-        ];
         let mut panels = Vec::new();
-        for (name, on_gap, pu) in panel_cases {
-            let rng = metro::rng::stream(ctx.seed_for(&format!("panel {name}")), 0);
+        for (target, pu) in [
+            (Target::F1, 0.0),
+            (Target::Gap, 0.0),
+            (Target::Gap, p.panel_fix),
+        ] {
+            let rng = metro::rng::stream(ctx.seed_for(&format!("panel {target:?} {pu}")), 0);
             let m = strategy(pu, p.walk_width);
             let mut rec = (Histogram::new(0.0, 1.0, p.panel_bins), Sides::new(p.x0));
-            if on_gap {
-                Chain::new(&gap, m, p.x0, rng)?.run(p.panel_mutations, &mut rec)?;
-            } else {
-                Chain::new(&f1_target, m, p.x0, rng)?.run(p.panel_mutations, &mut rec)?;
+            match target {
+                Target::F1 => {
+                    Chain::new(&f1_target, m, p.x0, rng)?.run(p.panel_mutations, &mut rec)?
+                }
+                Target::Gap => Chain::new(&gap, m, p.x0, rng)?.run(p.panel_mutations, &mut rec)?,
             }
             let (hist, sides) = rec;
-            let exact = if on_gap {
-                gap_masses(p.panel_bins)
-            } else {
-                f1_masses(p.panel_bins)
-            };
-            let title = if pu > 0.0 {
-                format!("gap target, {:.0}% mutate1", 100.0 * pu)
-            } else {
-                name.to_string()
-            };
-            panels.push(HistPanel {
-                title: format!(
-                    "{title}: {} crossings, L1 = {:.2}",
-                    sides.crossings,
-                    l1_error(&hist.masses(), &exact)
-                ),
-                edges: hist.edges(),
+            panels.push(Panel {
+                target,
+                p_uniform: pu,
+                l1: l1_error(&hist.masses(), &exact(target, p.panel_bins, h)),
                 density: hist.density(),
-                reference: fine
-                    .iter()
-                    .map(|&x| {
-                        let y = if on_gap {
-                            f1_gap(x, h) / i_gap
-                        } else {
-                            12.0 * f1(x)
-                        };
-                        (x, y)
-                    })
-                    .collect(),
-                reference_name: "exact pdf".into(),
+                crossings: sides.crossings,
             });
             bar.inc(1);
         }
+
+        // --- Many runs of each case: L1 error, start-side mass, crossings.
+        let mut marks = checkpoints(100, p.mutations, 4);
+        marks.extend([p.panel_mutations, p.goal_mutations]);
+        marks.sort_unstable();
+        marks.dedup();
+        let measure = |s: &Sides| (s.fraction_on_side_of(p.x0), s.crossings);
+        let (f1_exact, gap_exact) = (
+            exact(Target::F1, p.error_bins, h),
+            exact(Target::Gap, p.error_bins, h),
+        );
+        let study = |reference| L1Study {
+            lo: 0.0,
+            hi: 1.0,
+            reference,
+            checkpoints: &marks,
+            runs: p.runs,
+            start: Start::At(p.x0),
+            recording: Recording::ExpectedValues,
+        };
+        let mut cases = Vec::new();
+        let (outcome, sides) = study(&f1_exact).run_with(
+            &f1_target,
+            &strategy(0.0, p.walk_width),
+            ctx.seed_for("f1 mutate2 only"),
+            || Sides::new(p.x0),
+            measure,
+        )?;
+        cases.push(Case {
+            target: Target::F1,
+            p_uniform: 0.0,
+            outcome,
+            sides,
+        });
+        bar.inc(1);
+        for &pu in &p.sweep {
+            let (outcome, sides) = study(&gap_exact).run_with(
+                &gap,
+                &strategy(pu, p.walk_width),
+                ctx.seed_for(&format!("gap p={pu}")),
+                || Sides::new(p.x0),
+                measure,
+            )?;
+            cases.push(Case {
+                target: Target::Gap,
+                p_uniform: pu,
+                outcome,
+                sides,
+            });
+            bar.inc(1);
+        }
+        bar.finish_and_clear();
+        Ok(Measurements { panels, cases })
+    }
+
+    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+        let (p, m) = (&run.params, &run.measurements);
+        let a = &m.cases[0];
+        let runs = &a.outcome.runs;
+        let (i_panel, i_goal) = (
+            runs.index_of(p.panel_mutations).expect("checkpoint"),
+            runs.index_of(p.goal_mutations).expect("checkpoint"),
+        );
+        let i_last = runs.steps().len() - 1;
+        let n_last = runs.steps()[i_last];
+        let mut claims = Vec::new();
+
+        let panel = interval::mean(&a.masses(i_panel));
+        claims.push(Claim::new(
+            format!(
+                "mutate2 alone on f1 is inefficient (slides 28–29): after {} mutations the start side still holds more than its true 0.5",
+                p.panel_mutations
+            ),
+            panel.above(0.5),
+            format!(
+                "start-side mass over runs; {} crossings per run on average, {} of {} runs never crossed",
+                num(a.crossings(i_panel)),
+                a.sides.len() - a.crossed(i_panel),
+                a.sides.len()
+            ),
+        ));
+        // How much of the start-up excess is left at the end: a ratio of two
+        // means of the same runs, bootstrapped over runs.
+        let (early, late) = (a.masses(i_panel), a.masses(i_last));
+        let left = interval::bootstrap(&[early.len()], run.seed_for("excess left"), |ix| {
+            let mean_of = |v: &[f64]| ix[0].iter().map(|&i| v[i]).sum::<f64>() / ix[0].len() as f64;
+            (mean_of(&late) - 0.5).abs() / (mean_of(&early) - 0.5).abs()
+        });
+        claims.push(Claim::all(
+            "…but ergodic, so \"still unbiased in the limit\" (slide 29): the start-side excess over 0.5 shrinks below half of what it was at the panel's length, and every run crosses",
+            vec![left.below(0.5), Test::fact(a.crossed(i_last) == a.sides.len(), a.sides.len())],
+            format!(
+                "|mass − 0.5| at {n_last} over that at {}: {}; start-side mass {} at {n_last}; {} crossings per run; {} of {} runs crossed",
+                p.panel_mutations,
+                left.show(),
+                interval::mean(&late).show(),
+                num(a.crossings(i_last)),
+                a.crossed(i_last),
+                a.sides.len()
+            ),
+        ));
+
+        let gap_cases: Vec<&Case> = m.cases.iter().skip(1).collect();
+        if let Some(c0) = gap_cases.iter().find(|c| c.p_uniform == 0.0) {
+            let all_one = c0.sides.iter().flatten().all(|&(m, n)| m == 1.0 && n == 0);
+            let min_l1 = c0
+                .outcome
+                .runs
+                .runs
+                .iter()
+                .flatten()
+                .map(|pt| pt.error)
+                .fold(f64::INFINITY, f64::min);
+            claims.push(Claim::new(
+                "On the gap target mutate2 alone is not ergodic: the mass on the start side stays 1.0 in every run at every checkpoint",
+                Test::fact(all_one, c0.sides.len()),
+                format!(
+                    "{} runs × {} checkpoints up to {n_last} mutations; crossings per run {}; L1 never below {} (half the mass is missing)",
+                    c0.sides.len(),
+                    c0.sides[0].len(),
+                    num(c0.crossings(i_last)),
+                    num(min_l1)
+                ),
+            ));
+        }
+        let fixed: Vec<&&Case> = gap_cases.iter().filter(|c| c.p_uniform > 0.0).collect();
+        if !fixed.is_empty() {
+            let level = bonferroni(fixed.len());
+            let t = p.mass_tolerance;
+            let tests = fixed
+                .iter()
+                .map(|c| mean_at(&c.masses(i_last), level).within(0.5 - t, 0.5 + t))
+                .collect();
+            claims.push(Claim::all(
+                format!(
+                    "Slide 30's fix works for every swept P(mutate1) > 0: by {n_last} mutations the start-side mass is within {t} of 0.5"
+                ),
+                tests,
+                format!(
+                    "start-side mass per P(mutate1): {} (Bonferroni over {} intervals)",
+                    fixed
+                        .iter()
+                        .map(|c| format!("{}: {}", c.p_uniform, mean_at(&c.masses(i_last), level).show()))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    fixed.len()
+                ),
+            ));
+        }
+        let big: Vec<&&Case> = fixed
+            .iter()
+            .copied()
+            .filter(|c| c.p_uniform >= 0.01)
+            .collect();
+        if !big.is_empty() {
+            let level = bonferroni(big.len());
+            let l1 = |c: &Case| mean_at(&c.outcome.runs.errors_at(i_goal), level);
+            claims.push(Claim::all(
+                format!(
+                    "With P(mutate1) ≥ 0.01 the L1 error falls below {} by {} mutations",
+                    p.l1_goal, p.goal_mutations
+                ),
+                big.iter().map(|c| l1(c).below(p.l1_goal)).collect(),
+                format!(
+                    "mean L1 per P(mutate1): {} (Bonferroni over {} intervals)",
+                    big.iter()
+                        .map(|c| format!("{}: {}", c.p_uniform, l1(c).show()))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    big.len()
+                ),
+            ));
+        }
+        claims
+    }
+
+    fn draw(run: &RunOf<Self>, _claims: &[Claim], report: &mut Report) -> Result<()> {
+        let (p, m) = (&run.params, &run.measurements);
+        let dir = report.dir().to_path_buf();
+        let h = p.gap_half_width;
+        let i_gap = f1_gap_integral(0.0, 1.0, h);
+        let fine: Vec<f64> = (0..=400).map(|i| i as f64 / 400.0).collect();
+        let panels: Vec<HistPanel> = m
+            .panels
+            .iter()
+            .map(|pn| {
+                let title = match (pn.target, pn.p_uniform > 0.0) {
+                    (Target::F1, _) => "f1, mutate2 only".to_string(),
+                    (Target::Gap, false) => "gap target, mutate2 only".to_string(),
+                    (Target::Gap, true) => {
+                        format!("gap target, {}% mutate1", num(100.0 * pn.p_uniform))
+                    }
+                };
+                HistPanel {
+                    title: format!("{title}: {} crossings, L1 = {:.2}", pn.crossings, pn.l1),
+                    edges: edges(p.panel_bins),
+                    density: pn.density.clone(),
+                    reference: fine
+                        .iter()
+                        .map(|&x| {
+                            let y = match pn.target {
+                                Target::F1 => 12.0 * f1(x),
+                                Target::Gap => f1_gap(x, h) / i_gap,
+                            };
+                            (x, y)
+                        })
+                        .collect(),
+                    reference_name: "exact pdf".into(),
+                }
+            })
+            .collect();
         let fig_hist = save_histograms(
-            report.dir(),
+            &dir,
             "histograms",
             &format!(
                 "{} mutations from x0 = {} (one run each, expected-values recording)",
@@ -295,63 +456,10 @@ impl Experiment for Ergodicity {
             3,
         )?;
 
-        // --- Many runs of each case: L1 error, start-side mass, crossings.
-        let mut marks = checkpoints(100, p.mutations, 4);
-        marks.extend([p.panel_mutations, p.goal_mutations]);
-        marks.sort_unstable();
-        marks.dedup();
-        let measure = |s: &Sides| (s.fraction_on_side_of(p.x0), s.crossings);
-        let f1_exact = f1_masses(p.error_bins);
-        let gap_exact = gap_masses(p.error_bins);
-        let study = |reference| L1Study {
-            lo: 0.0,
-            hi: 1.0,
-            reference,
-            checkpoints: &marks,
-            runs: p.runs,
-            start: Start::At(p.x0),
-        };
-        let mut cases = Vec::new();
-        let (o, sides) = study(&f1_exact).run_with(
-            &f1_target,
-            &strategy(0.0, p.walk_width),
-            ctx.seed_for("f1 mutate2 only"),
-            || Sides::new(p.x0),
-            measure,
-        )?;
-        cases.push(Case {
-            name: "f1, mutate2 only".into(),
-            outcome: o,
-            sides,
-        });
-        bar.inc(1);
-        for &pu in &p.sweep {
-            let (o, sides) = study(&gap_exact).run_with(
-                &gap,
-                &strategy(pu, p.walk_width),
-                ctx.seed_for(&format!("gap p={pu}")),
-                || Sides::new(p.x0),
-                measure,
-            )?;
-            cases.push(Case {
-                name: format!("gap, P(mutate1) = {pu}"),
-                outcome: o,
-                sides,
-            });
-            bar.inc(1);
-        }
-        bar.finish_and_clear();
-        let idx = |n: u64| marks.iter().position(|&m| m == n).expect("checkpoint");
-        let (i_panel, i_goal, i_last) = (
-            idx(p.panel_mutations),
-            idx(p.goal_mutations),
-            marks.len() - 1,
-        );
-
-        // --- Figures.
+        let steps = m.cases[0].outcome.runs.steps();
         let mut mass_fig = LineChart::new(
             format!(
-                "Distance of the start-side mass from its true 0.5 (mean of {} runs)",
+                "Distance of the start-side mass from its true 0.5 (mean of {} runs, 95% band)",
                 p.runs
             ),
             "mutations",
@@ -371,7 +479,7 @@ impl Experiment for Ergodicity {
         .legend_at(Corner::UpperLeft);
         let mut l1_fig = LineChart::new(
             format!(
-                "L1 error vs run time per P(mutate1) on the gap target (mean of {} runs)",
+                "L1 error vs run time per P(mutate1) on the gap target (mean of {} runs, 95% band)",
                 p.runs
             ),
             "run time of one chain (s)",
@@ -379,51 +487,39 @@ impl Experiment for Ergodicity {
         )
         .log_log()
         .legend_at(Corner::LowerLeft);
-        for (k, c) in cases.iter().enumerate() {
-            let mass: Vec<(f64, f64)> = marks
-                .iter()
-                .enumerate()
-                .map(|(i, &n)| (n as f64, c.mass(i).0))
-                .collect();
-            let distance: Vec<(f64, f64)> = marks
+        for (k, c) in m.cases.iter().enumerate() {
+            let distance: Vec<(f64, f64, f64, f64)> = steps
                 .iter()
                 .enumerate()
                 .map(|(i, &n)| {
-                    let d: Vec<f64> = c.sides.iter().map(|r| (r[i].0 - 0.5).abs()).collect();
-                    (n as f64, mean(&d))
+                    let d: Vec<f64> = c.masses(i).iter().map(|m| (m - 0.5).abs()).collect();
+                    let e = interval::mean(&d);
+                    (n as f64, e.value, e.lo.max(e.value / 20.0), e.hi)
                 })
                 .collect();
-            // Mean run time per checkpoint is swayed by one preempted run on a
-            // busy machine; the case's mean rate over whole runs is not.
-            let last = c.outcome.curve.last();
-            let rate = last.steps as f64 / last.seconds;
-            let l1_time: Vec<(f64, f64)> = c
-                .outcome
-                .curve
-                .points
-                .iter()
-                .map(|pt| (pt.steps as f64 / rate, pt.error))
-                .collect();
-            let crossings: Vec<(f64, f64)> = marks
+            let crossings: Vec<(f64, f64)> = steps
                 .iter()
                 .enumerate()
                 .map(|(i, &n)| (n as f64, c.crossings(i)))
                 .collect();
             let never = crossings.iter().all(|&(_, v)| v == 0.0);
-            let mut line = Line::new(c.name.clone(), distance.clone());
-            let mut l1_line = Line::new(
+            let name = c.name();
+            let mean_curve = c.outcome.runs.mean();
+            let mut line = Line::new(name.clone(), distance.iter().map(|d| (d.0, d.1)).collect())
+                .with_band(distance.iter().map(|d| (d.0, d.2, d.3)).collect());
+            let mut l1_line = Line::mean_vs_time(
                 if k == 0 {
                     "f1 (no gap), mutate2 only".to_string()
                 } else {
-                    c.name.replace("gap, ", "")
+                    name.replace("gap, ", "")
                 },
-                l1_time.clone(),
+                &mean_curve,
             );
             let mut cline = Line::new(
                 if never {
-                    format!("{} (0 crossings: not drawn)", c.name)
+                    format!("{name} (0 crossings: not drawn)")
                 } else {
-                    c.name.clone()
+                    name.clone()
                 },
                 crossings.clone(),
             );
@@ -435,23 +531,25 @@ impl Experiment for Ergodicity {
             mass_fig = mass_fig.line(line);
             cross_fig = cross_fig.line(cline);
             l1_fig = l1_fig.line(l1_line);
-            report.series(&format!("error_vs_time:{}", c.name), &l1_time);
-            report.series(&format!("start_side_mass:{}", c.name), &mass);
-            report.series(&format!("start_side_distance:{}", c.name), &distance);
-            report.series(&format!("crossings:{}", c.name), &crossings);
+            report.series(&format!("error_vs_time:{name}"), &vs_time(&mean_curve));
+            report.series(
+                &format!("start_side_distance:{name}"),
+                &distance.iter().map(|d| (d.0, d.1)).collect::<Vec<_>>(),
+            );
+            report.series(&format!("crossings:{name}"), &crossings);
         }
-        let fig_mass = mass_fig.save(report.dir(), "start_side_mass")?;
-        let fig_cross = cross_fig.save(report.dir(), "crossings")?;
-        let fig_l1 = l1_fig.save(report.dir(), "gap_l1_vs_time")?;
+        let fig_mass = mass_fig.save(&dir, "start_side_mass")?;
+        let fig_cross = cross_fig.save(&dir, "crossings")?;
+        let fig_l1 = l1_fig.save(&dir, "gap_l1_vs_time")?;
 
-        // --- Numbers.
         report.text(&format!(
             "f1(x) = (x − 0.5)² on [0, 1]; the gap target is f1 set to 0 where |x − 0.5| < {h}. \
              mutate2: x' = x + {w}(ξ − 0.5), reach ±{r}, less than the gap's width {gw}; mutate1: x' = ξ. \
              Every chain starts at x0 = {x0} and records expected values (slide 15). On both targets the \
              true mass left of 0.5 is 0.5. A crossing is a step whose new state is on the other side of \
              0.5. The L1 error is Σ_k |p̂_k − p_k| over {b} bins against the exact bin probabilities; \
-             its run time is mutations divided by the case's measured rate (mean over its runs).",
+             run time is the median over runs. Intervals are 95% (Student's t over runs; Bonferroni where \
+             a claim rests on several).",
             w = p.walk_width,
             r = p.walk_width / 2.0,
             gw = 2.0 * h,
@@ -470,170 +568,66 @@ impl Experiment for Ergodicity {
         ]);
         report.heading("Slide 30's fix: L1 error against run time");
         report.figure(&fig_l1, "L1 vs run time for each P(mutate1)");
-        let n_last = marks[i_last];
-        let rows: Vec<Vec<String>> = cases
+
+        let runs0 = &m.cases[0].outcome.runs;
+        let i_panel = runs0.index_of(p.panel_mutations).expect("checkpoint");
+        let i_goal = runs0.index_of(p.goal_mutations).expect("checkpoint");
+        let i_last = steps.len() - 1;
+        let n_last = steps[i_last];
+        let show_goal = i_goal != i_last;
+        let rows: Vec<Vec<String>> = m
+            .cases
             .iter()
             .map(|c| {
-                let (m1, ci1) = c.mass(i_panel);
-                let (m2, ci2) = c.mass(i_last);
-                let last = c.outcome.curve.last();
-                vec![
-                    c.name.clone(),
-                    format!("{} ± {}", num(m1), num(ci1)),
-                    format!("{} ± {}", num(m2), num(ci2)),
+                let (m1, m2) = (
+                    interval::mean(&c.masses(i_panel)),
+                    interval::mean(&c.masses(i_last)),
+                );
+                let l1 = |i: usize| {
+                    let e = interval::mean(&c.outcome.runs.errors_at(i));
+                    pm(e.value, e.half_width())
+                };
+                let last = c.outcome.runs.mean();
+                let lp = last.last().expect("checkpoints");
+                let mut row = vec![
+                    c.name(),
+                    pm(m1.value, m1.half_width()),
+                    pm(m2.value, m2.half_width()),
                     format!(
                         "{} / {}",
                         num(c.crossings(i_panel)),
                         num(c.crossings(i_last))
                     ),
-                    num(c.crossed(i_panel)),
-                    num(c.outcome.curve.points[i_goal].error),
-                    num(last.error),
-                ]
-                .into_iter()
-                .enumerate()
-                .filter(|(j, _)| *j != 5 || i_goal != i_last)
-                .map(|(_, v)| v)
-                .chain([
-                    num(c.outcome.acceptance.rate()),
-                    num(last.steps as f64 / last.seconds),
-                ])
-                .collect()
+                    format!("{} of {}", c.crossed(i_panel), c.sides.len()),
+                ];
+                if show_goal {
+                    row.push(l1(i_goal));
+                }
+                row.extend([
+                    l1(i_last),
+                    num(c.outcome.total_acceptance().rate()),
+                    num(lp.steps as f64 / lp.seconds.0),
+                ]);
+                row
             })
             .collect();
-        let goal_col = format!("L1 at {}", p.goal_mutations);
-        let mut headers: Vec<String> = [
-            "case",
-            &format!("start-side mass at {}", p.panel_mutations),
-            &format!("start-side mass at {n_last}"),
-            &format!("crossings at {} / {n_last}", p.panel_mutations),
-            &format!("runs crossed by {}", p.panel_mutations),
-            &goal_col,
-            &format!("L1 at {n_last}"),
-            "acceptance",
-            "mutations/s",
-        ]
-        .iter()
-        .map(|h| h.to_string())
-        .collect();
-        if i_goal == i_last {
-            headers.remove(5);
+        let mut headers: Vec<String> = vec![
+            "case".into(),
+            format!("start-side mass at {} (± 95%)", p.panel_mutations),
+            format!("start-side mass at {n_last}"),
+            format!("crossings at {} / {n_last}", p.panel_mutations),
+            format!("runs crossed by {}", p.panel_mutations),
+        ];
+        if show_goal {
+            headers.push(format!("L1 at {}", p.goal_mutations));
         }
+        headers.extend([
+            format!("L1 at {n_last}"),
+            "acceptance".into(),
+            "mutations/s".into(),
+        ]);
         let hdr: Vec<&str> = headers.iter().map(|h| h.as_str()).collect();
         report.table(&hdr, &rows);
-        for c in &cases {
-            report.result(
-                &c.name,
-                serde_json::json!({
-                    "start_side_mass": marks.iter().enumerate().map(|(i, &n)| (n, c.mass(i).0)).collect::<Vec<_>>(),
-                    "crossings": marks.iter().enumerate().map(|(i, &n)| (n, c.crossings(i))).collect::<Vec<_>>(),
-                    "l1": c.outcome.curve.vs_steps(),
-                    "acceptance": c.outcome.acceptance.rate(),
-                }),
-            );
-        }
-
-        // --- Verdicts.
-        let a = &cases[0];
-        let (m_panel, ci_panel) = a.mass(i_panel);
-        let (m_last, ci_last) = a.mass(i_last);
-        report.claim(
-            format!(
-                "mutate2 alone on f1 is inefficient (slides 28–29): after {} mutations the start side still holds more than its true 0.5",
-                p.panel_mutations
-            ),
-            m_panel - ci_panel > 0.5,
-            format!(
-                "start-side mass {} ± {}; {} crossings per run on average, {} of runs never crossed",
-                num(m_panel),
-                num(ci_panel),
-                num(a.crossings(i_panel)),
-                num(1.0 - a.crossed(i_panel))
-            ),
-        );
-        report.claim(
-            "…but ergodic, so \"still unbiased in the limit\" (slide 29): the start-side mass approaches 0.5 as the chain grows, and every run crosses",
-            (m_last - 0.5).abs() < 0.5 * (m_panel - 0.5).abs() && a.crossed(i_last) == 1.0,
-            format!(
-                "start-side mass {} ± {} at {n_last} (vs {} at {}); {} crossings per run; {} of runs crossed",
-                num(m_last),
-                num(ci_last),
-                num(m_panel),
-                p.panel_mutations,
-                num(a.crossings(i_last)),
-                num(a.crossed(i_last))
-            ),
-        );
-        if let Some(c0) = cases
-            .iter()
-            .skip(1)
-            .zip(&p.sweep)
-            .find(|(_, pu)| **pu == 0.0)
-        {
-            let c0 = c0.0;
-            let all_one = c0.sides.iter().flatten().all(|&(m, n)| m == 1.0 && n == 0);
-            let min_l1 = c0
-                .outcome
-                .curve
-                .points
-                .iter()
-                .map(|pt| pt.error)
-                .fold(f64::INFINITY, f64::min);
-            report.claim(
-                "On the gap target mutate2 alone is not ergodic: the mass on the start side stays 1.0 in every run at every checkpoint",
-                all_one,
-                format!(
-                    "{} runs × {} checkpoints up to {n_last} mutations; crossings {}; L1 never below {} (half the mass is missing)",
-                    p.runs,
-                    marks.len(),
-                    num(c0.crossings(i_last)),
-                    num(min_l1)
-                ),
-            );
-        }
-        let fixed: Vec<(&f64, &Case)> = p
-            .sweep
-            .iter()
-            .zip(cases.iter().skip(1))
-            .filter(|(pu, _)| **pu > 0.0)
-            .collect();
-        if !fixed.is_empty() {
-            let worst = fixed
-                .iter()
-                .map(|(_, c)| (c.mass(i_last).0 - 0.5).abs())
-                .fold(0.0f64, f64::max);
-            report.claim(
-                format!(
-                    "Slide 30's fix works for every swept P(mutate1) > 0: by {n_last} mutations the start-side mass is within 0.05 of 0.5"
-                ),
-                worst < 0.05,
-                format!(
-                    "largest |mass − 0.5| = {} over P(mutate1) in {:?}",
-                    num(worst),
-                    fixed.iter().map(|(pu, _)| **pu).collect::<Vec<_>>()
-                ),
-            );
-        }
-        let big: Vec<(&f64, &Case)> = fixed
-            .iter()
-            .copied()
-            .filter(|(pu, _)| **pu >= 0.01)
-            .collect();
-        if !big.is_empty() {
-            let errors: Vec<String> = big
-                .iter()
-                .map(|(pu, c)| format!("p = {pu}: {}", num(c.outcome.curve.points[i_goal].error)))
-                .collect();
-            report.claim(
-                format!(
-                    "With P(mutate1) ≥ 0.01 the L1 error falls below {} by {} mutations",
-                    p.l1_goal, p.goal_mutations
-                ),
-                big.iter()
-                    .all(|(_, c)| c.outcome.curve.points[i_goal].error < p.l1_goal),
-                errors.join(", "),
-            );
-        }
         Ok(())
     }
 }

@@ -1,12 +1,14 @@
-//! One file per slide result. Each reads like a lab notebook: parameters,
-//! run, figures, numbers, verdict.
+//! Pharr's cs348b lecture "Metropolis Sampling", one module per slide result.
+//! Each reads like a lab notebook: parameters, measure, judge, draw.
 
 use metro::experiment::{Entry, entry};
 
 pub mod adaptive_photon;
 pub mod ergodicity;
 pub mod exponential_mutation;
+pub mod image;
 pub mod integration;
+pub mod light_transport;
 pub mod motion_blur;
 pub mod mutate_mix;
 pub mod stability;
@@ -21,6 +23,7 @@ pub fn all() -> Vec<Entry> {
         entry::<startup_bias::StartupBias>(),
         entry::<motion_blur::MotionBlur>(),
         entry::<exponential_mutation::ExponentialMutation>(),
+        entry::<light_transport::LightTransport>(),
         entry::<adaptive_photon::AdaptivePhoton>(),
         entry::<stability::Stability>(),
     ]

@@ -1,6 +1,9 @@
 //! The `metro` command: the machinery's command line over this crate's
-//! experiments.
+//! experiments and the coursework's assignments.
 
 fn main() {
-    std::process::exit(metro::cli::main(metro_experiments::all));
+    std::process::exit(metro::cli::main(
+        metro_experiments::all,
+        metro_coursework::all,
+    ));
 }

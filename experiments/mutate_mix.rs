@@ -1,182 +1,218 @@
-//! Slides 23–28 (and 22): sampling f1(x) = (x − 0.5)² on [0, 1] with mutate1
-//! (an entirely new x), mutate2 (x + 0.1(ξ − 0.5)) and their 10%/90% mix.
+//! Slides 22–28: sampling f1(x) = (x − 0.5)² on [0, 1] with mutate1 (an
+//! entirely new x), mutate2 (x + 0.1(ξ − 0.5)) and their 10%/90% mix.
 //!
-//! The slides show three histograms after 10,000 mutations. Here each one is
-//! also measured: the L1 error of the histogram against the exact
-//! probabilities 12(x − 0.5)² per bin, averaged over many independent runs,
-//! against mutations and against run time; the acceptance rate of each
-//! mutation; the effective sample size per second; and a sweep of the mix
-//! ratio, to test slide 22's "relative frequency of them not so important".
+//! The slides show histograms after 10,000 mutations: mutate1 alone beside
+//! the mix (slide 27), and mutate2 alone (slide 28). Here each is measured
+//! over many independent runs: the L1 error of the histogram against the
+//! exact bin probabilities 12(x − 0.5)², against mutations and run time; the
+//! acceptance of each mutation; the effective sample size of the histogram,
+//! from batch means of chains started apart, with Gelman–Rubin's R̂; a sweep
+//! of the mix ratio (slide 22: "relative frequency … not so important").
+//!
+//! Slide 27 implies the mix beats mutate1 alone. Whether it does depends on
+//! the target and on the recording, so the same three strategies are also run
+//! on a narrow bump (where uniform proposals are mostly rejected) and with
+//! slide 13's plain recording beside slide 15's expected values (which keep
+//! the rejected uniform proposals' information).
 
 use serde::{Deserialize, Serialize};
 
-use metro::error::{Result, ensure, ensure_in, ensure_probabilities};
-use metro::experiment::{Ctx, Experiment, Validate};
-use metro::mutations::{Mix2, Uniform, Walk};
-use metro::oned::{Interval, L1Outcome, L1Study, Start, ess_per_step};
-use metro::plot::{HistPanel, Line, LineChart, save_histograms};
-use metro::report::{Report, num};
-use metro::stats::{Histogram, checkpoints, l1_error, mean_ci95};
+use metro::curve::{checkpoints, efficiency_ratio, vs_steps, vs_time};
+use metro::engine::Chain;
+use metro::error::Result;
+use metro::experiment::{Ctx, Experiment, RunOf};
+use metro::mutations::{Mix2, Uniform, Walk, uniform_or_walk};
+use metro::oned::{Interval, L1Outcome, L1Study, Recording, Start, histogram_mixing_of};
+use metro::params::{in_range, list, positive, probability};
+use metro::plot::{Corner, HistPanel, Line, LineChart, format_number, save_histograms};
+use metro::report::{Report, num, pm};
+use metro::stats::interval::{self, bonferroni, difference, difference_at};
+use metro::stats::{Histogram, HistogramMixing, RHAT_LIMIT, l1_error, reference_masses};
 use metro::targets::{f1, f1_mass, f1_pdf};
+use metro::verdict::{Claim, Test};
 
-pub struct MutateMix;
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Params {
-    /// Mutations of each histogram panel (slide 27: 10,000).
-    pub panel_mutations: u64,
-    /// Bins of the histogram panels.
-    pub panel_bins: usize,
-    /// Probability of mutate1 in the mix (slide 27: 0.1).
-    pub mix_uniform: f64,
-    /// Width of mutate2: x' = x + width·(ξ − 0.5) (slide 25: 0.1).
-    pub walk_width: f64,
-    /// Independent runs averaged in each error curve.
-    pub runs: usize,
-    /// Mutations of each run of the error curves.
-    pub mutations: u64,
-    /// Bins of the histogram whose L1 error is measured.
-    pub error_bins: usize,
-    /// Probabilities of mutate1 in the mix-ratio sweep (slide 22).
-    pub sweep: Vec<f64>,
-    /// Independent runs per sweep point.
-    pub sweep_runs: usize,
-    /// Mutations of each chain whose autocorrelation gives the ESS.
-    pub ess_mutations: u64,
-}
-
-impl Validate for Params {
-    fn validate(&self) -> Result<()> {
-        ensure(self.panel_mutations >= 1, || {
-            "panel_mutations must be >= 1".into()
-        })?;
-        ensure_in("panel_bins", self.panel_bins, 1, 10_000)?;
-        ensure((0.0..=1.0).contains(&self.mix_uniform), || {
-            format!(
-                "mix_uniform must be a probability in [0, 1], got {}",
-                self.mix_uniform
-            )
-        })?;
-        ensure(self.walk_width > 0.0 && self.walk_width.is_finite(), || {
-            format!("walk_width must be > 0 and finite, got {}", self.walk_width)
-        })?;
-        ensure(self.runs >= 2, || {
-            format!("runs must be >= 2, got {}", self.runs)
-        })?;
-        ensure(self.sweep_runs >= 2, || {
-            format!("sweep_runs must be >= 2, got {}", self.sweep_runs)
-        })?;
-        ensure(self.mutations >= self.panel_mutations.max(100), || {
-            format!(
-                "mutations must be >= max(panel_mutations, 100) = {}, got {}",
-                self.panel_mutations.max(100),
-                self.mutations
-            )
-        })?;
-        ensure_in("error_bins", self.error_bins, 1, 10_000)?;
-        ensure(!self.sweep.is_empty(), || {
-            "sweep must list at least one probability".into()
-        })?;
-        ensure_probabilities("sweep", &self.sweep)?;
-        ensure(self.ess_mutations >= 1000, || {
-            format!("ess_mutations must be >= 1000, got {}", self.ess_mutations)
-        })
+metro::params! {
+    /// Parameters of `mutate-mix`.
+    pub struct Params (quick) {
+        /// Mutations of each histogram panel and of the slide-27 comparison
+        /// (slide 27: 10,000).
+        panel_mutations: u64 = 10_000, in_range(100, 100_000_000);
+        /// Bins of the histogram panels.
+        panel_bins: usize = 50, in_range(1, 10_000);
+        /// Probability of mutate1 in the mix (slide 27: 0.1).
+        mix_uniform: f64 = 0.1, probability();
+        /// Width of mutate2: x' = x + width·(ξ − 0.5) (slide 25: 0.1).
+        walk_width: f64 = 0.1, positive();
+        /// Independent runs of each strategy's error curve.
+        runs: usize = if quick { 24 } else { 100 }, in_range(3, 100_000);
+        /// Mutations of each run of the error curves.
+        mutations: u64 = if quick { 100_000 } else { 10_000_000 }, in_range(1_000, 10_000_000_000);
+        /// Bins of the histogram whose L1 error is measured.
+        error_bins: usize = 100, in_range(2, 10_000);
+        /// Probabilities of mutate1 in the mix-ratio sweep (slide 22).
+        sweep: Vec<f64> = vec![0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 0.9, 1.0],
+            list(1, 20, probability());
+        /// Independent runs per sweep point.
+        sweep_runs: usize = if quick { 12 } else { 48 }, in_range(3, 100_000);
+        /// Mutations of each sweep run.
+        sweep_mutations: u64 = if quick { 100_000 } else { 1_000_000 }, in_range(1_000, 10_000_000_000);
+        /// Chains started at stratified points whose batch means give the ESS
+        /// and R̂ of each strategy's histogram.
+        ess_chains: usize = 8, in_range(2, 1024);
+        /// Mutations of each of those chains.
+        ess_mutations: u64 = if quick { 100_000 } else { 1_000_000 }, in_range(1_000, 10_000_000_000);
+        /// Width σ of the narrow bump exp(−(x − 0.5)²/(2σ²)) of the regime study.
+        bump_sigma: f64 = 0.01, positive();
+        /// Independent runs of each cell of the regime study (at `panel_mutations`).
+        regime_runs: usize = if quick { 48 } else { 400 }, in_range(3, 1_000_000);
+    }
+    check(p) {
+        if p.mutations < p.panel_mutations {
+            return Err(format!(
+                "mutations must be >= panel_mutations = {}, got {}",
+                p.panel_mutations, p.mutations
+            ));
+        }
+        if p.bump_sigma > 0.2 {
+            return Err(format!("bump_sigma must be <= 0.2, got {}", p.bump_sigma));
+        }
+        Ok(())
     }
 }
 
-/// mutate1 with probability `p`, mutate2 otherwise, composed statically so
-/// the chain runs at the engine's full speed.
+/// mutate1 (x' = ξ) with probability `p_uniform`, mutate2 otherwise.
 pub fn strategy(p_uniform: f64, walk_width: f64) -> Mix2<Uniform, Walk> {
-    Mix2::new(
-        p_uniform,
-        Uniform::new(0.0, 1.0),
-        Walk { width: walk_width },
-    )
+    uniform_or_walk(p_uniform, 0.0, 1.0, walk_width)
+}
+
+/// The three strategies of slides 27–28: (key, probability of mutate1).
+fn strategies(p: &Params) -> [(&'static str, f64); 3] {
+    [("mutate1", 1.0), ("mix", p.mix_uniform), ("mutate2", 0.0)]
+}
+
+/// The two targets of the regime study.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Shape {
+    /// f1 = (x − 0.5)², the slides' target.
+    F1,
+    /// A narrow Gaussian bump at 0.5.
+    Bump,
+}
+
+/// A histogram panel: one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Panel {
+    pub strategy: String,
+    pub density: Vec<f64>,
+    pub l1: f64,
+}
+
+/// One strategy's runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StrategyRuns {
+    pub strategy: String,
+    pub p_uniform: f64,
+    pub outcome: L1Outcome,
+    pub mixing: HistogramMixing,
+}
+
+/// One cell of the regime study: each run's L1 error at `panel_mutations`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RegimeCell {
+    pub shape: Shape,
+    pub recording: Recording,
+    pub strategy: String,
+    pub l1: Vec<f64>,
+}
+
+/// Everything `mutate-mix` measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Measurements {
+    pub panels: Vec<Panel>,
+    pub strategies: Vec<StrategyRuns>,
+    pub sweep: Vec<(f64, L1Outcome)>,
+    pub regime: Vec<RegimeCell>,
+}
+
+impl Measurements {
+    fn strategy(&self, key: &str) -> &StrategyRuns {
+        self.strategies
+            .iter()
+            .find(|s| s.strategy == key)
+            .expect("strategy measured")
+    }
+    fn cell(&self, shape: Shape, recording: Recording, strategy: &str) -> &[f64] {
+        &self
+            .regime
+            .iter()
+            .find(|c| c.shape == shape && c.recording == recording && c.strategy == strategy)
+            .expect("regime cell measured")
+            .l1
+    }
+}
+
+pub struct MutateMix;
+
+/// Exact probabilities of `bins` equal bins of [0, 1] under f1's pdf.
+fn f1_bins(bins: usize) -> Vec<f64> {
+    (0..bins)
+        .map(|k| f1_mass(k as f64 / bins as f64, (k + 1) as f64 / bins as f64))
+        .collect()
+}
+
+/// The narrow bump of the regime study.
+fn bump(sigma: f64) -> impl Fn(f64) -> f64 + Copy + Sync {
+    move |x| (-0.5 * ((x - 0.5) / sigma).powi(2)).exp()
+}
+
+fn label(p: &Params, key: &str) -> String {
+    match key {
+        "mutate1" => "mutate1 only".into(),
+        "mutate2" => "mutate2 only".into(),
+        _ => format!(
+            "{}% mutate1 / {}% mutate2 mix",
+            format_number(100.0 * p.mix_uniform),
+            format_number(100.0 * (1.0 - p.mix_uniform))
+        ),
+    }
 }
 
 impl Experiment for MutateMix {
     const NAME: &'static str = "mutate-mix";
     const SLIDES: &'static str = "22–28";
-    const SUMMARY: &'static str = "f1(x) = (x−0.5)² with mutate1, mutate2 and their 10%/90% mix: histograms, L1 error vs time, acceptance, ESS, mix-ratio sweep";
+    const SUMMARY: &'static str = "f1(x) = (x−0.5)² with mutate1, mutate2 and their mix: slide 27's histograms, L1 error vs mutations and run time, acceptance, batch-means ESS and R̂, the mix-ratio sweep, and the regime where the mix beats mutate1";
     type Params = Params;
+    type Measurements = Measurements;
 
-    fn params(quick: bool) -> Params {
-        Params {
-            panel_mutations: 10_000,
-            panel_bins: 50,
-            mix_uniform: 0.1,
-            walk_width: 0.1,
-            runs: if quick { 24 } else { 100 },
-            mutations: if quick { 100_000 } else { 10_000_000 },
-            error_bins: 100,
-            sweep: vec![0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 0.9, 1.0],
-            sweep_runs: if quick { 16 } else { 32 },
-            ess_mutations: if quick { 100_000 } else { 1_000_000 },
-        }
-    }
-
-    fn run(p: &Params, ctx: &Ctx, report: &mut Report) -> Result<()> {
-        let target = Interval {
+    fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
+        let f1_target = Interval {
             lo: 0.0,
             hi: 1.0,
             f: f1,
         };
         let start = Start::Uniform { lo: 0.0, hi: 1.0 };
-        let strategies = [
-            ("mutate1 only", strategy(1.0, p.walk_width)),
-            ("mix", strategy(p.mix_uniform, p.walk_width)),
-            ("mutate2 only", strategy(0.0, p.walk_width)),
-        ];
-        let mix_label = format!(
-            "{:.0}% mutate1 / {:.0}% mutate2",
-            100.0 * p.mix_uniform,
-            100.0 * (1.0 - p.mix_uniform)
-        );
-        let label = |name: &str| {
-            if name == "mix" {
-                mix_label.clone()
-            } else {
-                name.to_string()
-            }
-        };
-        let bar = ctx.progress(3 + 3 + p.sweep.len() as u64, Self::NAME);
+        let bar = ctx.progress(3 + 3 + p.sweep.len() as u64 + 12, Self::NAME);
 
-        // --- The slides' three panels: one run of 10,000 mutations each.
+        // --- The slides' panels: one run of 10,000 mutations each.
+        let exact_panel = f1_bins(p.panel_bins);
         let mut panels = Vec::new();
-        for (name, m) in &strategies {
-            let mut rng = metro::rng::stream(ctx.seed_for(&format!("panel {name}")), 0);
+        for (key, pu) in strategies(p) {
+            let mut rng = metro::rng::stream(ctx.seed_for(&format!("panel {key}")), 0);
             let x0 = start.draw(&mut rng);
             let mut hist = Histogram::new(0.0, 1.0, p.panel_bins);
-            let mut chain = metro::engine::Chain::new(&target, *m, x0, rng)?;
+            let mut chain = Chain::new(&f1_target, strategy(pu, p.walk_width), x0, rng)?;
             chain.run(p.panel_mutations, &mut hist)?;
-            let exact = bin_masses(p.panel_bins);
-            let l1 = l1_error(&hist.masses(), &exact);
-            panels.push(HistPanel {
-                title: format!("{} — L1 = {:.3}", label(name), l1),
-                edges: hist.edges(),
+            panels.push(Panel {
+                strategy: key.into(),
+                l1: l1_error(&hist.masses(), &exact_panel),
                 density: hist.density(),
-                reference: (0..=200)
-                    .map(|i| i as f64 / 200.0)
-                    .map(|x| (x, f1_pdf(x)))
-                    .collect(),
-                reference_name: "exact pdf 12(x−0.5)²".into(),
             });
             bar.inc(1);
         }
-        let fig = save_histograms(
-            report.dir(),
-            "histograms",
-            &format!(
-                "f1 after {} mutations (one run each, expected-values recording)",
-                p.panel_mutations
-            ),
-            &panels,
-            3,
-        )?;
 
-        // --- Error against mutations and time, over many runs.
-        let exact = bin_masses(p.error_bins);
+        // --- Error against mutations and run time, over many runs, and the
+        // histogram's ESS and R̂ from chains started apart.
+        let exact = f1_bins(p.error_bins);
         let mut marks = checkpoints(100, p.mutations, 4);
         marks.push(p.panel_mutations);
         marks.sort_unstable();
@@ -188,25 +224,34 @@ impl Experiment for MutateMix {
             checkpoints: &marks,
             runs: p.runs,
             start,
+            recording: Recording::ExpectedValues,
         };
-        let mut outcomes: Vec<(String, L1Outcome, f64)> = Vec::new();
-        for (name, m) in &strategies {
-            let o = study.run(&target, m, ctx.seed_for(&format!("curve {name}")))?;
+        let mut runs = Vec::new();
+        for (key, pu) in strategies(p) {
+            let m = strategy(pu, p.walk_width);
+            let outcome = study.run(&f1_target, &m, ctx.seed_for(&format!("curve {key}")))?;
             bar.inc(1);
-            let ess = ess_per_step(
-                &target,
-                m,
-                start,
+            let mixing = histogram_mixing_of(
+                &f1_target,
+                &m,
+                (0.0, 1.0),
+                p.error_bins,
                 p.ess_mutations,
-                8,
-                ctx.seed_for(&format!("ess {name}")),
+                p.ess_chains,
+                20,
+                ctx.seed_for(&format!("ess {key}")),
             )?;
             bar.inc(1);
-            outcomes.push((name.to_string(), o, ess));
+            runs.push(StrategyRuns {
+                strategy: key.into(),
+                p_uniform: pu,
+                outcome,
+                mixing,
+            });
         }
 
         // --- Mix-ratio sweep (slide 22).
-        let sweep_marks = checkpoints(1000, p.mutations, 4);
+        let sweep_marks = checkpoints(1000, p.sweep_mutations, 4);
         let sweep_study = L1Study {
             checkpoints: &sweep_marks,
             runs: p.sweep_runs,
@@ -215,52 +260,302 @@ impl Experiment for MutateMix {
         let mut sweep = Vec::new();
         for &pu in &p.sweep {
             let m = strategy(pu, p.walk_width);
-            let o = sweep_study.run(&target, &m, ctx.seed_for(&format!("sweep {pu}")))?;
-            sweep.push((pu, o));
+            sweep.push((
+                pu,
+                sweep_study.run(&f1_target, &m, ctx.seed_for(&format!("sweep {pu}")))?,
+            ));
             bar.inc(1);
         }
-        bar.finish_and_clear();
 
-        // --- Figures.
-        let mut vs_time = LineChart::new(
+        // --- The regime behind slide 27: both targets, both recordings.
+        let bump_f = bump(p.bump_sigma);
+        let bump_target = Interval {
+            lo: 0.0,
+            hi: 1.0,
+            f: bump_f,
+        };
+        let edges: Vec<f64> = (0..=p.error_bins)
+            .map(|k| k as f64 / p.error_bins as f64)
+            .collect();
+        let bump_exact = reference_masses(bump_f, &edges);
+        let one = [p.panel_mutations];
+        let mut regime = Vec::new();
+        for shape in [Shape::F1, Shape::Bump] {
+            for recording in [Recording::ExpectedValues, Recording::Visited] {
+                for (key, pu) in strategies(p) {
+                    let s = L1Study {
+                        reference: if shape == Shape::F1 {
+                            &exact
+                        } else {
+                            &bump_exact
+                        },
+                        checkpoints: &one,
+                        runs: p.regime_runs,
+                        recording,
+                        ..study
+                    };
+                    let m = strategy(pu, p.walk_width);
+                    let seed = ctx.seed_for(&format!("regime {shape:?} {recording:?} {key}"));
+                    let o = match shape {
+                        Shape::F1 => s.run(&f1_target, &m, seed)?,
+                        Shape::Bump => s.run(&bump_target, &m, seed)?,
+                    };
+                    regime.push(RegimeCell {
+                        shape,
+                        recording,
+                        strategy: key.into(),
+                        l1: o.runs.final_errors(),
+                    });
+                    bar.inc(1);
+                }
+            }
+        }
+        bar.finish_and_clear();
+        Ok(Measurements {
+            panels,
+            strategies: runs,
+            sweep,
+            regime,
+        })
+    }
+
+    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+        let (p, m) = (&run.params, &run.measurements);
+        let n = p.panel_mutations;
+        let (m1, mix, m2) = (
+            m.strategy("mutate1"),
+            m.strategy("mix"),
+            m.strategy("mutate2"),
+        );
+        let at_n = |s: &StrategyRuns| {
+            let i = s.outcome.runs.index_of(n).expect("panel checkpoint");
+            s.outcome.runs.errors_at(i)
+        };
+        let (e1, emix, e2) = (at_n(m1), at_n(mix), at_n(m2));
+        let mix_label = label(p, "mix");
+        let mut claims = Vec::new();
+
+        // Acceptance, paired within each run of the mix.
+        let (au, aw) = (
+            mix.outcome.rates_of("uniform"),
+            mix.outcome.rates_of("walk"),
+        );
+        if !au.is_empty() && !aw.is_empty() {
+            let d: Vec<f64> = aw.iter().zip(&au).map(|(w, u)| w - u).collect();
+            claims.push(Claim::new(
+                "mutate2 is accepted more often than mutate1 (slide 26: it \"increases acceptance probability\")",
+                interval::mean(&d).above(0.0),
+                format!(
+                    "acceptance in the mix, mean over runs: mutate2 {}, mutate1 {}; estimate is their difference",
+                    num(metro::stats::mean(&aw)),
+                    num(metro::stats::mean(&au))
+                ),
+            ));
+        }
+
+        let show = |e: &[f64]| {
+            let x = interval::mean(e);
+            pm(x.value, x.half_width())
+        };
+        claims.push(Claim::new(
+            format!("Slide 27: at {n} mutations the {mix_label} has lower L1 error than mutate1 only"),
+            difference(&emix, &e1).below(0.0),
             format!(
-                "L1 error of f1 histograms vs run time (mean of {} runs)",
+                "L1 {} vs {} over {} runs each; estimate is mix − mutate1 (the regime study below shows when the mix wins)",
+                show(&emix),
+                show(&e1),
+                emix.len()
+            ),
+        ));
+        claims.push(Claim::new(
+            format!("Slides 27–28: at {n} mutations the {mix_label} has lower L1 error than mutate2 only"),
+            difference(&emix, &e2).below(0.0),
+            format!("L1 {} vs {}; estimate is mix − mutate2", show(&emix), show(&e2)),
+        ));
+        let level = bonferroni(2);
+        claims.push(Claim::all(
+            format!("Slide 28: mutate2 alone explores worst, the largest L1 error of the three at {n} mutations"),
+            vec![
+                difference_at(&e2, &emix, level).above(0.0),
+                difference_at(&e2, &e1, level).above(0.0),
+            ],
+            format!(
+                "L1 mutate2 {}, mix {}, mutate1 {}; estimates are mutate2 − each other (Bonferroni, 2 intervals)",
+                show(&e2),
+                show(&emix),
+                show(&e1)
+            ),
+        ));
+        let eff = efficiency_ratio(
+            &mix.outcome.runs,
+            &m2.outcome.runs,
+            run.seed_for("eff mix/mutate2"),
+        );
+        claims.push(
+            Claim::new(
+                "In run time too, the mix beats mutate2 only: its efficiency 1/(L1²·t) is higher",
+                eff.above(1.0),
+                format!(
+                    "efficiency ratio mix / mutate2 {}, each fitted over the last decade of its curve (up to {} mutations)",
+                    eff.show(),
+                    p.mutations
+                ),
+            )
+            .timed(),
+        );
+
+        // Slide 22's sweep.
+        let middle: Vec<&(f64, L1Outcome)> = m
+            .sweep
+            .iter()
+            .filter(|(pu, _)| (0.05..=0.5).contains(pu))
+            .collect();
+        if middle.len() >= 2 {
+            let finals: Vec<Vec<f64>> = middle.iter().map(|(_, o)| o.runs.final_errors()).collect();
+            let sizes: Vec<usize> = finals.iter().map(Vec::len).collect();
+            let spread = interval::bootstrap(&sizes, run.seed_for("sweep spread"), |ix| {
+                let means: Vec<f64> = ix
+                    .iter()
+                    .zip(&finals)
+                    .map(|(ix, f)| ix.iter().map(|&i| f[i]).sum::<f64>() / ix.len() as f64)
+                    .collect();
+                let (lo, hi) = means
+                    .iter()
+                    .fold((f64::INFINITY, 0.0f64), |(a, b), &e| (a.min(e), b.max(e)));
+                hi / lo
+            });
+            claims.push(Claim::new(
+                format!(
+                    "Slide 22: the relative frequency of the mutations is \"not so important\": for P(mutate1) from 0.05 to 0.5 the mean L1 error after {} mutations varies by less than a factor of 2",
+                    p.sweep_mutations
+                ),
+                spread.below(2.0),
+                format!("largest / smallest mean L1 over {} ratios: {}", middle.len(), spread.show()),
+            ));
+            if let Some((_, pure)) = m.sweep.iter().find(|(pu, _)| *pu == 0.0) {
+                let e0 = pure.runs.final_errors();
+                let level = bonferroni(middle.len());
+                let tests: Vec<Test> = middle
+                    .iter()
+                    .map(|(_, o)| difference_at(&e0, &o.runs.final_errors(), level).above(0.0))
+                    .collect();
+                claims.push(Claim::all(
+                    "…but having both mutations matters: mutate2 alone (P(mutate1) = 0) is worse than every mix from 0.05 to 0.5",
+                    tests,
+                    format!(
+                        "mean L1 at P = 0: {}; estimates are L1(P = 0) − L1(mix), Bonferroni over {} mixes",
+                        show(&e0),
+                        middle.len()
+                    ),
+                ));
+            }
+        }
+
+        // The regime behind slide 27.
+        use Recording::{ExpectedValues as Ev, Visited};
+        let c = |shape: Shape, rec: Recording, s: &'static str| m.cell(shape, rec, s);
+        claims.push(Claim::new(
+            format!(
+                "Where uniform proposals are mostly rejected (a bump of σ = {}), the mix beats mutate1 only at {n} mutations, as slide 27 shows",
+                p.bump_sigma
+            ),
+            difference(c(Shape::Bump, Ev, "mix"), c(Shape::Bump, Ev, "mutate1")).below(0.0),
+            format!(
+                "L1 mix {} vs mutate1 {} over {} runs; estimate is mix − mutate1",
+                show(c(Shape::Bump, Ev, "mix")),
+                show(c(Shape::Bump, Ev, "mutate1")),
+                p.regime_runs
+            ),
+        ));
+        let gain = |s: &'static str| -> Vec<f64> {
+            c(Shape::F1, Visited, s)
+                .iter()
+                .zip(c(Shape::F1, Ev, s))
+                .map(|(v, e)| v - e)
+                .collect()
+        };
+        claims.push(Claim::new(
+            "On f1, expected values help mutate1 more than the mix: they recover what its rejected uniform proposals saw, so slide 15's recording lowers mutate1's L1 error by more than the mix's",
+            difference(&gain("mutate1"), &gain("mix")).above(0.0),
+            format!(
+                "L1 with slide 13's plain recording → with expected values: mutate1 {} → {}, mix {} → {}; estimate is the difference of the two drops (paired runs are independent seeds, so Welch)",
+                show(c(Shape::F1, Visited, "mutate1")),
+                show(c(Shape::F1, Ev, "mutate1")),
+                show(c(Shape::F1, Visited, "mix")),
+                show(c(Shape::F1, Ev, "mix"))
+            ),
+        ));
+        claims
+    }
+
+    fn draw(run: &RunOf<Self>, _claims: &[Claim], report: &mut Report) -> Result<()> {
+        let (p, m) = (&run.params, &run.measurements);
+        let dir = report.dir().to_path_buf();
+        let fine: Vec<(f64, f64)> = (0..=200)
+            .map(|i| i as f64 / 200.0)
+            .map(|x| (x, f1_pdf(x)))
+            .collect();
+        let edges: Vec<f64> = (0..=p.panel_bins)
+            .map(|k| k as f64 / p.panel_bins as f64)
+            .collect();
+        let panel = |key: &str| {
+            let pn = m.panels.iter().find(|x| x.strategy == key).expect("panel");
+            HistPanel {
+                title: format!("{} — L1 = {:.3}", label(p, key), pn.l1),
+                edges: edges.clone(),
+                density: pn.density.clone(),
+                reference: fine.clone(),
+                reference_name: "exact pdf 12(x−0.5)²".into(),
+            }
+        };
+        let title = |what: &str| {
+            format!(
+                "{what}: f1 after {} mutations (one run each, expected-values recording)",
+                p.panel_mutations
+            )
+        };
+        let fig27 = save_histograms(
+            &dir,
+            "slide27",
+            &title("Slide 27"),
+            &[panel("mutate1"), panel("mix")],
+            2,
+        )?;
+        let fig28 = save_histograms(&dir, "slide28", &title("Slide 28"), &[panel("mutate2")], 1)?;
+
+        // Curves with their 95% bands.
+        let mut time_chart = LineChart::new(
+            format!(
+                "L1 error of f1 histograms vs run time (mean of {} runs, 95% band)",
                 p.runs
             ),
             "run time of one chain (s)",
             format!("L1 error, {} bins", p.error_bins),
         )
-        .log_log();
-        let mut vs_steps = LineChart::new(
+        .log_log()
+        .legend_at(Corner::LowerLeft);
+        let mut steps_chart = LineChart::new(
             format!(
-                "L1 error of f1 histograms vs mutations (mean of {} runs)",
+                "L1 error of f1 histograms vs mutations (mean of {} runs, 95% band)",
                 p.runs
             ),
             "mutations",
             format!("L1 error, {} bins", p.error_bins),
         )
-        .log_log();
-        for (name, o, _) in &outcomes {
-            let band: Vec<(f64, f64, f64)> = o
-                .curve
-                .points
-                .iter()
-                .zip(&o.curve.std_error)
-                .map(|(pt, se)| {
-                    (
-                        pt.steps as f64,
-                        (pt.error - 1.96 * se).max(pt.error * 0.05),
-                        pt.error + 1.96 * se,
-                    )
-                })
-                .collect();
-            vs_time = vs_time.line(Line::new(label(name), o.curve.vs_time()));
-            vs_steps = vs_steps.line(Line::new(label(name), o.curve.vs_steps()).with_band(band));
-            report.series(&format!("error_vs_time:{name}"), &o.curve.vs_time());
-            report.series(&format!("error_vs_mutations:{name}"), &o.curve.vs_steps());
+        .log_log()
+        .legend_at(Corner::LowerLeft);
+        for s in &m.strategies {
+            let mean = s.outcome.runs.mean();
+            time_chart = time_chart.line(Line::mean_vs_time(label(p, &s.strategy), &mean));
+            steps_chart = steps_chart.line(Line::mean_vs_steps(label(p, &s.strategy), &mean));
+            report.series(&format!("error_vs_time:{}", s.strategy), &vs_time(&mean));
+            report.series(
+                &format!("error_vs_mutations:{}", s.strategy),
+                &vs_steps(&mean),
+            );
         }
-        let fig_time = vs_time.save(report.dir(), "l1_vs_time")?;
-        let fig_steps = vs_steps.save(report.dir(), "l1_vs_mutations")?;
+        let fig_time = time_chart.save(&dir, "l1_vs_time")?;
+        let fig_steps = steps_chart.save(&dir, "l1_vs_mutations")?;
 
         let mut sweep_time = LineChart::new(
             format!(
@@ -270,213 +565,182 @@ impl Experiment for MutateMix {
             "run time of one chain (s)",
             format!("L1 error, {} bins", p.error_bins),
         )
-        .log_log();
-        for (pu, o) in &sweep {
-            sweep_time =
-                sweep_time.line(Line::new(format!("P(mutate1) = {pu}"), o.curve.vs_time()));
+        .log_log()
+        .legend_at(Corner::LowerLeft);
+        let mut final_sweep = Vec::new();
+        let mut band = Vec::new();
+        for (pu, o) in &m.sweep {
+            let mean = o.runs.mean();
+            sweep_time = sweep_time.line(Line::new(format!("P(mutate1) = {pu}"), vs_time(&mean)));
+            let last = mean.last().expect("checkpoints").error;
+            final_sweep.push((*pu, last.value));
+            band.push((*pu, last.lo.max(last.value / 20.0), last.hi));
         }
-        let fig_sweep_time = sweep_time.save(report.dir(), "sweep_l1_vs_time")?;
-        let final_sweep: Vec<(f64, f64)> = sweep
-            .iter()
-            .map(|(pu, o)| (*pu, o.curve.last().error))
-            .collect();
+        let fig_sweep_time = sweep_time.save(&dir, "sweep_l1_vs_time")?;
         let fig_sweep = LineChart::new(
-            format!("Mix-ratio sweep: L1 error after {} mutations", p.mutations),
+            format!(
+                "Mix-ratio sweep: L1 error after {} mutations",
+                p.sweep_mutations
+            ),
             "probability of mutate1 in the mix",
-            "mean L1 error",
+            "mean L1 error (95% band)",
         )
         .log_y()
-        .line(Line::new("mean L1 error", final_sweep.clone()).markers())
-        .save(report.dir(), "sweep_l1_vs_ratio")?;
+        .line(
+            Line::new("mean L1 error", final_sweep.clone())
+                .with_band(band)
+                .markers(),
+        )
+        .save(&dir, "sweep_l1_vs_ratio")?;
         report.series("sweep_l1_vs_ratio", &final_sweep);
 
-        // --- Numbers.
-        let at = |o: &L1Outcome, n: u64| o.curve.at_steps(n).unwrap_or(f64::NAN);
-        let idx = |n: u64| {
-            marks
-                .iter()
-                .position(|&m| m == n)
-                .expect("checkpoint present")
-        };
-        let ci_at = |o: &L1Outcome, n: u64| 1.96 * o.curve.std_error[idx(n)];
-        let mut rows = Vec::new();
-        for (name, o, ess) in &outcomes {
-            let last = o.curve.last();
-            let rate = last.steps as f64 / last.seconds;
-            let rates = o.acceptance.rates_by_kind(&o.kinds);
-            let acc: Vec<String> = rates
-                .iter()
-                .map(|(kind, r)| format!("{kind}: {r:.3}"))
-                .collect();
-            rows.push(vec![
-                label(name),
-                format!(
-                    "{} ± {}",
-                    num(at(o, p.panel_mutations)),
-                    num(ci_at(o, p.panel_mutations))
-                ),
-                num(last.error),
-                acc.join(", "),
-                num(*ess * 1e6),
-                num(rate),
-                num(*ess * rate),
-            ]);
-            report.result(
-                name,
-                serde_json::json!({
-                    "l1_at_panel_mutations": at(o, p.panel_mutations),
-                    "l1_final": last.error,
-                    "acceptance_by_kind": rates.iter().cloned().collect::<std::collections::BTreeMap<_, _>>(),
-                    "ess_per_mutation": ess,
-                    "mutations_per_s": rate,
-                    "ess_per_s": ess * rate,
-                }),
-            );
-        }
-
+        // --- The page.
         report.text(&format!(
             "Target f1(x) = (x − 0.5)² on [0, 1]; mutate1: x' = ξ; mutate2: x' = x + {w}(ξ − 0.5); \
              the mix picks mutate1 with probability {pu}. Every run starts at a uniform random x0 and \
-             records expected values (slide 15). The L1 error is Σ_k |p̂_k − p_k| over {b} bins against \
-             the exact bin probabilities of 12(x − 0.5)² (range 0 to 2).",
+             records expected values (slide 15) unless marked otherwise. The L1 error is Σ_k |p̂_k − p_k| \
+             over {b} bins against the exact bin probabilities of 12(x − 0.5)² (range 0 to 2). Intervals \
+             are 95%: Student's t over runs for means, Welch's for differences, a bootstrap over runs for \
+             ratios and efficiencies.",
             w = p.walk_width,
             pu = p.mix_uniform,
             b = p.error_bins
         ));
-        report.heading("The slides' histograms");
-        report.figure(&fig, "three histograms against the exact pdf");
+        report.heading("Slides 27 and 28");
+        report.figure(&fig27, "slide 27: mutate1 alone and the mix");
+        report.figure(&fig28, "slide 28: mutate2 alone");
         report.heading("Error against run time and mutations");
         report.figures_side_by_side(&[
             (fig_time, "L1 error vs run time of one chain".into()),
-            (
-                fig_steps,
-                "L1 error vs mutations (band: 95% CI of the mean)".into(),
-            ),
+            (fig_steps, "L1 error vs mutations".into()),
         ]);
+        let mut rows = Vec::new();
+        for s in &m.strategies {
+            let runs = &s.outcome.runs;
+            let at = interval::mean(
+                &runs.errors_at(runs.index_of(p.panel_mutations).expect("checkpoint")),
+            );
+            let last = interval::mean(&runs.final_errors());
+            let mean = runs.mean();
+            let lp = mean.last().expect("checkpoints");
+            let rate = lp.steps as f64 / lp.seconds.0;
+            let acc: Vec<String> = s
+                .outcome
+                .total_acceptance()
+                .rates_by_kind(&s.outcome.kinds)
+                .iter()
+                .map(|(kind, r)| format!("{kind}: {r:.3}"))
+                .collect();
+            let ess = s.mixing.ess / (p.ess_chains as f64 * p.ess_mutations as f64);
+            let flag = if s.mixing.rhat > RHAT_LIMIT {
+                " ⚠️"
+            } else {
+                ""
+            };
+            rows.push(vec![
+                label(p, &s.strategy),
+                pm(at.value, at.half_width()),
+                pm(last.value, last.half_width()),
+                acc.join(", "),
+                num(ess * 1e6),
+                format!("{}{flag}", num(s.mixing.rhat)),
+                num(rate),
+                num(ess * rate),
+            ]);
+            report.result(
+                &s.strategy,
+                serde_json::json!({
+                    "l1_at_panel_mutations": at,
+                    "l1_final": last,
+                    "ess_per_mutation": ess,
+                    "rhat": s.mixing.rhat,
+                }),
+            );
+        }
         report.table(
             &[
                 "strategy",
-                &format!("L1 at {} (mean ± 95% CI)", p.panel_mutations),
-                &format!("L1 at {}", p.mutations),
+                &format!("L1 at {} (mean ± 95%)", p.panel_mutations),
+                &format!("L1 at {} (mean ± 95%)", p.mutations),
                 "acceptance per mutation",
                 "ESS per 10⁶ mutations",
+                "R̂",
                 "mutations/s (one chain)",
                 "ESS/s",
             ],
             &rows,
         );
+        report.text(&format!(
+            "ESS and R̂ are measured on the quantity the error is about, the histogram: {c} chains of {n} \
+             mutations started at stratified points of [0, 1], each cut into 20 batches; the ESS is \
+             Σ_k p̂_k(1 − p̂_k) / Σ_k Var(p̂_k) with the variance of the batch masses taken around the \
+             pooled histogram (so chains that disagree lower it); R̂ is Gelman–Rubin's on the batch masses, \
+             within-chain and pooled variances summed over bins (⚠️ above {RHAT_LIMIT}).",
+            c = p.ess_chains,
+            n = p.ess_mutations
+        ));
+
         report.heading("Mix-ratio sweep (slide 22)");
         report.figures_side_by_side(&[
-            (fig_sweep, "L1 after the full run vs mix ratio".into()),
+            (fig_sweep, "L1 after the sweep's runs vs mix ratio".into()),
             (fig_sweep_time, "L1 vs run time for each ratio".into()),
         ]);
-        let sweep_rows: Vec<Vec<String>> = sweep
+        let sweep_rows: Vec<Vec<String>> = m
+            .sweep
             .iter()
             .map(|(pu, o)| {
-                let (m, ci) = mean_ci95(&o.final_errors);
+                let e = interval::mean(&o.runs.final_errors());
                 vec![
                     num(*pu),
-                    format!("{} ± {}", num(m), num(ci)),
-                    num(o.acceptance.rate()),
-                    num(o.curve.last().seconds),
+                    pm(e.value, e.half_width()),
+                    num(o.total_acceptance().rate()),
                 ]
             })
             .collect();
         report.table(
             &[
                 "P(mutate1)",
-                &format!("L1 at {} (mean ± 95% CI)", p.mutations),
+                &format!("L1 at {} (mean ± 95%)", p.sweep_mutations),
                 "acceptance",
-                "run time (s)",
             ],
             &sweep_rows,
         );
 
-        // --- Verdicts, from the numbers above.
-        let find = |n: &str| &outcomes.iter().find(|o| o.0 == n).expect("strategy").1;
-        let (m1, mix, m2) = (find("mutate1 only"), find("mix"), find("mutate2 only"));
-        let n = p.panel_mutations;
-
-        if let (Some(ku), Some(kw)) = (
-            mix.kinds.iter().position(|k| k == "uniform"),
-            mix.kinds.iter().position(|k| k == "walk"),
-        ) {
-            let (au, aw) = (mix.acceptance.rate_of(ku), mix.acceptance.rate_of(kw));
-            report.claim(
-                "mutate2 is accepted more often than mutate1 (slide 26: it \"increases acceptance probability\")",
-                aw > au,
-                format!("acceptance in the mix: mutate2 {aw:.3}, mutate1 {au:.3}"),
-            );
+        report.heading("When does the mix beat mutate1? (slide 27's regime)");
+        report.text(&format!(
+            "L1 error at {n} mutations ({b} bins, mean ± 95% over {r} runs) of the three strategies on f1 and \
+             on a narrow bump exp(−(x − 0.5)²/(2σ²)), σ = {s}, with slide 13's plain recording (the state \
+             after each step) and slide 15's expected values. On the bump nearly every uniform proposal \
+             lands where f ≈ 0 and is rejected, so mutate1 alone barely moves; on f1 most of the mass is \
+             near the ends, where uniform proposals are often accepted, and expected values record every \
+             rejected proposal too.",
+            n = p.panel_mutations,
+            b = p.error_bins,
+            r = p.regime_runs,
+            s = p.bump_sigma
+        ));
+        let mut rows = Vec::new();
+        for shape in [Shape::F1, Shape::Bump] {
+            for recording in [Recording::Visited, Recording::ExpectedValues] {
+                let mut row = vec![
+                    match shape {
+                        Shape::F1 => "f1 = (x − 0.5)²".to_string(),
+                        Shape::Bump => format!("bump, σ = {}", p.bump_sigma),
+                    },
+                    match recording {
+                        Recording::Visited => "plain (slide 13)".to_string(),
+                        Recording::ExpectedValues => "expected values (slide 15)".to_string(),
+                    },
+                ];
+                for (key, _) in strategies(p) {
+                    let e = interval::mean(m.cell(shape, recording, key));
+                    row.push(pm(e.value, e.half_width()));
+                }
+                rows.push(row);
+            }
         }
-        let (e_mix, e_m2, e_m1) = (at(mix, n), at(m2, n), at(m1, n));
-        let sep = e_mix + ci_at(mix, n) < e_m2 - ci_at(m2, n);
-        report.claim(
-            format!("At {n} mutations the {mix_label} mix has lower L1 error than mutate2 only (slides 27–28)"),
-            sep,
-            format!(
-                "L1 {} ± {} vs {} ± {} over {} runs",
-                num(e_mix),
-                num(ci_at(mix, n)),
-                num(e_m2),
-                num(ci_at(m2, n)),
-                p.runs
-            ),
-        );
-        report.claim(
-            format!("mutate2 alone explores worst: the largest L1 error of the three at {n} mutations (slide 28)"),
-            e_m2 > e_mix && e_m2 > e_m1,
-            format!("L1 mutate2 {} vs mix {} vs mutate1 {}", num(e_m2), num(e_mix), num(e_m1)),
-        );
-        let goal = m2.curve.last().error;
-        let t_m2 = m2.curve.last().seconds;
-        match mix.curve.time_to_reach(goal) {
-            Some(t) => report.timed_claim(
-                "In run time too, the mix beats mutate2 only: it reaches mutate2-only's final L1 error sooner",
-                t < t_m2,
-                format!("L1 {} reached after {} s by the mix vs {} s by mutate2 only ({}× sooner)", num(goal), num(t), num(t_m2), num(t_m2 / t)),
-            ),
-            None => report.timed_claim(
-                "In run time too, the mix beats mutate2 only: it reaches mutate2-only's final L1 error sooner",
-                false,
-                format!("the mix never reached L1 {}", num(goal)),
-            ),
-        }
-        let middle: Vec<f64> = sweep
-            .iter()
-            .filter(|(pu, _)| (0.05..=0.5).contains(pu))
-            .map(|(_, o)| o.curve.last().error)
-            .collect();
-        if middle.len() >= 2 {
-            let (lo, hi) = middle
-                .iter()
-                .fold((f64::INFINITY, 0.0f64), |(a, b), &e| (a.min(e), b.max(e)));
-            report.claim(
-                "The relative frequency of the mutations is \"not so important\" (slide 22): for P(mutate1) from 0.05 to 0.5 the final L1 error varies by less than a factor of 2",
-                hi / lo < 2.0,
-                format!("final L1 from {} to {} (factor {:.2}) over {} ratios", num(lo), num(hi), hi / lo, middle.len()),
-            );
-        }
-        let pure: Vec<(f64, f64)> = final_sweep
-            .iter()
-            .copied()
-            .filter(|(pu, _)| *pu == 0.0)
-            .collect();
-        if let (Some(&(_, e0)), Some(best)) =
-            (pure.first(), middle.iter().cloned().reduce(f64::min))
-        {
-            report.claim(
-                "…but having both mutations matters: mutate2 alone (P(mutate1) = 0) is worse than every mix from 0.05 to 0.5",
-                middle.iter().all(|&e| e < e0),
-                format!("final L1 {} at P = 0 vs at best {} in the mixes", num(e0), num(best)),
-            );
-        }
+        let h: Vec<String> = strategies(p).iter().map(|(k, _)| label(p, k)).collect();
+        report.table(&["target", "recording", &h[0], &h[1], &h[2]], &rows);
         Ok(())
     }
-}
-
-/// Exact probabilities of `bins` equal bins of [0, 1] under f1's pdf.
-fn bin_masses(bins: usize) -> Vec<f64> {
-    (0..bins)
-        .map(|k| f1_mass(k as f64 / bins as f64, (k + 1) as f64 / bins as f64))
-        .collect()
 }

@@ -22,95 +22,59 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+use metro::curve::{Seconds, checkpoints};
 use metro::engine::{Chain, run_parallel};
-use metro::error::{Result, ensure};
-use metro::estimators::{BiasMse, MeanOf, resampled_start, two_sided_z, uniform_draw};
-use metro::experiment::{Ctx, Experiment, Validate};
+use metro::error::Result;
+use metro::estimators::{BiasMse, MeanOf, resampled_start, uniform_draw};
+use metro::experiment::{Ctx, Experiment, RunOf};
 use metro::mutations::{Mixture, Step1D};
-use metro::plot::{Corner, Line, LineChart};
+use metro::params::{in_range, list, open, positive, probability};
+use metro::plot::{Corner, Line, LineChart, format_number};
 use metro::quadrature::integrate_with_hints;
 use metro::report::{Report, num};
 use metro::rng::Rng;
-use metro::stats::checkpoints;
+use metro::stats::Estimate;
+use metro::stats::interval::{self, LEVEL, bonferroni, normal_at, proportion};
 use metro::targets::{F1Gap, f1_gap, f1_gap_integral};
+use metro::verdict::Claim;
 
-pub struct StartupBias;
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Params {
-    /// Half-width h of the zero gap of the target around x = 0.5.
-    pub gap_half_width: f64,
-    /// Width of mutate2: x' = x + width·(ξ − 0.5) (slide 25: 0.1).
-    pub walk_width: f64,
-    /// Probability of mutate1 (an entirely new x) in each step.
-    pub p_uniform: f64,
-    /// The fixed start of strategies 1 and 2.
-    pub x0: f64,
-    /// Independent runs per strategy and chain length.
-    pub runs: usize,
-    /// Longest recorded chain; lengths are 1 … this, 3 per decade.
-    pub max_length: u64,
-    /// Dummy iterations of strategy 2, one line each.
-    pub burn_in: Vec<u64>,
-    /// Candidates n of strategy 4 in the bias and MSE figures.
-    pub candidates: usize,
-    /// Values of n for the variance of strategy 4 against n.
-    pub candidate_sweep: Vec<usize>,
-    /// Chain length at which n is swept.
-    pub sweep_length: u64,
-    /// Runs per timed batch (the run time of one run is the batch's / batch).
-    pub batch: usize,
-}
-
-impl Validate for Params {
-    fn validate(&self) -> Result<()> {
-        ensure(
-            self.gap_half_width >= 0.0 && self.gap_half_width < 0.5,
-            || {
-                format!(
-                    "gap_half_width must be in [0, 0.5), got {}",
-                    self.gap_half_width
-                )
-            },
-        )?;
-        ensure(self.walk_width > 0.0 && self.walk_width.is_finite(), || {
-            format!("walk_width must be > 0 and finite, got {}", self.walk_width)
-        })?;
-        ensure((0.0..=1.0).contains(&self.p_uniform), || {
-            format!("p_uniform must be in [0, 1], got {}", self.p_uniform)
-        })?;
-        ensure(
-            (0.0..=1.0).contains(&self.x0) && f1_gap(self.x0, self.gap_half_width) > 0.0,
-            || {
-                format!(
-                    "x0 must be in [0, 1] outside the gap, with f(x0) > 0, got {}",
-                    self.x0
-                )
-            },
-        )?;
-        ensure(self.runs >= 10, || {
-            format!("runs must be >= 10, got {}", self.runs)
-        })?;
-        ensure((1..=100_000_000).contains(&self.max_length), || {
-            format!("max_length must be in 1..=1e8, got {}", self.max_length)
-        })?;
-        ensure(self.burn_in.len() <= 6, || {
-            "burn_in lists at most 6 lengths".into()
-        })?;
-        ensure((1..=1_000_000).contains(&self.candidates), || {
-            format!("candidates must be in 1..=1e6, got {}", self.candidates)
-        })?;
-        ensure(
-            self.candidate_sweep
-                .iter()
-                .all(|n| (1..=1_000_000).contains(n)),
-            || "candidate_sweep values must be in 1..=1e6".into(),
-        )?;
-        ensure((1..=100_000_000).contains(&self.sweep_length), || {
-            format!("sweep_length must be in 1..=1e8, got {}", self.sweep_length)
-        })?;
-        ensure(self.batch >= 1, || "batch must be >= 1".into())
+metro::params! {
+    /// Parameters of `startup-bias`.
+    pub struct Params (quick) {
+        /// Half-width h of the zero gap of the target around x = 0.5.
+        gap_half_width: f64 = 0.1, in_range(0.0, 0.49);
+        /// Width of mutate2: x' = x + width·(ξ − 0.5) (slide 25: 0.1).
+        walk_width: f64 = 0.1, positive();
+        /// Probability of mutate1 (an entirely new x) in each step.
+        p_uniform: f64 = 0.01, probability();
+        /// The fixed start of strategies 1 and 2.
+        x0: f64 = 0.05, in_range(0.0, 1.0);
+        /// Independent runs per strategy and chain length.
+        runs: usize = if quick { 2_000 } else { 10_000 }, in_range(10, 10_000_000);
+        /// Longest recorded chain; lengths are 1 … this, 3 per decade.
+        max_length: u64 = if quick { 1_000 } else { 10_000 }, in_range(1, 100_000_000);
+        /// Dummy iterations of strategy 2, one line each.
+        burn_in: Vec<u64> = vec![10, 100, 1000], list(0, 6, in_range(1, 100_000_000));
+        /// Candidates n of strategy 4 in the bias and MSE figures.
+        candidates: usize = 8, in_range(1, 1_000_000);
+        /// Values of n for the variance of strategy 4 against n.
+        candidate_sweep: Vec<usize> = vec![1, 2, 4, 8, 16, 64, 256], list(0, 20, in_range(1, 1_000_000));
+        /// Chain length at which n is swept.
+        sweep_length: u64 = 100, in_range(1, 100_000_000);
+        /// Runs per timed batch (the run time of one run is the batch's / batch).
+        batch: usize = 50, in_range(1, 1_000_000);
+        /// A relative bias smaller than this is no bias worth the name: the
+        /// precision to which "unbiased" and "biased" are decided.
+        bias_tolerance: f64 = 0.05, open(0.0, 1.0);
+        /// How close to its theory a measured fraction or floor must be: the
+        /// relative precision to which "equals" claims are decided.
+        equal_tolerance: f64 = 0.1, open(0.0, 1.0);
+    }
+    check(p) {
+        if f1_gap(p.x0, p.gap_half_width) <= 0.0 {
+            return Err(format!("x0 must be outside the gap, with f(x0) > 0, got {}", p.x0));
+        }
+        Ok(())
     }
 }
 
@@ -161,7 +125,7 @@ impl Setup {
 }
 
 /// How a run starts and weights its chain.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Strategy {
     /// 1: start at x0, record everything, weight I(f).
     Fixed,
@@ -220,7 +184,7 @@ pub fn estimates(
     runs: usize,
     batch: usize,
     seed: u64,
-) -> Result<(Vec<f64>, f64)> {
+) -> Result<(Vec<f64>, Seconds)> {
     let jobs = runs.div_ceil(batch);
     let out = run_parallel(jobs, seed, |j, mut rng| -> Result<(Vec<f64>, f64)> {
         let m = batch.min(runs - j * batch);
@@ -236,34 +200,87 @@ pub fn estimates(
         all.extend(v);
         seconds += t;
     }
-    Ok((all, seconds / runs as f64))
+    Ok((all, Seconds(seconds / runs as f64)))
 }
 
 /// What the runs of one strategy at one chain length measured.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Cell {
     pub length: u64,
     pub stats: BiasMse,
-    pub seconds_per_run: f64,
-    /// Fraction of runs whose estimate is exactly 0.
-    pub black: f64,
-    /// Fraction of runs off by more than half the truth.
-    pub far_off: f64,
+    pub seconds_per_run: Seconds,
+    /// Runs whose estimate is exactly 0.
+    pub black: u64,
+    /// Runs off by more than half the truth.
+    pub far_off: u64,
 }
 
-fn cell(s: &Setup, est: &[f64], length: u64, seconds: f64) -> Cell {
-    let n = est.len() as f64;
+fn cell(s: &Setup, est: &[f64], length: u64, seconds: Seconds) -> Cell {
     Cell {
         length,
         stats: BiasMse::new(est, s.truth),
         seconds_per_run: seconds,
-        black: est.iter().filter(|&&e| e == 0.0).count() as f64 / n,
+        black: est.iter().filter(|&&e| e == 0.0).count() as u64,
         far_off: est
             .iter()
             .filter(|&&e| (e - s.truth).abs() > 0.5 * s.truth)
-            .count() as f64
-            / n,
+            .count() as u64,
     }
+}
+
+/// Everything `startup-bias` measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Measurements {
+    /// ∫ f g by quadrature and I(f) exactly.
+    pub truth: f64,
+    pub i_f: f64,
+    /// Every strategy at every chain length.
+    pub table: Vec<(Strategy, Vec<Cell>)>,
+    /// Strategy 4 at `sweep_length` for each n of the candidate sweep.
+    pub sweep: Vec<(usize, Cell)>,
+}
+
+impl Measurements {
+    fn cells(&self, st: Strategy) -> &[Cell] {
+        &self
+            .table
+            .iter()
+            .find(|(x, _)| *x == st)
+            .expect("strategy measured")
+            .1
+    }
+}
+
+pub struct StartupBias;
+
+/// The relative bias of a cell with its normal interval at `level` (thousands
+/// of runs: t and normal agree).
+fn rel_bias(c: &Cell, truth: f64, level: f64) -> Estimate {
+    normal_at(
+        c.stats.bias / truth,
+        c.stats.se / truth,
+        c.stats.runs,
+        level,
+    )
+}
+
+/// The relative MSE of a cell with its normal interval at `level`.
+fn rel_mse(c: &Cell, truth: f64, level: f64) -> Estimate {
+    let t2 = truth * truth;
+    normal_at(c.stats.mse / t2, c.stats.mse_se / t2, c.stats.runs, level)
+}
+
+/// a − b for two independent large-sample estimates of (value, se).
+fn diff(a: (f64, f64), b: (f64, f64), n: usize, level: f64) -> Estimate {
+    normal_at(a.0 - b.0, (a.1 * a.1 + b.1 * b.1).sqrt(), n, level)
+}
+
+/// Var_p(w)/I(f)²: strategy 3's relative MSE for N → ∞, when the chain's
+/// mean of g is exact and only the weight w = f(x0)/p(x0) varies. With p = 1
+/// on [0, 1], E_p[w²] = ∫ f².
+fn floor(p: &Params, i_f: f64) -> f64 {
+    let h = p.gap_half_width;
+    2.0 * (0.5f64.powi(5) - h.powi(5)) / 5.0 / (i_f * i_f) - 1.0
 }
 
 impl Experiment for StartupBias {
@@ -271,24 +288,9 @@ impl Experiment for StartupBias {
     const SLIDES: &'static str = "34–37";
     const SUMMARY: &'static str = "Start-up bias: fixed start, dummy iterations, weighted start w = f(x0)/p(x0), resampled start with weight (1/n)Σw_i — bias and MSE over many runs vs chain length and time";
     type Params = Params;
+    type Measurements = Measurements;
 
-    fn params(quick: bool) -> Params {
-        Params {
-            gap_half_width: 0.1,
-            walk_width: 0.1,
-            p_uniform: 0.01,
-            x0: 0.05,
-            runs: if quick { 2_000 } else { 20_000 },
-            max_length: if quick { 1_000 } else { 10_000 },
-            burn_in: vec![10, 100, 1000],
-            candidates: 8,
-            candidate_sweep: vec![1, 2, 4, 8, 16, 64, 256],
-            sweep_length: 100,
-            batch: 50,
-        }
-    }
-
-    fn run(p: &Params, ctx: &Ctx, report: &mut Report) -> Result<()> {
+    fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         let s = Setup::new(p);
         let lengths = checkpoints(1, p.max_length, 3);
         let mut strategies = vec![Strategy::Fixed];
@@ -299,9 +301,7 @@ impl Experiment for StartupBias {
             (strategies.len() * lengths.len() + p.candidate_sweep.len()) as u64,
             Self::NAME,
         );
-
-        // --- Every strategy at every chain length, `runs` runs each.
-        let mut table: Vec<(Strategy, Vec<Cell>)> = Vec::new();
+        let mut table = Vec::new();
         for &st in &strategies {
             let mut cells = Vec::new();
             for &n in &lengths {
@@ -312,8 +312,6 @@ impl Experiment for StartupBias {
             }
             table.push((st, cells));
         }
-
-        // --- Strategy 4's variance against n at one chain length.
         let mut sweep = Vec::new();
         for &k in &p.candidate_sweep {
             let seed = ctx.seed_for(&format!("sweep n={k}"));
@@ -329,23 +327,256 @@ impl Experiment for StartupBias {
             bar.inc(1);
         }
         bar.finish_and_clear();
+        Ok(Measurements {
+            truth: s.truth,
+            i_f: s.i_f,
+            table,
+            sweep,
+        })
+    }
 
-        // --- Figures.
-        let z95 = two_sided_z(0.05);
-        let rel = |v: f64| v / s.truth;
+    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+        let (p, m) = (&run.params, &run.measurements);
+        let truth = m.truth;
+        let delta = p.bias_tolerance;
+        let fixed = m.cells(Strategy::Fixed);
+        let n_of = |c: &[Cell]| c.first().map_or(0, |c| c.stats.runs);
+        let mut claims = Vec::new();
+
+        // Unbiasedness of 3 and 4 at every length, family-wise 95%.
+        let weighted = [Strategy::Weighted, Strategy::Resampled(p.candidates)];
+        let cells: Vec<&Cell> = weighted.iter().flat_map(|&st| m.cells(st)).collect();
+        let level = bonferroni(cells.len());
+        let worst = cells
+            .iter()
+            .map(|c| c.stats.z().abs())
+            .fold(0.0f64, f64::max);
+        claims.push(Claim::all(
+            format!(
+                "Strategies 3 and 4 are unbiased at every chain length (slides 36–37): every interval of the relative bias covers 0 and lies within ±{delta}"
+            ),
+            cells.iter().map(|c| rel_bias(c, truth, level).equals(0.0, delta)).collect(),
+            format!(
+                "{} intervals (Bonferroni, family-wise 95%); largest |bias|/se = {worst:.2}",
+                cells.len()
+            ),
+        ));
+        let short: Vec<&Cell> = fixed.iter().filter(|c| c.length <= 100).collect();
+        let level = bonferroni(short.len());
+        claims.push(Claim::all(
+            "Strategy 1 (fixed start) is biased for short chains (slide 34): at every N ≤ 100 the interval of the bias excludes 0",
+            short.iter().map(|c| rel_bias(c, truth, level).differs(0.0, delta)).collect(),
+            format!(
+                "relative bias {} at N = 1, {} at N = {} (Bonferroni over {})",
+                rel_bias(&fixed[0], truth, LEVEL).show(),
+                short.last().map_or(String::new(), |c| rel_bias(c, truth, LEVEL).show()),
+                short.last().map_or(0, |c| c.length),
+                short.len()
+            ),
+        ));
+        let (first, last) = (&fixed[0], fixed.last().expect("lengths"));
+        let (b1, bl) = (first.stats.bias.abs(), last.stats.bias.abs());
+        let shrink = normal_at(
+            bl / b1,
+            (last.stats.se.powi(2) + (bl / b1).powi(2) * first.stats.se.powi(2)).sqrt() / b1,
+            last.stats.runs,
+            LEVEL,
+        );
+        claims.push(Claim::new(
+            "…and the bias shrinks as the chain grows (x_i converges to f_pdf): at the longest chain less than half of it is left",
+            shrink.below(0.5),
+            format!(
+                "|bias| at N = {} over |bias| at N = 1 (delta method); relative bias {} → {}",
+                last.length,
+                rel_bias(first, truth, LEVEL).show(),
+                rel_bias(last, truth, LEVEL).show()
+            ),
+        ));
+
+        // Slide 35: how many dummy iterations? Enough of them remove the bias
+        // here, but "enough" is the chain's mixing time, unknown beforehand.
+        let burn: Vec<(u64, &[Cell])> = p
+            .burn_in
+            .iter()
+            .map(|&b| (b, m.cells(Strategy::BurnIn(b))))
+            .collect();
+        if let Some((b_short, cells)) = burn.iter().min_by_key(|(b, _)| *b) {
+            let short: Vec<&Cell> = cells.iter().filter(|c| c.length <= 100).collect();
+            let level = bonferroni(short.len());
+            claims.push(Claim::all(
+                format!(
+                    "Dummy iterations are \"not a good solution\" (slide 35): {b_short} of them leave a detectable bias at every N ≤ 100"
+                ),
+                short.iter().map(|c| rel_bias(c, truth, level).differs(0.0, delta)).collect(),
+                burn.iter()
+                    .map(|(b, c)| format!("B = {b}: relative bias {} at N = 1", rel_bias(&c[0], truth, LEVEL).show()))
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            ));
+        }
+        if !burn.is_empty() {
+            let seq: Vec<&Cell> = std::iter::once(&fixed[0])
+                .chain(burn.iter().map(|(_, c)| &c[0]))
+                .collect();
+            let level = bonferroni(seq.len() - 1);
+            let tests = seq
+                .windows(2)
+                .map(|w| {
+                    let a = (w[0].stats.bias.abs() / truth, w[0].stats.se / truth);
+                    let b = (w[1].stats.bias.abs() / truth, w[1].stats.se / truth);
+                    diff(a, b, w[0].stats.runs, level).above(0.0)
+                })
+                .collect();
+            claims.push(Claim::all(
+                "More dummy iterations leave less bias: |bias| at N = 1 falls with each larger B",
+                tests,
+                format!(
+                    "relative bias at N = 1: {} with no burn-in, {}; estimates are successive drops of |bias|/truth",
+                    num(first.stats.bias / truth),
+                    burn.iter()
+                        .map(|(b, c)| format!("{} after {b}", num(c[0].stats.bias / truth)))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
+        }
+
+        let w = m.cells(Strategy::Weighted);
+        let black: u64 = w.iter().map(|c| c.black).sum();
+        let total: u64 = w.iter().map(|c| c.stats.runs as u64).sum();
+        let expected = 2.0 * p.gap_half_width;
+        claims.push(Claim::new(
+            format!(
+                "A single weighted run can come out black (slide 36): the fraction of black runs of strategy 3 is P_p(f(x0) = 0) = 2h = {}",
+                num(expected)
+            ),
+            proportion(black, total).equals(expected, p.equal_tolerance * expected),
+            format!("{black} of {total} runs black (Clopper–Pearson interval)"),
+        ));
+        let w_last = w.last().expect("lengths");
+        let f4 = m.cells(Strategy::Resampled(p.candidates));
+        claims.push(Claim::new(
+            "…and each weighted run may be completely off (slide 36): even at the longest chain, over a quarter of strategy 3's runs miss the truth by more than 50%",
+            proportion(w_last.far_off, w_last.stats.runs as u64).above(0.25),
+            format!(
+                "{} of {} runs off by > 50% at N = {} (strategy 4, n = {}: {} of {})",
+                w_last.far_off,
+                w_last.stats.runs,
+                w_last.length,
+                p.candidates,
+                f4.last().map_or(0, |c| c.far_off),
+                f4.last().map_or(0, |c| c.stats.runs)
+            ),
+        ));
+
+        // Strategy 4's variance against n, on the log scale (delta method).
+        if let Some((_, c1)) = m.sweep.iter().find(|(k, _)| *k == 1) {
+            let ln_v = |c: &Cell| {
+                (
+                    c.stats.variance.ln(),
+                    c.stats.variance_se / c.stats.variance,
+                )
+            };
+            let others: Vec<&(usize, Cell)> = m.sweep.iter().filter(|(k, _)| *k > 1).collect();
+            if !others.is_empty() {
+                let level = bonferroni(others.len());
+                claims.push(Claim::all(
+                    "Strategy 4's variance is below strategy 3's (n = 1) for every n ≥ 2",
+                    others
+                        .iter()
+                        .map(|(_, c)| {
+                            diff(ln_v(c), ln_v(c1), c.stats.runs, level)
+                                .map(f64::exp)
+                                .below(1.0)
+                        })
+                        .collect(),
+                    format!(
+                        "variance ratios Var(n)/Var(1) at N = {}: {}",
+                        p.sweep_length,
+                        others
+                            .iter()
+                            .map(|(k, c)| format!(
+                                "n = {k}: {}",
+                                num(c.stats.variance / c1.stats.variance)
+                            ))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ));
+            }
+        }
+
+        let fl = floor(p, m.i_f);
+        let m3 = rel_mse(w_last, truth, LEVEL);
+        let level = bonferroni(2);
+        let s1 = (
+            last.stats.mse / truth.powi(2),
+            last.stats.mse_se / truth.powi(2),
+        );
+        let s3 = (
+            w_last.stats.mse / truth.powi(2),
+            w_last.stats.mse_se / truth.powi(2),
+        );
+        claims.push(Claim::all(
+            format!(
+                "Unbiased is not accurate (slide 36: \"not a good solution\"): strategy 3's relative MSE does not go to 0 with the chain's length: at N = {} it is still at least its floor Var_p(w)/I(f)² = {} (less {}%), and above the biased strategy 1's",
+                p.max_length,
+                num(fl),
+                format_number(100.0 * p.equal_tolerance)
+            ),
+            vec![
+                rel_mse(w_last, truth, level).above(fl * (1.0 - p.equal_tolerance)),
+                diff(s3, s1, w_last.stats.runs, level).above(0.0),
+            ],
+            format!(
+                "relative MSE at N = {}: strategy 3 {}, strategy 1 {}",
+                p.max_length,
+                m3.show(),
+                rel_mse(last, truth, LEVEL).show()
+            ),
+        ));
+        let level = bonferroni(w.len());
+        claims.push(Claim::all(
+            format!(
+                "Resampling divides that floor by n (slide 37): with n = {} strategy 4's MSE is below strategy 3's at every chain length",
+                p.candidates
+            ),
+            w.iter()
+                .zip(f4)
+                .map(|(a, b)| {
+                    let t2 = truth * truth;
+                    diff((b.stats.mse / t2, b.stats.mse_se / t2), (a.stats.mse / t2, a.stats.mse_se / t2), n_of(w), level)
+                        .below(0.0)
+                })
+                .collect(),
+            format!(
+                "relative MSE at N = {}: {} (floor {}) vs {}",
+                p.max_length,
+                rel_mse(f4.last().expect("lengths"), truth, LEVEL).show(),
+                num(fl / p.candidates as f64),
+                m3.show()
+            ),
+        ));
+        claims
+    }
+
+    fn draw(run: &RunOf<Self>, _claims: &[Claim], report: &mut Report) -> Result<()> {
+        let (p, m) = (&run.params, &run.measurements);
+        let dir = report.dir().to_path_buf();
+        let truth = m.truth;
+        let rel = |v: f64| v / truth;
+        let fl = floor(p, m.i_f);
         let mut bias_fig = LineChart::new(
-            format!("Start-up bias vs chain length ({} runs per point)", p.runs),
+            format!(
+                "Start-up bias vs chain length ({} runs per point, 95% band)",
+                p.runs
+            ),
             "chain length N (recorded mutations)",
             "relative bias (mean estimate − truth) / truth",
         )
         .log_x()
         .legend_at(Corner::LowerRight)
         .hline(0.0, "no bias");
-        // For long chains the chain's mean of g is exact and only the weight
-        // varies: strategy 3's relative MSE tends to Var_p(w)/I(f)², with p = 1
-        // on [0, 1] so that E_p[w²] = ∫ f².
-        let h = p.gap_half_width;
-        let floor = 2.0 * (0.5f64.powi(5) - h.powi(5)) / 5.0 / (s.i_f * s.i_f) - 1.0;
         let mut mse_fig = LineChart::new(
             "MSE of the estimate of ∫f·g vs run time",
             "run time of one run (s)",
@@ -353,45 +584,45 @@ impl Experiment for StartupBias {
         )
         .log_log()
         .legend_at(Corner::LowerLeft)
-        .hline(floor, "limit of 3 for N → ∞: Var_p(w)/I(f)²")
+        .hline(fl, "limit of 3 for N → ∞: Var_p(w)/I(f)²")
         .hline(
-            floor / p.candidates as f64,
+            fl / p.candidates as f64,
             format!("limit of 4 (n = {}): Var_p(w)/(n I(f)²)", p.candidates),
         );
-        for (st, cells) in &table {
+        let band = |cells: &[Cell]| -> Vec<(f64, f64, f64)> {
+            cells
+                .iter()
+                .map(|c| {
+                    let e = rel_bias(c, truth, LEVEL);
+                    (c.length as f64, e.lo, e.hi)
+                })
+                .collect()
+        };
+        for (st, cells) in &m.table {
             let pts: Vec<(f64, f64)> = cells
                 .iter()
                 .map(|c| (c.length as f64, rel(c.stats.bias)))
                 .collect();
-            let band: Vec<(f64, f64, f64)> = cells
-                .iter()
-                .map(|c| {
-                    let b = rel(c.stats.bias);
-                    let h = rel(z95 * c.stats.se);
-                    (c.length as f64, b - h, b + h)
-                })
-                .collect();
-            bias_fig = bias_fig.line(Line::new(st.label(), pts.clone()).with_band(band));
+            bias_fig = bias_fig.line(Line::new(st.label(), pts.clone()).with_band(band(cells)));
             let mse: Vec<(f64, f64)> = cells
                 .iter()
-                .map(|c| (c.seconds_per_run, c.stats.mse / (s.truth * s.truth)))
+                .map(|c| (c.seconds_per_run.0, c.stats.mse / (truth * truth)))
                 .collect();
             mse_fig = mse_fig.line(Line::new(st.label(), mse.clone()).markers());
             report.series(&format!("bias_vs_length:{}", st.label()), &pts);
             report.series(&format!("mse_vs_time:{}", st.label()), &mse);
         }
-        let fig_bias = bias_fig.save(report.dir(), "bias_vs_length")?;
-        let fig_mse = mse_fig.save(report.dir(), "mse_vs_time")?;
-
-        // Strategies 3 and 4 alone, where their CIs are visible.
+        let fig_bias = bias_fig.save(&dir, "bias_vs_length")?;
+        let fig_mse = mse_fig.save(&dir, "mse_vs_time")?;
         let mut zoom = LineChart::new(
-            "Weighted starts only (band: 95% CI of the mean)",
+            "Weighted starts only (band: 95% interval of the mean)",
             "chain length N (recorded mutations)",
             "relative bias",
         )
         .log_x()
         .hline(0.0, "no bias");
-        for (st, cells) in table
+        for (st, cells) in m
+            .table
             .iter()
             .filter(|(st, _)| matches!(st, Strategy::Weighted | Strategy::Resampled(_)))
         {
@@ -399,58 +630,69 @@ impl Experiment for StartupBias {
                 .iter()
                 .map(|c| (c.length as f64, rel(c.stats.bias)))
                 .collect();
-            let band = cells
-                .iter()
-                .map(|c| {
-                    let (b, h) = (rel(c.stats.bias), rel(z95 * c.stats.se));
-                    (c.length as f64, b - h, b + h)
-                })
-                .collect();
-            zoom = zoom.line(Line::new(st.label(), pts).with_band(band).markers());
+            zoom = zoom.line(Line::new(st.label(), pts).with_band(band(cells)).markers());
         }
-        let fig_zoom = zoom.save(report.dir(), "bias_weighted_starts")?;
-
-        let var_pts: Vec<(f64, f64)> = sweep
+        let fig_zoom = zoom.save(&dir, "bias_weighted_starts")?;
+        let var_pts: Vec<(f64, f64)> = m
+            .sweep
             .iter()
-            .map(|(k, c)| (*k as f64, c.stats.variance / (s.truth * s.truth)))
+            .map(|(k, c)| (*k as f64, c.stats.variance / (truth * truth)))
             .collect();
-        let stationary = var_pts.last().map_or(f64::NAN, |v| v.1);
+        let var_band: Vec<(f64, f64, f64)> = m
+            .sweep
+            .iter()
+            .map(|(k, c)| {
+                let (v, se) = (c.stats.variance, c.stats.variance_se);
+                let e = interval::normal(v, se, c.stats.runs);
+                (
+                    *k as f64,
+                    (e.lo.max(v / 20.0)) / (truth * truth),
+                    e.hi / (truth * truth),
+                )
+            })
+            .collect();
         let fig_var = LineChart::new(
             format!(
                 "Strategy 4: variance of one run vs candidates n (N = {})",
                 p.sweep_length
             ),
             "candidates n (n = 1 is strategy 3)",
-            "relative variance Var(est) / truth²",
+            "relative variance Var(est) / truth² (95% band)",
         )
         .log_log()
-        .line(Line::new("strategy 4, resampled start", var_pts.clone()).markers())
-        .save(report.dir(), "variance_vs_candidates")?;
+        .line(
+            Line::new("strategy 4, resampled start", var_pts.clone())
+                .with_band(var_band)
+                .markers(),
+        )
+        .save(&dir, "variance_vs_candidates")?;
         report.series("variance_vs_candidates", &var_pts);
 
-        // --- Numbers.
         report.text(&format!(
             "Target f(x) = (x − 0.5)² on [0, 1], zero for |x − 0.5| < h = {h} (I(f) = {i_f}); each step is \
              mutate1 (x' = ξ) with probability {pu}, else mutate2 (x' = x + {w}(ξ − 0.5)); expected-values \
              recording. Each run estimates ∫ f·g with g(x) = x² (truth {truth}, by quadrature): \
              weight × (1/N) Σ g over the N recorded steps. Strategies 1–2 start at x0 = {x0} in the left lobe, \
              where x² is small, and weight by the known I(f); 3–4 draw from p = uniform on [0, 1], where \
-             f(x0) = 0 with probability 2h = {black}. Bias bands are 95% confidence intervals of the mean \
-             over {runs} independent runs; run time includes start-up work (burn-in, candidates).",
+             f(x0) = 0 with probability 2h = {black}. Bias bands are 95% intervals of the mean over {runs} \
+             independent runs; claims over several lengths use Bonferroni intervals; a relative bias within \
+             ±{tol} counts as none. Run time includes start-up work (burn-in, candidates).",
             h = p.gap_half_width,
-            i_f = num(s.i_f),
+            i_f = num(m.i_f),
             pu = p.p_uniform,
             w = p.walk_width,
-            truth = num(s.truth),
+            truth = num(truth),
             x0 = p.x0,
             black = num(2.0 * p.gap_half_width),
             runs = p.runs,
+            tol = p.bias_tolerance,
         ));
         report.heading("Bias against chain length");
         report.figures_side_by_side(&[
-            (fig_bias, "all strategies (band: 95% CI)".into()),
+            (fig_bias, "all strategies (band: 95% interval)".into()),
             (fig_zoom, "strategies 3 and 4 only".into()),
         ]);
+        let lengths: Vec<u64> = m.table[0].1.iter().map(|c| c.length).collect();
         let show: Vec<u64> = lengths
             .iter()
             .copied()
@@ -458,16 +700,14 @@ impl Experiment for StartupBias {
             .collect();
         let mut headers = vec!["strategy".to_string()];
         headers.extend(show.iter().map(|n| format!("bias/truth at N = {n}")));
-        let rows: Vec<Vec<String>> = table
+        let rows: Vec<Vec<String>> = m
+            .table
             .iter()
             .map(|(st, cells)| {
                 let mut r = vec![st.label()];
                 for c in cells.iter().filter(|c| show.contains(&c.length)) {
-                    r.push(format!(
-                        "{} ± {}",
-                        num(rel(c.stats.bias)),
-                        num(rel(z95 * c.stats.se))
-                    ));
+                    let e = rel_bias(c, truth, LEVEL);
+                    r.push(format!("{} ± {}", num(e.value), num(e.half_width())));
                 }
                 r
             })
@@ -480,266 +720,59 @@ impl Experiment for StartupBias {
             (fig_mse, "relative MSE vs run time of one run".into()),
             (fig_var, "strategy 4's variance vs n".into()),
         ]);
-        let last = |st: &Strategy| {
-            table
-                .iter()
-                .find(|(x, _)| x == st)
-                .map(|(_, c)| c)
-                .expect("strategy")
-        };
-        let rows: Vec<Vec<String>> = table
+        let rows: Vec<Vec<String>> = m
+            .table
             .iter()
             .map(|(st, cells)| {
                 let c = cells.last().expect("lengths");
-                let c10 = &cells[0];
                 vec![
                     st.label(),
-                    num(c10.stats.mse / (s.truth * s.truth)),
-                    num(c.stats.mse / (s.truth * s.truth)),
-                    num(c.stats.variance / (s.truth * s.truth)),
-                    num(c.seconds_per_run),
-                    num(c.black),
-                    num(c.far_off),
+                    rel_mse(&cells[0], truth, LEVEL).show(),
+                    rel_mse(c, truth, LEVEL).show(),
+                    num(c.stats.variance / (truth * truth)),
+                    num(c.seconds_per_run.0),
+                    proportion(c.black, c.stats.runs as u64).show(),
+                    proportion(c.far_off, c.stats.runs as u64).show(),
                 ]
             })
             .collect();
         report.table(
             &[
                 "strategy",
-                "rel. MSE at N = 1",
-                &format!("rel. MSE at N = {}", p.max_length),
+                "rel. MSE at N = 1 [95%]",
+                &format!("rel. MSE at N = {} [95%]", p.max_length),
                 &format!("rel. variance at N = {}", p.max_length),
                 "s per run",
-                "black runs",
-                "runs off by > 50%",
+                "fraction of black runs [95%]",
+                "fraction off by > 50% [95%]",
             ],
             &rows,
         );
-        let rows: Vec<Vec<String>> = sweep
+        let rows: Vec<Vec<String>> = m
+            .sweep
             .iter()
             .map(|(k, c)| {
+                let e = rel_bias(c, truth, LEVEL);
                 vec![
                     k.to_string(),
-                    format!(
-                        "{} ± {}",
-                        num(rel(c.stats.bias)),
-                        num(rel(z95 * c.stats.se))
-                    ),
-                    num(c.stats.variance / (s.truth * s.truth)),
-                    num(c.black),
-                    num(c.far_off),
-                    num(c.seconds_per_run),
+                    format!("{} ± {}", num(e.value), num(e.half_width())),
+                    num(c.stats.variance / (truth * truth)),
+                    proportion(c.black, c.stats.runs as u64).show(),
+                    proportion(c.far_off, c.stats.runs as u64).show(),
+                    num(c.seconds_per_run.0),
                 ]
             })
             .collect();
         report.table(
             &[
                 &format!("candidates n (N = {})", p.sweep_length),
-                "bias/truth ± 95% CI",
+                "bias/truth ± 95%",
                 "rel. variance",
-                "black runs",
-                "runs off by > 50%",
+                "black runs [95%]",
+                "runs off by > 50% [95%]",
                 "s per run",
             ],
             &rows,
-        );
-
-        for (st, cells) in &table {
-            report.result(&st.label(), cells);
-        }
-        report.result(
-            "candidate_sweep",
-            sweep.iter().map(|(_, c)| c).collect::<Vec<_>>(),
-        );
-        report.result("truth", s.truth);
-        report.result("i_f", s.i_f);
-
-        // --- Verdicts.
-        // Unbiasedness is judged with Bonferroni-corrected 95% intervals, so
-        // the family of all tested lengths is wrong at most 5% of the time.
-        let weighted = [Strategy::Weighted, Strategy::Resampled(p.candidates)];
-        let m = weighted.len() * lengths.len();
-        let z_family = two_sided_z(0.05 / m as f64);
-        let worst = weighted
-            .iter()
-            .flat_map(|st| last(st).iter())
-            .map(|c| c.stats.z().abs())
-            .fold(0.0f64, f64::max);
-        report.claim(
-            "Strategies 3 and 4 are unbiased at every chain length (slides 36–37): every interval covers the truth",
-            weighted
-                .iter()
-                .all(|st| last(st).iter().all(|c| c.stats.covers(z_family))),
-            format!(
-                "{m} intervals mean ± {:.2}·se (Bonferroni, family-wise 95%); largest |bias|/se = {:.2}",
-                z_family, worst
-            ),
-        );
-        let short = lengths
-            .iter()
-            .copied()
-            .filter(|&n| n <= 100)
-            .collect::<Vec<_>>();
-        let fixed = last(&Strategy::Fixed);
-        let fixed_short: Vec<&Cell> = fixed.iter().filter(|c| short.contains(&c.length)).collect();
-        report.claim(
-            "Strategy 1 (fixed start) is biased for short chains (slide 34): at every N ≤ 100 the 95% CI of the bias excludes 0",
-            fixed_short.iter().all(|c| !c.stats.covers(z95)),
-            format!(
-                "relative bias {} at N = 1, {} at N = {}; |bias|/se ≥ {:.1}",
-                num(rel(fixed[0].stats.bias)),
-                num(rel(fixed_short.last().map_or(f64::NAN, |c| c.stats.bias))),
-                short.last().copied().unwrap_or(0),
-                fixed_short
-                    .iter()
-                    .map(|c| c.stats.z().abs())
-                    .fold(f64::INFINITY, f64::min)
-            ),
-        );
-        let f_last = fixed.last().expect("lengths");
-        report.claim(
-            "…and the bias shrinks as the chain grows (x_i converges to f_pdf)",
-            f_last.stats.bias.abs() < 0.5 * fixed[0].stats.bias.abs(),
-            format!(
-                "relative bias {} at N = 1 vs {} at N = {}",
-                num(rel(fixed[0].stats.bias)),
-                num(rel(f_last.stats.bias)),
-                f_last.length
-            ),
-        );
-        // Slide 35: how many dummy iterations? Enough of them remove the bias
-        // here, but "enough" is the chain's mixing time, unknown beforehand.
-        let burn: Vec<(u64, &Vec<Cell>)> = p
-            .burn_in
-            .iter()
-            .map(|&b| (b, last(&Strategy::BurnIn(b))))
-            .collect();
-        let detectable = |cells: &[Cell]| cells.iter().filter(|c| !c.stats.covers(z95)).count();
-        let summary: Vec<String> = burn
-            .iter()
-            .map(|(b, cells)| {
-                format!(
-                    "B = {b}: {} at N = 1, CI excludes 0 at {}/{} lengths",
-                    num(rel(cells[0].stats.bias)),
-                    detectable(cells),
-                    cells.len()
-                )
-            })
-            .collect();
-        if let Some((b_short, cells)) = burn.iter().min_by_key(|(b, _)| *b) {
-            report.claim(
-                format!(
-                    "Dummy iterations are \"not a good solution\" (slide 35): {b_short} of them leave a detectable bias at every N ≤ 100"
-                ),
-                cells
-                    .iter()
-                    .filter(|c| c.length <= 100)
-                    .all(|c| !c.stats.covers(z95)),
-                summary.join("; "),
-            );
-        }
-        if burn.len() >= 2 {
-            report.claim(
-                "More dummy iterations leave less bias: |bias| at N = 1 falls as B grows",
-                std::iter::once(fixed[0].stats.bias.abs())
-                    .chain(burn.iter().map(|(_, c)| c[0].stats.bias.abs()))
-                    .collect::<Vec<_>>()
-                    .windows(2)
-                    .all(|w| w[1] < w[0]),
-                format!(
-                    "relative bias at N = 1: {} with no burn-in, {}",
-                    num(rel(fixed[0].stats.bias)),
-                    burn.iter()
-                        .map(|(b, c)| format!("{} after {b}", num(rel(c[0].stats.bias))))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            );
-        }
-        let w = last(&Strategy::Weighted);
-        let black_runs = w.iter().map(|c| c.black).sum::<f64>() / w.len() as f64;
-        let expected = 2.0 * p.gap_half_width;
-        let se = (expected * (1.0 - expected) / (p.runs * w.len()) as f64).sqrt();
-        report.claim(
-            "A single weighted run can come out black (slide 36): the fraction of black runs of strategy 3 is P_p(f(x0) = 0) = 2h",
-            (black_runs - expected).abs() <= 4.0 * se.max(1e-300) && black_runs > 0.0,
-            format!(
-                "{} of {} runs black, expected {}",
-                num(black_runs),
-                p.runs * w.len(),
-                num(expected)
-            ),
-        );
-        let w_last = w.last().expect("lengths");
-        report.claim(
-            "…and each weighted run may be completely off (slide 36): even at the longest chain, over a quarter of strategy 3's runs miss the truth by more than 50%",
-            w_last.far_off > 0.25,
-            format!(
-                "{} of runs off by > 50% at N = {} (strategy 4, n = {}: {})",
-                num(w_last.far_off),
-                w_last.length,
-                p.candidates,
-                num(last(&Strategy::Resampled(p.candidates))
-                    .last()
-                    .map_or(f64::NAN, |c| c.far_off))
-            ),
-        );
-        if let (Some((_, v1)), Some(_)) = (sweep.iter().find(|(k, _)| *k == 1), sweep.get(1)) {
-            let v1 = v1.stats.variance;
-            let falling = sweep.windows(2).all(|w| {
-                // Falling within noise: each step down, or up by less than 2 se.
-                let (a, b) = (&w[0].1.stats, &w[1].1.stats);
-                b.variance <= a.variance * (1.0 + 2.0 * (2.0 / p.runs as f64).sqrt())
-            });
-            let others_below = sweep
-                .iter()
-                .filter(|(k, _)| *k > 1)
-                .all(|(_, c)| c.stats.variance < v1);
-            report.claim(
-                "Strategy 4's variance falls as n grows, below strategy 3's (n = 1) for every n ≥ 2",
-                falling && others_below,
-                format!(
-                    "relative variance {} at n = 1, {} at n = {}",
-                    num(v1 / (s.truth * s.truth)),
-                    num(stationary),
-                    sweep.last().map_or(0, |s| s.0)
-                ),
-            );
-        }
-        let f4 = last(&Strategy::Resampled(p.candidates));
-        let (m1, m3, m4) = (
-            f_last.stats,
-            w_last.stats,
-            f4.last().expect("lengths").stats,
-        );
-        let relm = |b: &BiasMse| b.mse / (s.truth * s.truth);
-        report.claim(
-            format!(
-                "Unbiased is not accurate (slide 36: \"not a good solution\"): strategy 3's MSE cannot fall below Var_p(w)/I(f)² = {} however long the chain, and at N = {} it exceeds the biased strategy 1's",
-                num(floor),
-                p.max_length
-            ),
-            relm(&m3) + 3.0 * m3.mse_se / (s.truth * s.truth) >= floor && m3.mse > m1.mse,
-            format!(
-                "relative MSE at N = {}: strategy 3 {}, strategy 1 {}",
-                p.max_length,
-                num(relm(&m3)),
-                num(relm(&m1))
-            ),
-        );
-        report.claim(
-            format!(
-                "Resampling divides that floor by n (slide 37): with n = {} strategy 4's MSE is below strategy 3's at every chain length",
-                p.candidates
-            ),
-            w.iter().zip(f4).all(|(a, b)| b.stats.mse < a.stats.mse),
-            format!(
-                "relative MSE at N = {}: {} (floor {}) vs {}",
-                p.max_length,
-                num(relm(&m4)),
-                num(floor / p.candidates as f64),
-                num(relm(&m3))
-            ),
         );
         Ok(())
     }

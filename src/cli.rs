@@ -5,12 +5,12 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use crate::error::{Error, Result};
-use crate::experiment::Entry;
-use crate::experiment::{Ctx, merge, parse_set, read_config};
-use crate::runner::{overrides_for, run_one, write_index};
-
-/// Default seed of every run: the year of the lecture.
-pub const DEFAULT_SEED: u64 = 2003;
+use crate::experiment::{Ctx, DEFAULT_SEED, Entry};
+use crate::grade::{Assignment, Solution};
+use crate::params::{merge, parse_set, read_config};
+use crate::runner::{overrides_for, report_one, run_one, write_index};
+use crate::stdout::{emit, emit_json};
+use crate::threads::{thread_count, with_threads};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -33,7 +33,8 @@ enum Command {
     List,
     /// Run experiments and write their reports (figures, results.json, README.md).
     Run(RunArgs),
-    /// Print an experiment's default parameters as TOML (edit, pass back with --config).
+    /// Print an experiment's default parameters as TOML, each with its doc and
+    /// allowed values as comments (edit, pass back with --config).
     Params {
         /// Experiment name (see `metro list`).
         name: String,
@@ -41,6 +42,12 @@ enum Command {
         #[arg(long)]
         quick: bool,
     },
+    /// Re-draw reports from their saved measurements (DIR/NAME/measurements.json)
+    /// without running anything: figures, README.md, results.json.
+    Report(ReportArgs),
+    /// Grade coursework: fixed-seed checks of your coursework/NN-…/solution.rs,
+    /// one line per check, a report per assignment (see coursework/README.md).
+    Grade(GradeArgs),
     /// Sample a 1D target typed as an expression (the coursework playground).
     Sample(crate::sample::SampleArgs),
     /// Time the engine on the slide's f1 chain, then camera samples and Metropolis
@@ -77,6 +84,37 @@ struct RunArgs {
 }
 
 #[derive(Args, Debug)]
+struct ReportArgs {
+    /// Experiment names, or `all` (every experiment with saved measurements).
+    #[arg(required = true)]
+    names: Vec<String>,
+    /// Folder the measurements are read from: DIR/NAME/measurements.json.
+    #[arg(long, default_value = "reports")]
+    from: PathBuf,
+    /// Output folder (default: the folder they were read from).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+struct GradeArgs {
+    /// Assignment ids (`01`), folder names (`01-metropolis-step`), or `all`.
+    names: Vec<String>,
+    /// List the assignments and exit.
+    #[arg(long)]
+    list: bool,
+    /// Grade the built-in reference solutions instead of yours.
+    #[arg(long)]
+    reference: bool,
+    /// Folder of the grading reports: DIR/NN-…/README.md.
+    #[arg(long, default_value = "grades")]
+    out: PathBuf,
+    /// Seed of the checks (the default is the one the thresholds were set for).
+    #[arg(long, default_value_t = DEFAULT_SEED, allow_hyphen_values = true)]
+    seed: u64,
+}
+
+#[derive(Args, Debug)]
 struct BenchArgs {
     /// Mutations per measurement.
     #[arg(long, default_value_t = 400_000_000, allow_hyphen_values = true)]
@@ -96,8 +134,9 @@ struct BenchArgs {
     repeat: usize,
 }
 
-/// Entry point over the experiments `registry` lists: returns the process exit code.
-pub fn main(registry: fn() -> Vec<Entry>) -> i32 {
+/// Entry point over the experiments `registry` lists and the coursework
+/// `assignments`: returns the process exit code.
+pub fn main(registry: fn() -> Vec<Entry>, assignments: fn() -> Vec<Assignment>) -> i32 {
     std::panic::set_hook(Box::new(|info| {
         let msg = info
             .payload()
@@ -118,7 +157,7 @@ pub fn main(registry: fn() -> Vec<Entry>) -> i32 {
         Ok(c) => c,
         Err(e) => return clap_error(&e),
     };
-    match std::panic::catch_unwind(|| dispatch(cli, registry)) {
+    match std::panic::catch_unwind(|| dispatch(cli, registry, assignments)) {
         Ok(Ok(())) => 0,
         Ok(Err(e)) => {
             // One line whatever a key or value held (TOML keys may quote "\n").
@@ -127,25 +166,6 @@ pub fn main(registry: fn() -> Vec<Entry>) -> i32 {
         }
         Err(_) => 1,
     }
-}
-
-/// Write to standard output. A closed pipe (`metro list | head -1`) is not
-/// an error worth a message: the rest of the output is dropped quietly.
-pub fn emit(text: &str) -> Result<()> {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(Error::failed(format!(
-            "cannot write to standard output: {e}"
-        ))),
-        _ => Ok(()),
-    }
-}
-
-/// One JSON line on stdout.
-fn emit_json<T: serde::Serialize>(value: &T) -> Result<()> {
-    let line = serde_json::to_string(value).map_err(|e| Error::failed(e.to_string()))?;
-    emit(&(line + "\n"))
 }
 
 /// Help and version go to stdout as clap writes them; a usage error becomes
@@ -174,31 +194,11 @@ fn clap_error(e: &clap::Error) -> i32 {
     2
 }
 
-/// The number of workers `--threads` asks for (all cores when None).
-pub fn thread_count(threads: Option<usize>) -> Result<usize> {
-    match threads {
-        Some(n) if !(1..=1024).contains(&n) => Err(Error::bad(format!(
-            "--threads must be in 1..=1024, got {n}"
-        ))),
-        Some(n) => Ok(n),
-        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
-    }
-}
-
-/// Run `f` on a pool of `threads` workers (all cores when None).
-pub fn with_threads<T: Send>(
-    threads: Option<usize>,
-    f: impl FnOnce(usize) -> T + Send,
-) -> Result<T> {
-    let n = thread_count(threads)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .map_err(|e| Error::failed(format!("cannot start {n} threads: {e}")))?;
-    Ok(pool.install(|| f(n)))
-}
-
-fn dispatch(cli: Cli, registry: fn() -> Vec<Entry>) -> Result<()> {
+fn dispatch(
+    cli: Cli,
+    registry: fn() -> Vec<Entry>,
+    assignments: fn() -> Vec<Assignment>,
+) -> Result<()> {
     match cli.command {
         Command::List => {
             for e in registry() {
@@ -212,10 +212,12 @@ fn dispatch(cli: Cli, registry: fn() -> Vec<Entry>) -> Result<()> {
         Command::Params { name, quick } => {
             let all = registry();
             let e = find(&all, &name)?;
-            emit(&(e.params_toml)(quick))?;
+            emit(&(e.params_toml)(quick)?)?;
             Ok(())
         }
         Command::Run(args) => run(args, &registry()),
+        Command::Report(args) => report(args, &registry()),
+        Command::Grade(args) => grade(args, &assignments()),
         Command::Sample(args) => crate::sample::run(args),
         Command::Bench(args) => {
             if args.mutations < 1000 {
@@ -337,14 +339,10 @@ fn run(args: RunArgs, all: &[Entry]) -> Result<()> {
         }
     }
     if args.dry_run {
-        for (e, p) in selected.iter().zip(&resolved) {
-            let table = toml::Table::try_from(p).map_err(|err| Error::failed(err.to_string()))?;
+        for (e, table) in selected.iter().zip(resolved) {
             let mut doc = toml::Table::new();
             doc.insert(e.name.to_string(), toml::Value::Table(table));
-            print!(
-                "{}",
-                toml::to_string(&doc).map_err(|err| Error::failed(err.to_string()))?
-            );
+            emit(&toml::to_string(&doc).map_err(|err| Error::failed(err.to_string()))?)?;
         }
         return Ok(());
     }
@@ -366,25 +364,129 @@ fn run(args: RunArgs, all: &[Entry]) -> Result<()> {
                 e.name,
                 if args.quick { "quick" } else { "full" }
             );
-            let v = run_one(
+            let r = run_one(
                 e,
                 &overrides_for(e.name, &overrides, &names),
                 &ctx,
                 &args.out,
             )?;
-            let claims = v["claims"].as_array().cloned().unwrap_or_default();
-            let held = claims
-                .iter()
-                .filter(|c| c["holds"] == serde_json::json!(true))
-                .count();
             eprintln!(
-                "metro: {} done in {:.1} s, {held}/{} claims held -> {}",
+                "metro: {} measured in {:.1} s, {} -> {}",
                 e.name,
-                v["elapsed_s"].as_f64().unwrap_or(0.0),
-                claims.len(),
+                r.elapsed.0,
+                tally(&r.claims),
                 args.out.join(e.name).display()
             );
         }
         write_index(&args.out, &names)
     })?
+}
+
+/// `3 hold, 1 fails, 2 unresolved`.
+fn tally(claims: &[crate::verdict::Claim]) -> String {
+    use crate::verdict::Status;
+    let n = |s: Status| claims.iter().filter(|c| c.status == s).count();
+    format!(
+        "{} hold, {} fail, {} unresolved",
+        n(Status::Holds),
+        n(Status::Fails),
+        n(Status::Unresolved)
+    )
+}
+
+fn grade(args: GradeArgs, all: &[Assignment]) -> Result<()> {
+    if args.list {
+        for a in all {
+            emit(&format!(
+                "{:<4} {:<32} slides {:<8} {}\n",
+                a.id, a.folder, a.slides, a.title
+            ))?;
+        }
+        return Ok(());
+    }
+    if args.names.is_empty() {
+        return Err(Error::bad(
+            "name an assignment (`metro grade 01`), or `all`; `metro grade --list` lists them",
+        ));
+    }
+    let selected: Vec<&Assignment> = if args.names.iter().any(|n| n == "all") {
+        all.iter().collect()
+    } else {
+        args.names
+            .iter()
+            .map(|n| {
+                all.iter()
+                    .find(|a| a.id == n || a.folder == n)
+                    .ok_or_else(|| {
+                        Error::bad(format!(
+                            "unknown assignment {n:?}; known: {}",
+                            all.iter().map(|a| a.id).collect::<Vec<_>>().join(", ")
+                        ))
+                    })
+            })
+            .collect::<Result<_>>()?
+    };
+    let solution = if args.reference {
+        Solution::Reference
+    } else {
+        Solution::Student
+    };
+    let mut failed = Vec::new();
+    for a in selected {
+        let (outcome, dir) = crate::grade::grade(a, solution, &args.out, args.seed)?;
+        emit(&crate::grade::summary(a, solution, &outcome))?;
+        emit(&format!("  report: {}\n", dir.join("README.md").display()))?;
+        if !outcome.passed() {
+            failed.push(a.id);
+        }
+    }
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::failed(format!(
+            "not passed yet: {}",
+            failed.join(", ")
+        )))
+    }
+}
+
+fn report(args: ReportArgs, all: &[Entry]) -> Result<()> {
+    let names: Vec<&str> = all.iter().map(|e| e.name).collect();
+    let selected: Vec<&Entry> = if args.names.iter().any(|n| n == "all") {
+        if args.names.len() > 1 {
+            return Err(Error::bad(
+                "`all` re-draws every report; name no others with it",
+            ));
+        }
+        all.iter()
+            .filter(|e| {
+                args.from
+                    .join(e.name)
+                    .join(crate::runner::MEASUREMENTS)
+                    .exists()
+            })
+            .collect()
+    } else {
+        args.names
+            .iter()
+            .map(|n| find(all, n))
+            .collect::<Result<_>>()?
+    };
+    if selected.is_empty() {
+        return Err(Error::bad(format!(
+            "no saved measurements under {}: run `metro run` first",
+            args.from.display()
+        )));
+    }
+    let out = args.out.unwrap_or_else(|| args.from.clone());
+    for e in selected {
+        let r = report_one(e, &args.from, &out)?;
+        eprintln!(
+            "metro: {} re-drawn, {} -> {}",
+            e.name,
+            tally(&r.claims),
+            out.join(e.name).display()
+        );
+    }
+    write_index(&out, &names)
 }

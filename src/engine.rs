@@ -9,8 +9,8 @@ use std::fmt::{self, Debug};
 
 use std::time::Instant;
 
+use crate::curve::{ErrorPoint, Seconds};
 use crate::rng::{Rng, uniform};
-use crate::stats::ErrorPoint;
 
 /// Largest number of mutation kinds whose acceptance is counted separately.
 pub const MAX_KINDS: usize = 8;
@@ -42,10 +42,13 @@ pub trait Mutation<S> {
     /// Draw x' ~ T(x -> .).
     fn propose(&self, x: &S, rng: &mut Rng) -> Proposal<S>;
 
-    /// ln T(x -> y). Needed only when the mutation is not symmetric.
-    fn ln_density(&self, _x: &S, _y: &S) -> f64 {
-        0.0
-    }
+    /// ln T(x -> y), with respect to the measure the state space carries
+    /// (Lebesgue in [0,1)^n; counting for a point mass, where a fixed-size
+    /// step gives +inf on its atoms). Required of every mutation, symmetric
+    /// or not: a mixture of a symmetric and an asymmetric component needs the
+    /// symmetric one's density too (slide 26), and a forgotten density would
+    /// otherwise bias the chain silently.
+    fn ln_density(&self, x: &S, y: &S) -> f64;
 
     /// Whether this instance is symmetric: a mixture of symmetric components
     /// is, even when its type admits asymmetric ones.
@@ -216,12 +219,18 @@ pub fn acceptance_general(fx: f64, fy: f64, ln_t_forward: f64, ln_t_reverse: f64
     if fy == 0.0 || ln_t_reverse == f64::NEG_INFINITY {
         return 0.0;
     }
+    // Two atoms of equal mass (a fixed-size step forth and back): the ratio
+    // of the point masses is 1, which inf - inf = NaN would lose.
+    if ln_t_forward == f64::INFINITY && ln_t_reverse == f64::INFINITY {
+        let ratio = fy / fx;
+        return ratio.min(1.0);
+    }
     let ln_a = fy.ln() - fx.ln() + ln_t_reverse - ln_t_forward;
     if ln_a >= 0.0 { 1.0 } else { ln_a.exp() }
 }
 
 /// Proposal and acceptance counts per mutation kind.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Acceptance {
     pub proposed: [u64; MAX_KINDS],
     pub accepted: [u64; MAX_KINDS],
@@ -386,13 +395,13 @@ where
         R: Recorder<S>,
         E: FnMut(&R) -> f64,
     {
-        let mut seconds = 0.0;
+        let mut seconds = Seconds(0.0);
         let mut points = Vec::with_capacity(checkpoints.len());
         for &c in checkpoints {
             let n = c.saturating_sub(self.steps);
             let start = Instant::now();
             self.run(n, rec)?;
-            seconds += start.elapsed().as_secs_f64();
+            seconds += crate::curve::since(start);
             points.push(ErrorPoint {
                 steps: self.steps,
                 seconds,

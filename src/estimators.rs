@@ -5,9 +5,12 @@
 use std::fmt::Debug;
 use std::time::Instant;
 
+use serde::{Deserialize, Serialize};
+
+use crate::curve::Seconds;
 use crate::engine::{InvalidTarget, Recorder, Target};
 use crate::rng::{Rng, uniform};
-use crate::stats::{ErrorCurve, ErrorPoint, gamma_q, mean, variance};
+use crate::stats::{mean, variance};
 
 /// Σ w·g(x) over the recorded pairs. With expected-values recording the two
 /// weights of a step sum to 1, so [`MeanOf::mean`] is the chain's estimate of
@@ -103,20 +106,22 @@ where
     })
 }
 
+/// A running estimate: after `steps` samples and `seconds`, it was `estimate`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Running {
+    pub steps: u64,
+    pub seconds: Seconds,
+    pub estimate: f64,
+}
+
 /// Slide 31's estimator (1/N) Σ f(x_i) g(x_i) / p(x_i), x_i ~ p, at each
-/// checkpoint (a total sample count), with the run time spent so far in the
-/// `error` field's place: `ErrorPoint { steps, seconds, error: estimate }`.
-pub fn monte_carlo<S, H, D>(
-    checkpoints: &[u64],
-    rng: &mut Rng,
-    fg: H,
-    mut draw: D,
-) -> Vec<ErrorPoint>
+/// checkpoint (a total sample count), with the run time spent so far.
+pub fn monte_carlo<S, H, D>(checkpoints: &[u64], rng: &mut Rng, fg: H, mut draw: D) -> Vec<Running>
 where
     H: Fn(&S) -> f64,
     D: FnMut(&mut Rng) -> (S, f64),
 {
-    let (mut sum, mut n, mut seconds) = (0.0, 0u64, 0.0);
+    let (mut sum, mut n, mut seconds) = (0.0, 0u64, Seconds(0.0));
     let mut out = Vec::with_capacity(checkpoints.len());
     for &c in checkpoints {
         let start = Instant::now();
@@ -125,51 +130,19 @@ where
             sum += fg(&x) / p;
             n += 1;
         }
-        seconds += start.elapsed().as_secs_f64();
-        out.push(ErrorPoint {
+        seconds += crate::curve::since(start);
+        out.push(Running {
             steps: n,
             seconds,
-            error: if n > 0 { sum / n as f64 } else { f64::NAN },
+            estimate: if n > 0 { sum / n as f64 } else { f64::NAN },
         });
     }
     out
 }
 
-/// Root-mean-square error against `truth`, checkpoint by checkpoint, of
-/// runs whose points hold estimates (as [`monte_carlo`] returns them). The
-/// standard error is the delta-method one, se(MSE) / (2 RMSE). The run time
-/// is the median over runs, which one preempted run on a busy machine does
-/// not move.
-pub fn rmse_curve(runs: &[Vec<ErrorPoint>], truth: f64) -> ErrorCurve {
-    let squared: Vec<Vec<ErrorPoint>> = runs
-        .iter()
-        .map(|r| {
-            r.iter()
-                .map(|p| ErrorPoint {
-                    error: (p.error - truth) * (p.error - truth),
-                    ..*p
-                })
-                .collect()
-        })
-        .collect();
-    let mut c = ErrorCurve::average(&squared);
-    for (i, p) in c.points.iter_mut().enumerate() {
-        let t: Vec<f64> = runs.iter().map(|r| r[i].seconds).collect();
-        p.seconds = crate::stats::median(&t);
-    }
-    for (p, se) in c.points.iter_mut().zip(c.std_error.iter_mut()) {
-        p.error = p.error.sqrt();
-        *se = if p.error > 0.0 {
-            *se / (2.0 * p.error)
-        } else {
-            0.0
-        };
-    }
-    c
-}
-
-/// Bias and mean squared error of independent estimates of a known value.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+/// Bias and mean squared error of independent estimates of a known value,
+/// with the standard errors their intervals need (many runs: normal).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BiasMse {
     pub runs: usize,
     /// Mean estimate minus the truth.
@@ -181,6 +154,9 @@ pub struct BiasMse {
     pub mse_se: f64,
     /// Sample variance of the estimates.
     pub variance: f64,
+    /// Standard error of the sample variance (from the fourth central moment,
+    /// so it holds for skewed estimates too).
+    pub variance_se: f64,
 }
 
 impl BiasMse {
@@ -191,13 +167,18 @@ impl BiasMse {
             .map(|e| (e - truth) * (e - truth))
             .collect();
         let v = variance(estimates);
+        let m = mean(estimates);
+        let m4 = estimates.iter().map(|e| (e - m).powi(4)).sum::<f64>() / n as f64;
+        let nf = n as f64;
+        let var_of_v = (m4 - v * v * (nf - 3.0) / (nf - 1.0)) / nf;
         BiasMse {
             runs: n,
-            bias: mean(estimates) - truth,
-            se: (v / n as f64).sqrt(),
+            bias: m - truth,
+            se: (v / nf).sqrt(),
             mse: mean(&sq),
-            mse_se: (variance(&sq) / n as f64).sqrt(),
+            mse_se: (variance(&sq) / nf).sqrt(),
             variance: v,
+            variance_se: var_of_v.max(0.0).sqrt(),
         }
     }
     /// Bias in standard errors: about N(0, 1) for an unbiased estimator.
@@ -210,23 +191,6 @@ impl BiasMse {
     }
 }
 
-/// z with P(|Z| > z) = alpha for a standard normal Z (1.96 for 0.05). For
-/// m simultaneous intervals, `two_sided_z(alpha / m)` is Bonferroni's.
-pub fn two_sided_z(alpha: f64) -> f64 {
-    assert!(alpha > 0.0 && alpha < 1.0, "alpha must be in (0, 1)");
-    // P(|Z| > z) = Q(1/2, z²/2), decreasing in z: bisect.
-    let (mut lo, mut hi) = (0.0f64, 40.0f64);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if gamma_q(0.5, 0.5 * mid * mid) > alpha {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
 /// A draw from the uniform density on [lo, hi], with that density.
 pub fn uniform_draw(lo: f64, hi: f64) -> impl Fn(&mut Rng) -> (f64, f64) + Copy {
     move |rng| (lo + (hi - lo) * uniform(rng), 1.0 / (hi - lo))
@@ -236,13 +200,6 @@ pub fn uniform_draw(lo: f64, hi: f64) -> impl Fn(&mut Rng) -> (f64, f64) + Copy 
 mod tests {
     use super::*;
     use crate::rng::stream;
-
-    #[test]
-    fn normal_quantiles() {
-        assert!((two_sided_z(0.05) - 1.959_964).abs() < 1e-5);
-        assert!((two_sided_z(0.01) - 2.575_829).abs() < 1e-5);
-        assert!((two_sided_z(0.05 / 20.0) - 3.023_341).abs() < 1e-5);
-    }
 
     #[test]
     fn resampled_start_picks_in_proportion_to_w() {
@@ -279,7 +236,7 @@ mod tests {
 
     #[test]
     fn monte_carlo_and_rmse() {
-        let runs: Vec<Vec<ErrorPoint>> = (0..64)
+        let runs: Vec<Vec<Running>> = (0..64)
             .map(|k| {
                 let mut rng = stream(3, k);
                 monte_carlo(
@@ -290,10 +247,16 @@ mod tests {
                 )
             })
             .collect();
-        let c = rmse_curve(&runs, 1.0 / 3.0);
+        let rmse = |i: usize| {
+            let sq: Vec<f64> = runs
+                .iter()
+                .map(|r| (r[i].estimate - 1.0 / 3.0).powi(2))
+                .collect();
+            mean(&sq).sqrt()
+        };
         // sd of x² under uniform: sqrt(1/5 − 1/9) ≈ 0.298.
-        assert!((c.points[0].error - 0.298 / 10f64.sqrt()).abs() < 0.03);
-        assert!((c.points[1].error - 0.298 / 1000f64.sqrt()).abs() < 0.003);
+        assert!((rmse(0) - 0.298 / 10f64.sqrt()).abs() < 0.03);
+        assert!((rmse(1) - 0.298 / 1000f64.sqrt()).abs() < 0.003);
         let b = BiasMse::new(&[1.0, 2.0, 3.0], 2.0);
         assert_eq!((b.bias, b.variance), (0.0, 1.0));
         assert!((b.mse - 2.0 / 3.0).abs() < 1e-15);

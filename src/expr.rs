@@ -1,15 +1,27 @@
 //! Expressions of x typed by a user (see issue: metro sample).
 //!
 //! A target function such as `if(abs(x-0.5)<0.1, 0, (x-.5)^2)` is parsed by a
-//! hand-written recursive-descent parser straight into a flat postfix program
-//! for an accumulator stack machine, with constant folding and a few fused
-//! instructions (`top op c`, `top op x`, `x^2` as one multiply) done while the
-//! code is emitted. That program is then turned into a tree of closures, one
-//! per operation and specialised for operands that are `x` itself, which is
-//! what [`Expr::eval`] calls: measured about 2x faster than the stack machine
-//! and than an enum tree with boxed children. Expressions whose tree would be
-//! taller than 64 (long chains such as `x+x+...+x`) run on the stack machine
-//! instead, so evaluation never recurses deeply. `eval` never panics.
+//! hand-written recursive-descent parser straight into a tree of closures, one
+//! per operation, each specialised for its operator and for operands that are
+//! `x` itself or a constant; [`Expr::eval`] calls the root. That is the one
+//! evaluator. Measured (issue 11): up to 1.7x faster than a stack machine
+//! where the arithmetic is cheap (`(x-0.5)^2`: 2.5 against 4.2 ns), the same
+//! where `exp` dominates; 1.3–1.6x faster than closures that look at their
+//! operands' kind on every call; 2–4x faster than a recursive `match` over an
+//! enum tree.
+//!
+//! Constant folding is part of building the tree: a node whose operands are
+//! all constants is replaced by a constant, computed by the very function the
+//! node would run (and `if` with a constant condition by the chosen branch),
+//! so folding never changes a result. A few rewrites are exact by
+//! construction: `a^n` for a small integer constant `n` is a closure for that
+//! `n` (`x^2` one multiply, `x^1` is `x`), and `a/c` is `a*(1/c)` when `c` is a
+//! power of two.
+//!
+//! A sum or product of more than four operators (`x+x+...+x`) is one node
+//! that loops over its operands, so the tree is at most 11 × [`MAX_DEPTH`]
+//! calls tall whatever the length of the input: evaluating or dropping it
+//! never recurses deeply. `eval` never panics.
 //!
 //! # Grammar (lowest precedence first)
 //!
@@ -57,8 +69,9 @@ pub const MAX_DEPTH: usize = 200;
 /// Integer exponents up to this magnitude are computed by repeated multiplication.
 const MAX_POWI: f64 = 16.0;
 
-/// Stack slots of the allocation-free evaluation path (a power of two).
-const FAST_STACK: usize = 16;
+/// Sums and products of up to this many operators are nested binary nodes;
+/// longer ones loop (see [`chain`]).
+const NESTED: usize = 4;
 
 /// The names a user may write, for error messages.
 const KNOWN: &str = "x, pi, e, exp, log, sqrt, abs, sin, cos, min, max, if";
@@ -139,7 +152,7 @@ fn truth(c: bool) -> f64 {
     if c { 1.0 } else { 0.0 }
 }
 
-/// Binary operators that have no dedicated instruction.
+/// Binary operators.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Bin {
     Add,
@@ -212,73 +225,197 @@ impl Un {
     }
 }
 
-/// One instruction. `top` is the accumulator, `pop` the value below it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Op {
-    /// push c
-    Const(f64),
-    /// push x
+// ---------------------------------------------------------------- the tree
+
+/// A compiled subexpression.
+type Node = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
+
+/// A subexpression as the parser builds it. Leaves are kept apart from
+/// closures so that their parents can specialise for them, and fold them.
+#[derive(Clone)]
+enum Val {
     X,
-    /// top = pop + top (and so on)
-    Add,
-    Sub,
-    Mul,
-    Div,
-    /// top = top + c (and so on)
-    AddC(f64),
-    SubC(f64),
-    MulC(f64),
-    DivC(f64),
-    /// top = c - top
-    RSubC(f64),
-    /// top = c / top
-    RDivC(f64),
-    /// top = top + x (and so on)
-    AddX,
-    SubX,
-    MulX,
-    DivX,
-    /// top = top * top
-    Square,
-    /// top = powi(top, n)
-    Powi(i32),
-    Neg,
-    Abs,
-    Exp,
-    Log,
-    Sqrt,
-    Sin,
-    Cos,
-    /// top = pop op top
-    Bin(Bin),
-    /// top = top op c
-    BinC(Bin, f64),
-    /// top = c op top
-    RBinC(Bin, f64),
-    /// c = top; drop it; if c == 0 skip the next n instructions
-    Jz(u32),
-    /// skip the next n instructions
-    Jmp(u32),
+    Const(f64),
+    /// A closure and its height: how deeply calling it nests calls (>= 1).
+    Node(Node, usize),
 }
+
+impl Val {
+    #[inline(always)]
+    fn eval(&self, x: f64) -> f64 {
+        match self {
+            Val::X => x,
+            Val::Const(c) => *c,
+            Val::Node(f, _) => f(x),
+        }
+    }
+
+    fn height(&self) -> usize {
+        match self {
+            Val::X | Val::Const(_) => 0,
+            Val::Node(_, h) => *h,
+        }
+    }
+}
+
+fn node(f: impl Fn(f64) -> f64 + Send + Sync + 'static, height: usize) -> Val {
+    Val::Node(Arc::new(f), height)
+}
+
+/// `$f($($arg,)* op)` with `op` the function of the operator `$b`: one closure
+/// type per operator, so that the operator is not dispatched at run time.
+macro_rules! with_bin {
+    ($b:expr, $f:ident($($arg:expr),*)) => {
+        match $b {
+            Bin::Add => $f($($arg,)* |p, q| Bin::Add.apply(p, q)),
+            Bin::Sub => $f($($arg,)* |p, q| Bin::Sub.apply(p, q)),
+            Bin::Mul => $f($($arg,)* |p, q| Bin::Mul.apply(p, q)),
+            Bin::Div => $f($($arg,)* |p, q| Bin::Div.apply(p, q)),
+            Bin::Pow => $f($($arg,)* |p, q| Bin::Pow.apply(p, q)),
+            Bin::Min => $f($($arg,)* |p, q| Bin::Min.apply(p, q)),
+            Bin::Max => $f($($arg,)* |p, q| Bin::Max.apply(p, q)),
+            Bin::Lt => $f($($arg,)* |p, q| Bin::Lt.apply(p, q)),
+            Bin::Le => $f($($arg,)* |p, q| Bin::Le.apply(p, q)),
+            Bin::Gt => $f($($arg,)* |p, q| Bin::Gt.apply(p, q)),
+            Bin::Ge => $f($($arg,)* |p, q| Bin::Ge.apply(p, q)),
+            Bin::Eq => $f($($arg,)* |p, q| Bin::Eq.apply(p, q)),
+            Bin::Ne => $f($($arg,)* |p, q| Bin::Ne.apply(p, q)),
+        }
+    };
+}
+
+/// `f(a)`; a constant is folded.
+fn un(a: Val, f: impl Fn(f64) -> f64 + Send + Sync + 'static) -> Val {
+    let h = a.height() + 1;
+    match a {
+        Val::Const(c) => Val::Const(f(c)),
+        Val::X => node(f, 1),
+        Val::Node(a, _) => node(move |x| f(a(x)), h),
+    }
+}
+
+/// `f(a, b)`, specialised for each operand being x, a constant or a node;
+/// two constants are folded.
+fn bin(a: Val, b: Val, f: impl Fn(f64, f64) -> f64 + Send + Sync + 'static) -> Val {
+    use Val::{Const, Node, X};
+    let h = a.height().max(b.height()) + 1;
+    match (a, b) {
+        (Const(p), Const(q)) => Const(f(p, q)),
+        (X, X) => node(move |x| f(x, x), h),
+        (X, Const(c)) => node(move |x| f(x, c), h),
+        (Const(c), X) => node(move |x| f(c, x), h),
+        (X, Node(b, _)) => node(move |x| f(x, b(x)), h),
+        (Node(a, _), X) => node(move |x| f(a(x), x), h),
+        (Const(c), Node(b, _)) => node(move |x| f(c, b(x)), h),
+        (Node(a, _), Const(c)) => node(move |x| f(a(x), c), h),
+        (Node(a, _), Node(b, _)) => node(move |x| f(a(x), b(x)), h),
+    }
+}
+
+/// `f(a)` for a function of the language.
+fn unary(f: Un, a: Val) -> Val {
+    match f {
+        Un::Neg => un(a, |t| Un::Neg.apply(t)),
+        Un::Abs => un(a, |t| Un::Abs.apply(t)),
+        Un::Exp => un(a, |t| Un::Exp.apply(t)),
+        Un::Log => un(a, |t| Un::Log.apply(t)),
+        Un::Sqrt => un(a, |t| Un::Sqrt.apply(t)),
+        Un::Sin => un(a, |t| Un::Sin.apply(t)),
+        Un::Cos => un(a, |t| Un::Cos.apply(t)),
+    }
+}
+
+/// `a op b`, with the exact rewrites of the module documentation.
+fn binary(op: Bin, a: Val, b: Val) -> Val {
+    match (op, &b) {
+        (Bin::Pow, &Val::Const(c)) => match small_int(c) {
+            // What `pow` computes for these exponents, bit for bit.
+            Some(1) => a,
+            Some(2) => un(a, |t| t * t),
+            Some(n) => un(a, move |t| powi(t, n)),
+            None => with_bin!(op, bin(a, b)),
+        },
+        // Exact when c is a power of two with a normal reciprocal.
+        (Bin::Div, &Val::Const(c))
+            if c.is_normal() && (1.0 / c).is_normal() && c.to_bits() & ((1 << 52) - 1) == 0 =>
+        {
+            with_bin!(Bin::Mul, bin(a, Val::Const(1.0 / c)))
+        }
+        _ => with_bin!(op, bin(a, b)),
+    }
+}
+
+/// `if(c, a, b)`: `a` when `c != 0` (so also when c is NaN); only the chosen
+/// branch is evaluated. A constant condition keeps just its branch.
+fn select(c: Val, a: Val, b: Val) -> Val {
+    let h = c.height().max(a.height()).max(b.height()) + 1;
+    match c {
+        Val::Const(c) => {
+            if c != 0.0 {
+                a
+            } else {
+                b
+            }
+        }
+        c => node(
+            move |x| {
+                if c.eval(x) != 0.0 {
+                    a.eval(x)
+                } else {
+                    b.eval(x)
+                }
+            },
+            h,
+        ),
+    }
+}
+
+/// `first op1 r1 op2 r2 ...`, left-associative (a sum or a product): nested
+/// binary nodes for up to [`NESTED`] operators and for a constant prefix
+/// (`2*pi*x`), then one node that loops over the remaining operands, so that
+/// `x+x+...+x` is not a tree thousands of calls tall. The loop costs about
+/// 0.5 ns per operand more than nested nodes.
+fn chain(first: Val, rest: Vec<(Bin, Val)>) -> Val {
+    let mut acc = first;
+    let mut rest = rest.into_iter();
+    while let Some((op, r)) = rest.next() {
+        let both_constant = matches!((&acc, &r), (Val::Const(_), Val::Const(_)));
+        if both_constant || rest.len() < NESTED {
+            acc = binary(op, acc, r);
+            continue;
+        }
+        let rest: Box<[(Bin, Val)]> = std::iter::once((op, r)).chain(rest).collect();
+        let h = rest
+            .iter()
+            .map(|(_, r)| r.height())
+            .fold(acc.height(), usize::max);
+        return node(
+            move |x| {
+                rest.iter()
+                    .fold(acc.eval(x), |acc, (op, r)| op.apply(acc, r.eval(x)))
+            },
+            h + 1,
+        );
+    }
+    acc
+}
+
+// ---------------------------------------------------------------- Expr
 
 /// A compiled expression of one variable `x`. Cheap to clone (the compiled
 /// closures are shared), `Send + Sync`.
 #[derive(Clone)]
 pub struct Expr {
     source: String,
-    code: Vec<Op>,
-    /// Stack slots `code` needs (at least 1).
-    need: usize,
-    /// `code` as a tree of closures, unless the tree is taller than [`MAX_TREE`].
-    tree: Option<Node>,
+    root: Val,
 }
 
 impl fmt::Debug for Expr {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("Expr")
             .field("source", &self.source)
-            .field("code", &self.code)
-            .field("tree", &self.tree.is_some())
+            .field("constant", &self.as_constant())
+            .field("height", &self.root.height())
             .finish()
     }
 }
@@ -300,13 +437,12 @@ impl Expr {
             tok: Tok::End,
             tok_pos: 0,
             depth: 0,
-            code: Vec::new(),
         };
         p.advance()?;
         if p.tok == Tok::End {
             return err(p.tok_pos, "empty expression");
         }
-        let v = p.compare()?;
+        let root = p.compare()?;
         match p.tok {
             Tok::End => {}
             Tok::RParen => return err(p.tok_pos, "unmatched ')'"),
@@ -320,32 +456,16 @@ impl Expr {
                 );
             }
         }
-        let tree = closures(&p.code);
         Ok(Expr {
             source: src.to_owned(),
-            code: p.code,
-            need: v.need.max(1),
-            tree,
+            root,
         })
     }
 
-    /// The value at `x`. Never panics; allocation-free for all but
-    /// expressions that need more than 16 stack slots.
+    /// The value at `x`. Never panics, never allocates.
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
-        match &self.tree {
-            Some(f) => f(x),
-            None => self.eval_code(x),
-        }
-    }
-
-    /// Evaluation by the stack machine (the reference for the closures).
-    fn eval_code(&self, x: f64) -> f64 {
-        if self.need <= FAST_STACK {
-            run(&self.code, x, &mut [0.0; FAST_STACK])
-        } else {
-            run(&self.code, x, &mut vec![0.0; self.need.next_power_of_two()])
-        }
+        self.root.eval(x)
     }
 
     /// The text this expression was parsed from.
@@ -355,8 +475,8 @@ impl Expr {
 
     /// The constant value, if the expression does not depend on x.
     pub fn as_constant(&self) -> Option<f64> {
-        match self.code.as_slice() {
-            [Op::Const(c)] => Some(*c),
+        match self.root {
+            Val::Const(c) => Some(c),
             _ => None,
         }
     }
@@ -367,261 +487,6 @@ impl FromStr for Expr {
     fn from_str(s: &str) -> Result<Expr, ParseError> {
         Expr::parse(s)
     }
-}
-
-/// The machine. `st.len()` must be a power of two; if `code` is well formed
-/// (the parser's) the stack never holds more than the `need` computed for it,
-/// and the index mask only serves to prove to the compiler (and to anyone
-/// reading) that no access is out of bounds.
-#[inline(always)]
-fn run(code: &[Op], x: f64, st: &mut [f64]) -> f64 {
-    let mask = st.len().wrapping_sub(1);
-    let mut top = 0.0;
-    let mut sp = 0usize;
-    let mut pc = 0usize;
-    macro_rules! push {
-        ($v:expr) => {{
-            st[sp & mask] = top;
-            sp = sp.wrapping_add(1);
-            top = $v;
-        }};
-    }
-    macro_rules! pop {
-        () => {{
-            sp = sp.wrapping_sub(1);
-            st[sp & mask]
-        }};
-    }
-    while pc < code.len() {
-        let op = code[pc];
-        pc += 1;
-        match op {
-            Op::Const(c) => push!(c),
-            Op::X => push!(x),
-            Op::Add => top += pop!(),
-            Op::Sub => top = pop!() - top,
-            Op::Mul => top *= pop!(),
-            Op::Div => top = pop!() / top,
-            Op::AddC(c) => top += c,
-            Op::SubC(c) => top -= c,
-            Op::MulC(c) => top *= c,
-            Op::DivC(c) => top /= c,
-            Op::RSubC(c) => top = c - top,
-            Op::RDivC(c) => top = c / top,
-            Op::AddX => top += x,
-            Op::SubX => top -= x,
-            Op::MulX => top *= x,
-            Op::DivX => top /= x,
-            Op::Square => top *= top,
-            Op::Powi(n) => top = powi(top, n),
-            Op::Neg => top = -top,
-            Op::Abs => top = top.abs(),
-            Op::Exp => top = top.exp(),
-            Op::Log => top = top.ln(),
-            Op::Sqrt => top = top.sqrt(),
-            Op::Sin => top = top.sin(),
-            Op::Cos => top = top.cos(),
-            Op::Bin(b) => {
-                let a = pop!();
-                top = b.apply(a, top);
-            }
-            Op::BinC(b, c) => top = b.apply(top, c),
-            Op::RBinC(b, c) => top = b.apply(c, top),
-            Op::Jz(n) => {
-                let c = top;
-                top = pop!();
-                if c == 0.0 {
-                    pc += n as usize;
-                }
-            }
-            Op::Jmp(n) => pc += n as usize,
-        }
-    }
-    top
-}
-
-// ---------------------------------------------------------------- closures
-
-/// A compiled subexpression: measured faster than both the stack machine
-/// (about 2x) and an enum tree with boxed children.
-type Node = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
-
-/// Tallest closure tree built; taller expressions (long chains like
-/// `x+x+...+x`) use the stack machine, so that evaluating or dropping a tree
-/// never recurses deeply.
-const MAX_TREE: usize = 64;
-
-/// A value on the closure builder's stack.
-#[derive(Clone)]
-enum K {
-    X,
-    Const(f64),
-    Node(Node, usize),
-}
-
-impl K {
-    fn height(&self) -> usize {
-        match self {
-            K::X | K::Const(_) => 1,
-            K::Node(_, h) => *h,
-        }
-    }
-
-    fn node(self) -> Node {
-        match self {
-            K::X => Arc::new(|x| x),
-            K::Const(c) => Arc::new(move |_| c),
-            K::Node(n, _) => n,
-        }
-    }
-}
-
-/// `f(a, x)`, specialised for `a` being x itself.
-fn un<F: Fn(f64, f64) -> f64 + Send + Sync + 'static>(a: K, f: F) -> K {
-    let h = a.height() + 1;
-    match a {
-        K::X => K::Node(Arc::new(move |x| f(x, x)), 2),
-        K::Const(c) => K::Node(Arc::new(move |x| f(c, x)), 2),
-        K::Node(n, _) => K::Node(Arc::new(move |x| f(n(x), x)), h),
-    }
-}
-
-/// `f(a, b)`, specialised for either being x itself.
-fn bin<F: Fn(f64, f64) -> f64 + Send + Sync + 'static>(a: K, b: K, f: F) -> K {
-    let h = a.height().max(b.height()) + 1;
-    match (a, b) {
-        (K::X, K::X) => K::Node(Arc::new(move |x| f(x, x)), h),
-        (K::X, b) => {
-            let b = b.node();
-            K::Node(Arc::new(move |x| f(x, b(x))), h)
-        }
-        (a, K::X) => {
-            let a = a.node();
-            K::Node(Arc::new(move |x| f(a(x), x)), h)
-        }
-        (a, b) => {
-            let (a, b) = (a.node(), b.node());
-            K::Node(Arc::new(move |x| f(a(x), b(x))), h)
-        }
-    }
-}
-
-/// `g(a, c)`.
-fn bin_c<G: Fn(f64, f64) -> f64 + Send + Sync + 'static>(a: K, c: f64, g: G) -> K {
-    un(a, move |t, _| g(t, c))
-}
-
-/// `g(c, a)`.
-fn rbin_c<G: Fn(f64, f64) -> f64 + Send + Sync + 'static>(c: f64, a: K, g: G) -> K {
-    un(a, move |t, _| g(c, t))
-}
-
-/// One closure per `Bin` variant, so that the operator is not dispatched at run time.
-macro_rules! per_bin {
-    ($b:expr, $f:ident($($arg:expr),*)) => {
-        match $b {
-            Bin::Add => $f($($arg,)* |p: f64, q: f64| p + q),
-            Bin::Sub => $f($($arg,)* |p: f64, q: f64| p - q),
-            Bin::Mul => $f($($arg,)* |p: f64, q: f64| p * q),
-            Bin::Div => $f($($arg,)* |p: f64, q: f64| p / q),
-            Bin::Pow => $f($($arg,)* |p: f64, q: f64| pow(p, q)),
-            Bin::Min => $f($($arg,)* |p: f64, q: f64| p.min(q)),
-            Bin::Max => $f($($arg,)* |p: f64, q: f64| p.max(q)),
-            Bin::Lt => $f($($arg,)* |p: f64, q: f64| truth(p < q)),
-            Bin::Le => $f($($arg,)* |p: f64, q: f64| truth(p <= q)),
-            Bin::Gt => $f($($arg,)* |p: f64, q: f64| truth(p > q)),
-            Bin::Ge => $f($($arg,)* |p: f64, q: f64| truth(p >= q)),
-            Bin::Eq => $f($($arg,)* |p: f64, q: f64| truth(p == q)),
-            Bin::Ne => $f($($arg,)* |p: f64, q: f64| truth(p != q)),
-        }
-    };
-}
-
-/// The closure tree of a (well-formed) program, or None if it is too tall.
-fn closures(code: &[Op]) -> Option<Node> {
-    let mut pos = 0;
-    let k = block(code, &mut pos, code.len())?;
-    (k.height() <= MAX_TREE).then(|| k.node())
-}
-
-/// Builds `code[*pos..end]`, which must leave exactly one value.
-fn block(code: &[Op], pos: &mut usize, end: usize) -> Option<K> {
-    let mut st: Vec<K> = Vec::new();
-    while *pos < end {
-        let op = *code.get(*pos)?;
-        *pos += 1;
-        let k = match op {
-            Op::Const(c) => K::Const(c),
-            Op::X => K::X,
-            Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Bin(_) => {
-                let b = st.pop()?;
-                let a = st.pop()?;
-                let op = match op {
-                    Op::Add => Bin::Add,
-                    Op::Sub => Bin::Sub,
-                    Op::Mul => Bin::Mul,
-                    Op::Div => Bin::Div,
-                    Op::Bin(o) => o,
-                    _ => return None,
-                };
-                per_bin!(op, bin(a, b))
-            }
-            Op::AddC(c) => un(st.pop()?, move |t, _| t + c),
-            Op::SubC(c) => un(st.pop()?, move |t, _| t - c),
-            Op::MulC(c) => un(st.pop()?, move |t, _| t * c),
-            Op::DivC(c) => un(st.pop()?, move |t, _| t / c),
-            Op::RSubC(c) => un(st.pop()?, move |t, _| c - t),
-            Op::RDivC(c) => un(st.pop()?, move |t, _| c / t),
-            Op::AddX => un(st.pop()?, |t, x| t + x),
-            Op::SubX => un(st.pop()?, |t, x| t - x),
-            Op::MulX => un(st.pop()?, |t, x| t * x),
-            Op::DivX => un(st.pop()?, |t, x| t / x),
-            Op::Square => un(st.pop()?, |t, _| t * t),
-            Op::Powi(n) => un(st.pop()?, move |t, _| powi(t, n)),
-            Op::Neg => un(st.pop()?, |t, _| -t),
-            Op::Abs => un(st.pop()?, |t, _| t.abs()),
-            Op::Exp => un(st.pop()?, |t, _| t.exp()),
-            Op::Log => un(st.pop()?, |t, _| t.ln()),
-            Op::Sqrt => un(st.pop()?, |t, _| t.sqrt()),
-            Op::Sin => un(st.pop()?, |t, _| t.sin()),
-            Op::Cos => un(st.pop()?, |t, _| t.cos()),
-            Op::BinC(b, c) => {
-                let a = st.pop()?;
-                per_bin!(b, bin_c(a, c))
-            }
-            Op::RBinC(b, c) => {
-                let a = st.pop()?;
-                per_bin!(b, rbin_c(c, a))
-            }
-            Op::Jz(n) => {
-                // [cond] Jz(len_a + 1) [a] Jmp(len_b) [b]
-                let cond = st.pop()?;
-                let a_end = *pos + (n as usize).checked_sub(1)?;
-                let a = block(code, pos, a_end)?;
-                let Op::Jmp(m) = *code.get(*pos)? else {
-                    return None;
-                };
-                *pos += 1;
-                let b_end = *pos + m as usize;
-                let b = block(code, pos, b_end)?;
-                let h = cond.height().max(a.height()).max(b.height()) + 1;
-                if h > MAX_TREE {
-                    return None;
-                }
-                let (cond, a, b) = (cond.node(), a.node(), b.node());
-                K::Node(
-                    Arc::new(move |x| if cond(x) != 0.0 { a(x) } else { b(x) }),
-                    h,
-                )
-            }
-            Op::Jmp(_) => return None,
-        };
-        if k.height() > MAX_TREE {
-            return None;
-        }
-        st.push(k);
-    }
-    if st.len() == 1 { st.pop() } else { None }
 }
 
 // ---------------------------------------------------------------- lexer
@@ -779,25 +644,13 @@ impl<'a> Lexer<'a> {
     }
 }
 
-// ---------------------------------------------------------------- parser + code generation
-
-/// A value being compiled: its code is `code[start..]` at the time it is
-/// returned (later values are appended after it).
-#[derive(Debug, Clone, Copy)]
-struct Val {
-    start: usize,
-    /// The value, if the code is a single constant.
-    konst: Option<f64>,
-    /// Stack slots needed to compute it.
-    need: usize,
-}
+// ---------------------------------------------------------------- parser
 
 struct Parser<'a> {
     lex: Lexer<'a>,
     tok: Tok<'a>,
     tok_pos: usize,
     depth: usize,
-    code: Vec<Op>,
 }
 
 impl<'a> Parser<'a> {
@@ -807,152 +660,6 @@ impl<'a> Parser<'a> {
         self.tok_pos = p;
         Ok(())
     }
-
-    // ---- emission
-
-    fn constant(&mut self, c: f64) -> Val {
-        let start = self.code.len();
-        self.code.push(Op::Const(c));
-        Val {
-            start,
-            konst: Some(c),
-            need: 1,
-        }
-    }
-
-    /// Replaces the code of `v` (and everything after it) by one constant.
-    fn fold(&mut self, v: Val, c: f64) -> Val {
-        self.code.truncate(v.start);
-        self.constant(c)
-    }
-
-    fn unary(&mut self, f: Un, v: Val) -> Val {
-        if let Some(c) = v.konst {
-            return self.fold(v, f.apply(c));
-        }
-        self.code.push(match f {
-            Un::Neg => Op::Neg,
-            Un::Abs => Op::Abs,
-            Un::Exp => Op::Exp,
-            Un::Log => Op::Log,
-            Un::Sqrt => Op::Sqrt,
-            Un::Sin => Op::Sin,
-            Un::Cos => Op::Cos,
-        });
-        v
-    }
-
-    /// `l op r` where r's code directly follows l's.
-    fn binary(&mut self, op: Bin, l: Val, r: Val) -> Val {
-        match (l.konst, r.konst) {
-            (Some(a), Some(b)) => self.fold(l, op.apply(a, b)),
-            (None, Some(c)) => {
-                self.code.truncate(r.start);
-                let ins = match op {
-                    Bin::Add => Op::AddC(c),
-                    Bin::Sub => Op::SubC(c),
-                    Bin::Mul => Op::MulC(c),
-                    // Exact (bit-identical) when c is a power of two with a normal reciprocal.
-                    Bin::Div
-                        if c.is_normal()
-                            && (1.0 / c).is_normal()
-                            && c.to_bits() & ((1 << 52) - 1) == 0 =>
-                    {
-                        Op::MulC(1.0 / c)
-                    }
-                    Bin::Div => Op::DivC(c),
-                    Bin::Pow => match small_int(c) {
-                        Some(1) => return l,
-                        Some(2) => Op::Square,
-                        Some(n) => Op::Powi(n),
-                        None => Op::BinC(Bin::Pow, c),
-                    },
-                    b => Op::BinC(b, c),
-                };
-                self.code.push(ins);
-                l
-            }
-            (Some(c), None) => {
-                // Drop the constant in front of r's code; r's jumps are relative.
-                self.code.remove(l.start);
-                let ins = match op {
-                    Bin::Add => Op::AddC(c),
-                    Bin::Mul => Op::MulC(c),
-                    Bin::Sub => Op::RSubC(c),
-                    Bin::Div => Op::RDivC(c),
-                    b => Op::RBinC(b, c),
-                };
-                self.code.push(ins);
-                Val {
-                    start: l.start,
-                    konst: None,
-                    need: r.need,
-                }
-            }
-            (None, None) => {
-                let fused = if self.code[r.start..] == [Op::X] {
-                    match op {
-                        Bin::Add => Some(Op::AddX),
-                        Bin::Sub => Some(Op::SubX),
-                        Bin::Mul => Some(Op::MulX),
-                        Bin::Div => Some(Op::DivX),
-                        _ => None,
-                    }
-                } else {
-                    None
-                };
-                if let Some(ins) = fused {
-                    self.code.truncate(r.start);
-                    self.code.push(ins);
-                    return l;
-                }
-                self.code.push(match op {
-                    Bin::Add => Op::Add,
-                    Bin::Sub => Op::Sub,
-                    Bin::Mul => Op::Mul,
-                    Bin::Div => Op::Div,
-                    b => Op::Bin(b),
-                });
-                Val {
-                    start: l.start,
-                    konst: None,
-                    need: l.need.max(r.need + 1),
-                }
-            }
-        }
-    }
-
-    /// `if(c, a, b)` from three consecutive values.
-    fn select(&mut self, c: Val, a: Val, b: Val) -> Result<Val, ParseError> {
-        if let Some(k) = c.konst {
-            let (keep, end) = if k != 0.0 {
-                (a, b.start)
-            } else {
-                (b, self.code.len())
-            };
-            let kept: Vec<Op> = self.code[keep.start..end].to_vec();
-            self.code.truncate(c.start);
-            self.code.extend(kept);
-            return Ok(Val {
-                start: c.start,
-                ..keep
-            });
-        }
-        let len_a = b.start - a.start;
-        let len_b = self.code.len() - b.start;
-        let (Ok(ja), Ok(jb)) = (u32::try_from(len_a + 1), u32::try_from(len_b)) else {
-            return err(0, "expression too large"); // unreachable with MAX_LEN
-        };
-        self.code.insert(b.start, Op::Jmp(jb));
-        self.code.insert(a.start, Op::Jz(ja));
-        Ok(Val {
-            start: c.start,
-            konst: None,
-            need: c.need.max(a.need).max(b.need),
-        })
-    }
-
-    // ---- grammar
 
     fn compare(&mut self) -> Result<Val, ParseError> {
         let l = self.sum()?;
@@ -970,41 +677,41 @@ impl<'a> Parser<'a> {
                 );
             }
             debug_assert!(op.is_comparison());
-            return Ok(self.binary(op, l, r));
+            return Ok(binary(op, l, r));
         }
         Ok(l)
     }
 
     fn sum(&mut self) -> Result<Val, ParseError> {
-        let mut l = self.term()?;
+        let first = self.term()?;
+        let mut rest = Vec::new();
         loop {
             let op = match self.tok {
                 Tok::Plus => Bin::Add,
                 Tok::Minus => Bin::Sub,
-                _ => return Ok(l),
+                _ => return Ok(chain(first, rest)),
             };
             self.advance()?;
-            let r = self.term()?;
-            l = self.binary(op, l, r);
+            rest.push((op, self.term()?));
         }
     }
 
     fn term(&mut self) -> Result<Val, ParseError> {
-        let mut l = self.unary_expr()?;
+        let first = self.unary_expr()?;
+        let mut rest = Vec::new();
         loop {
             let op = match self.tok {
                 Tok::Star => Bin::Mul,
                 Tok::Slash => Bin::Div,
-                _ => return Ok(l),
+                _ => return Ok(chain(first, rest)),
             };
             self.advance()?;
-            let r = self.unary_expr()?;
-            l = self.binary(op, l, r);
+            rest.push((op, self.unary_expr()?));
         }
     }
 
     /// Every recursion of the grammar passes through here, so the depth
-    /// counted here bounds the parser's stack.
+    /// counted here bounds the parser's stack (and the tree's height).
     fn unary_expr(&mut self) -> Result<Val, ParseError> {
         if self.depth >= MAX_DEPTH {
             return err(
@@ -1023,7 +730,7 @@ impl<'a> Parser<'a> {
             Tok::Minus => {
                 self.advance()?;
                 let v = self.unary_expr()?;
-                Ok(self.unary(Un::Neg, v))
+                Ok(unary(Un::Neg, v))
             }
             Tok::Plus => {
                 self.advance()?;
@@ -1034,7 +741,7 @@ impl<'a> Parser<'a> {
                 if self.tok == Tok::Caret {
                     self.advance()?;
                     let e = self.unary_expr()?;
-                    Ok(self.binary(Bin::Pow, base, e))
+                    Ok(binary(Bin::Pow, base, e))
                 } else {
                     Ok(base)
                 }
@@ -1047,7 +754,7 @@ impl<'a> Parser<'a> {
         match self.tok {
             Tok::Num(v) => {
                 self.advance()?;
-                Ok(self.constant(v))
+                Ok(Val::Const(v))
             }
             Tok::LParen => {
                 self.advance()?;
@@ -1058,17 +765,9 @@ impl<'a> Parser<'a> {
             Tok::Name(name) => {
                 self.advance()?;
                 match name {
-                    "x" => {
-                        let start = self.code.len();
-                        self.code.push(Op::X);
-                        Ok(Val {
-                            start,
-                            konst: None,
-                            need: 1,
-                        })
-                    }
-                    "pi" => Ok(self.constant(std::f64::consts::PI)),
-                    "e" => Ok(self.constant(std::f64::consts::E)),
+                    "x" => Ok(Val::X),
+                    "pi" => Ok(Val::Const(std::f64::consts::PI)),
+                    "e" => Ok(Val::Const(std::f64::consts::E)),
                     _ => self.call(name, pos),
                 }
             }
@@ -1097,15 +796,21 @@ impl<'a> Parser<'a> {
     }
 
     fn call(&mut self, name: &str, pos: usize) -> Result<Val, ParseError> {
-        let (arity, f) = match name {
-            "exp" => (1, Some(Un::Exp)),
-            "log" => (1, Some(Un::Log)),
-            "sqrt" => (1, Some(Un::Sqrt)),
-            "abs" => (1, Some(Un::Abs)),
-            "sin" => (1, Some(Un::Sin)),
-            "cos" => (1, Some(Un::Cos)),
-            "min" | "max" => (2, None),
-            "if" => (3, None),
+        enum Fun {
+            Un(Un),
+            Bin(Bin),
+            If,
+        }
+        let (arity, fun) = match name {
+            "exp" => (1, Fun::Un(Un::Exp)),
+            "log" => (1, Fun::Un(Un::Log)),
+            "sqrt" => (1, Fun::Un(Un::Sqrt)),
+            "abs" => (1, Fun::Un(Un::Abs)),
+            "sin" => (1, Fun::Un(Un::Sin)),
+            "cos" => (1, Fun::Un(Un::Cos)),
+            "min" => (2, Fun::Bin(Bin::Min)),
+            "max" => (2, Fun::Bin(Bin::Max)),
+            "if" => (3, Fun::If),
             _ => {
                 let hint = if KNOWN.split(", ").any(|k| k.eq_ignore_ascii_case(name)) {
                     format!(
@@ -1150,11 +855,21 @@ impl<'a> Parser<'a> {
                 ),
             );
         }
-        Ok(match (f, args.as_slice()) {
-            (Some(f), &[a]) => self.unary(f, a),
-            (None, &[a, b]) => self.binary(if name == "min" { Bin::Min } else { Bin::Max }, a, b),
-            (None, &[c, a, b]) => self.select(c, a, b)?,
-            _ => return err(pos, "internal error: bad arity"), // unreachable
+        let mut args = args.into_iter();
+        let mut arg = || {
+            args.next()
+                .map_or_else(|| err(pos, "internal error: bad arity"), Ok)
+        };
+        Ok(match fun {
+            Fun::Un(f) => unary(f, arg()?),
+            Fun::Bin(op) => {
+                let a = arg()?;
+                binary(op, a, arg()?)
+            }
+            Fun::If => {
+                let (c, a) = (arg()?, arg()?);
+                select(c, a, arg()?)
+            }
         })
     }
 }
@@ -1176,6 +891,10 @@ mod tests {
             Ok(e) => panic!("{s:?} parsed: {e:?}"),
             Err(e) => e,
         }
+    }
+
+    fn height(s: &str) -> usize {
+        Expr::parse(s).unwrap().root.height()
     }
 
     fn same(a: f64, b: f64) -> bool {
@@ -1321,30 +1040,45 @@ mod tests {
                 .unwrap()
                 .is_nan()
         );
-        // Folded code is what is expected.
-        assert_eq!(
-            Expr::parse("(x-0.5)^2").unwrap().code,
-            vec![Op::X, Op::SubC(0.5), Op::Square]
-        );
-        assert_eq!(
-            Expr::parse("x*(1+1)").unwrap().code,
-            vec![Op::X, Op::MulC(2.0)]
-        );
-        assert_eq!(
-            Expr::parse("(1+1)/x").unwrap().code,
-            vec![Op::X, Op::RDivC(2.0)]
-        );
-        assert_eq!(
-            Expr::parse("e^(-x)").unwrap().code,
-            vec![Op::X, Op::Neg, Op::RBinC(Bin::Pow, E)]
-        );
+        // What is folded leaves fewer closures: (x-0.5)^2 is x-0.5, then a square.
+        for (s, want) in [
+            ("(x-0.5)^2", 2),
+            ("x*(1+1)", 1),
+            ("(1+1)/x", 1),
+            ("2*pi*x", 1),
+            ("x^1", 0),
+            ("-(x^1)^1", 1),
+            ("e^(-x)", 2),
+            ("if(1, x, x*x)", 0),
+            ("if(0, x, x*x)", 1),
+            ("if(x, 1, 2)", 1),
+            ("x+x+x", 2),
+            ("1+2+x", 1),
+            ("x+1+2", 2),
+            ("x*x*x*x*x", 4),
+            ("x*x*x*x*x*x", 1),
+            ("2*3*x*x*x*x*x", 1),
+            ("1-2+x-x+x-x", 4),
+        ] {
+            assert_eq!(height(s), want, "{s}");
+        }
+        assert!(matches!(Expr::parse("if(1, x, x*x)").unwrap().root, Val::X));
         assert_eq!(ev("e^(-x)", 0.5), (-0.5f64).exp());
         assert_eq!(ev("e^x", 2.0), E * E);
-        assert_eq!(Expr::parse("if(1, x, x*x)").unwrap().code, vec![Op::X]);
-        assert_eq!(
-            Expr::parse("if(0, x, x*x)").unwrap().code,
-            vec![Op::X, Op::MulX]
-        );
+        // The exact rewrites are exact.
+        for (s, x, want) in [
+            ("x/4", 3.0, 0.75),
+            ("x/0.5", 3.0, 6.0),
+            ("x/2", 5e-324, 0.0),
+            ("x/2", 1.5e-323, 1e-323),
+            ("x/8", f64::MAX, f64::MAX / 8.0),
+            ("x/2^-1022", 1.0, 2f64.powi(1022)),
+            ("x^2", -3.0, 9.0),
+            ("x^1", -0.0, -0.0),
+            ("x^0", f64::INFINITY, 1.0),
+        ] {
+            assert!(same(ev(s, x), want), "{s} at {x}: {}", ev(s, x));
+        }
         // Folding agrees with run-time evaluation.
         for (c, v, x) in [
             ("2^10", "x^10", 2.0),
@@ -1430,11 +1164,14 @@ mod tests {
     fn limits() {
         let long = "x+".repeat(MAX_LEN / 2) + "x";
         assert!(perr(&long).message.contains("too long"));
+        // The longest sums and products are one node each.
         let ok = "x+".repeat(MAX_LEN / 2 - 1) + "x";
         assert_eq!(ev(&ok, 1.0), (MAX_LEN / 2) as f64);
-        assert!(Expr::parse(&ok).unwrap().tree.is_none()); // too tall for closures
+        assert_eq!(height(&ok), 1);
+        let ok = "x*".repeat(MAX_LEN / 2 - 1) + "x";
+        assert_eq!(ev(&ok, -1.0), 1.0);
+        assert_eq!(height(&ok), 1);
         let e = Expr::parse("if(abs(x-0.5)<0.1, 0, (x-.5)^2)").unwrap();
-        assert!(e.tree.is_some());
         let _ = format!("{e:?}");
         let shared = e.clone();
         assert_eq!(
@@ -1452,16 +1189,38 @@ mod tests {
         }
         let fits = "(".repeat(MAX_DEPTH - 1) + "x" + &")".repeat(MAX_DEPTH - 1);
         assert_eq!(ev(&fits, 2.0), 2.0);
-        // A deep right-nested expression needs a big stack: the slow path.
+        let pows = "x^".repeat(MAX_DEPTH - 1) + "x";
+        assert_eq!(ev(&pows, 1.0), 1.0);
+        // The tallest trees: per level of nesting, 3 + 2*NESTED nodes (^, sin,
+        // >, NESTED nested sums, NESTED nested products).
+        let k = MAX_DEPTH - 1;
+        let per_level = 3 + 2 * NESTED;
+        let level = format!("sin({}{}>x)^3", "*x".repeat(NESTED), "+x".repeat(NESTED));
+        let (open, close) = level.split_at(4);
+        let tallest = open.repeat(k) + "x" + &close.repeat(k);
+        assert!(height(&tallest) > per_level * (k - 1));
         let mut s = String::from("x");
         for _ in 0..150 {
             s = format!("x+x*({s})");
         }
-        let e = Expr::parse(&s).unwrap();
-        assert!(e.need > FAST_STACK && e.tree.is_none());
-        assert_eq!(e.eval(1.0), 151.0);
-        let pows = "x^".repeat(MAX_DEPTH - 1) + "x";
-        assert_eq!(ev(&pows, 1.0), 1.0);
+        for (s, want) in [
+            (tallest, powi(1f64.sin(), 3)),
+            (s, 151.0),
+            ("if(x<x+x*".repeat(k) + "x" + &",2,x)^3".repeat(k), 8.0),
+        ] {
+            let e = Expr::parse(&s).unwrap();
+            let h = e.root.height();
+            assert!(h <= per_level * MAX_DEPTH, "{h}");
+            // Evaluating and dropping them takes little stack: about 100 KiB
+            // in a release build, 500 KiB in a debug one (threads get 2 MiB).
+            let v = std::thread::Builder::new()
+                .stack_size(1 << 20)
+                .spawn(move || e.eval(1.0))
+                .unwrap()
+                .join()
+                .unwrap();
+            assert_eq!(v, want, "height {h}");
+        }
     }
 
     // ------------------------------------------------------------ fuzzing
@@ -1659,14 +1418,11 @@ mod tests {
     fn check_any(s: &str) -> bool {
         match Expr::parse(s) {
             Ok(e) => {
+                assert!(e.root.height() <= (3 + 2 * NESTED) * MAX_DEPTH, "{s:?}");
                 let again = Expr::parse(e.source()).expect("source round trip");
                 for x in XS {
                     let v = e.eval(x);
                     assert!(same(v, again.eval(x)), "{s:?}");
-                    assert!(
-                        same(v, e.eval_code(x)),
-                        "{s:?}: closures and stack machine differ"
-                    );
                 }
                 true
             }
@@ -1730,10 +1486,20 @@ mod tests {
             oks[2] += check_any(&s) as usize;
         }
 
-        // 3. Random valid expressions: they parse, and evaluate exactly like the tree.
+        // 3. Random valid expressions: they parse, and evaluate exactly like the
+        // tree. One in four is a long sum or product (see `chain`).
         for i in 0..N / 2 {
             let depth = rng.random_range(0..7);
-            let t = gen_tree(&mut rng, depth);
+            let mut t = gen_tree(&mut rng, depth);
+            if i % 4 == 0 {
+                use Bin::*;
+                let ops = *pick(&mut rng, &[[Add, Sub], [Mul, Div]]);
+                for _ in 0..rng.random_range(1..3 * NESTED) {
+                    let depth = rng.random_range(0..3);
+                    let r = gen_tree(&mut rng, depth);
+                    t = T::Bin(*pick(&mut rng, &ops), Box::new(t), Box::new(r));
+                }
+            }
             let mut s = String::new();
             print(&t, 1, i % 2 == 1, &mut rng, &mut s);
             if s.len() > MAX_LEN {
@@ -1746,7 +1512,6 @@ mod tests {
             for x in XS {
                 let (got, want) = (e.eval(x), reference(&t, x));
                 assert!(same(got, want), "{s:?} at {x}: {got} != {want}");
-                assert!(same(e.eval_code(x), want), "{s:?} at {x}: stack machine");
             }
             counts[3] += 1;
             oks[3] += 1;

@@ -1,25 +1,42 @@
 //! Metropolis workbench: the reusable machinery behind the experiments of
-//! Pharr's "Metropolis Sampling" lecture (cs348b, 2003).
+//! Pharr's "Metropolis Sampling" lecture (cs348b, 2003). Nothing here knows
+//! of a slide; the experiments crate (`experiments/`) does.
 
-pub mod bench;
+// Sampling.
 pub mod engine;
 pub mod estimators;
-pub mod expr;
-pub mod image_mlt;
-pub mod image_setup;
 pub mod mutations;
-pub mod quadrature;
-pub mod render;
+pub mod oned;
 pub mod rng;
-pub mod stats;
 pub mod targets;
 
+// Measuring and judging.
+pub mod curve;
+pub mod quadrature;
+pub mod stats;
+pub mod verdict;
+
+// Rendering and photons.
+pub mod image_mlt;
+pub mod light;
+pub mod photon;
+pub mod render;
+
+// Running, reporting and the command line.
+pub mod artefact;
+pub mod bench;
+pub mod cache;
 pub mod cli;
 pub mod error;
 pub mod experiment;
-pub mod oned;
-pub mod photon;
+pub mod expr;
+pub mod grade;
+pub mod nonfinite;
+pub mod params;
 pub mod plot;
 pub mod report;
 pub mod runner;
 pub mod sample;
+pub mod stdout;
+pub mod testing;
+pub mod threads;

@@ -32,6 +32,13 @@ pub struct ExpStep {
     pub ln_ratio: f64,
 }
 
+/// A Gaussian walk: x' = x + σ·z, z standard normal (rand_distr's); its
+/// density depends only on |x' − x|, so it is symmetric.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gauss {
+    pub sigma: f64,
+}
+
 /// An independence sampler with p(x') = 2(x' − lo)/width²: not symmetric,
 /// so it exercises the transition-density path of the engine.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,11 +54,41 @@ impl Uniform {
 }
 
 impl ExpStep {
-    /// `rmin == rmax` is a fixed step size; callers check 0 < rmin <= rmax.
+    /// `rmin == rmax` is a fixed step size; callers check 0 < rmin <= rmax
+    /// (or use [`ExpStep::checked`]). Where `rmax / rmin` overflows (a
+    /// subnormal `rmin`) the log ratio is `ln rmax − ln rmin`, still finite.
     pub fn new(rmin: f64, rmax: f64) -> ExpStep {
+        let ratio = rmax / rmin;
         ExpStep {
             rmax,
-            ln_ratio: (rmax / rmin).ln(),
+            ln_ratio: if ratio.is_finite() {
+                ratio.ln()
+            } else {
+                rmax.ln() - rmin.ln()
+            },
+        }
+    }
+
+    /// [`ExpStep::new`] with `0 < min <= max < ∞` checked; the message names
+    /// the bounds `{name}min` / `{name}max` (`rmin`, `tmax`).
+    pub fn checked(name: &str, min: f64, max: f64) -> Result<ExpStep, String> {
+        if !(min > 0.0 && min.is_finite()) {
+            Err(format!("{name}min must be > 0 and finite, got {min}"))
+        } else if !(max.is_finite() && max >= min) {
+            Err(format!(
+                "{name}max must be finite and >= {name}min = {min}, got {max}"
+            ))
+        } else {
+            Ok(ExpStep::new(min, max))
+        }
+    }
+
+    /// E[r] = (rmax − rmin) / ln(rmax/rmin) (`rmax` for a fixed size).
+    pub fn mean(&self) -> f64 {
+        if self.ln_ratio == 0.0 {
+            self.rmax
+        } else {
+            (self.rmax - self.rmin()) / self.ln_ratio
         }
     }
 
@@ -112,20 +149,23 @@ impl Mutation<f64> for ExpStep {
     const SYMMETRIC: bool = true;
     #[inline(always)]
     fn propose(&self, &x: &f64, rng: &mut Rng) -> Proposal<f64> {
-        // 53 bits for ξ, the lowest bit for the sign.
-        let bits = rng.next_u64();
-        let xi = (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+        let (xi, minus) = crate::rng::uniform_and_sign(rng);
         let r = self.radius(xi);
         Proposal {
-            state: if bits & 1 == 0 { x + r } else { x - r },
+            state: if minus { x - r } else { x + r },
             kind: 0,
         }
     }
     fn ln_density(&self, &x: &f64, &y: &f64) -> f64 {
         let r = (y - x).abs();
         if self.ln_ratio == 0.0 {
-            // A fixed step is a point mass; only its symmetry matters.
-            0.0
+            // A fixed step puts mass ½ on each of x ± rmax: atoms, +inf
+            // against Lebesgue measure, and nothing anywhere else.
+            if on_atom(r, self.rmax, x.abs().max(y.abs())) {
+                f64::INFINITY
+            } else {
+                f64::NEG_INFINITY
+            }
         } else if r >= self.rmin() && r <= self.rmax {
             -(2.0 * r * self.ln_ratio).ln()
         } else {
@@ -134,6 +174,25 @@ impl Mutation<f64> for ExpStep {
     }
     fn kind_names(&self) -> Vec<String> {
         vec!["exp".into()]
+    }
+}
+
+impl Mutation<f64> for Gauss {
+    const SYMMETRIC: bool = true;
+    #[inline(always)]
+    fn propose(&self, &x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        use rand_distr::Distribution;
+        Proposal {
+            state: x + self.sigma * Distribution::<f64>::sample(&rand_distr::StandardNormal, rng),
+            kind: 0,
+        }
+    }
+    fn ln_density(&self, &x: &f64, &y: &f64) -> f64 {
+        let z = (y - x) / self.sigma;
+        -0.5 * z * z - (self.sigma * (2.0 * std::f64::consts::PI).sqrt()).ln()
+    }
+    fn kind_names(&self) -> Vec<String> {
+        vec!["gauss".into()]
     }
 }
 
@@ -212,9 +271,10 @@ impl<A: Mutation<f64>, B: Mutation<f64>> Mutation<f64> for Mix2<A, B> {
     }
 
     fn ln_density(&self, x: &f64, y: &f64) -> f64 {
-        let t =
-            self.p * self.a.ln_density(x, y).exp() + (1.0 - self.p) * self.b.ln_density(x, y).exp();
-        t.ln()
+        ln_mixture([
+            (self.p, self.a.ln_density(x, y)),
+            (1.0 - self.p, self.b.ln_density(x, y)),
+        ])
     }
 
     fn is_symmetric(&self) -> bool {
@@ -237,6 +297,13 @@ impl<A: Mutation<f64>, B: Mutation<f64>> Mutation<f64> for Mix2<A, B> {
     }
 }
 
+/// An entirely new x uniform on [lo, hi] with probability `p_uniform`, else
+/// a random walk of `width` (slides 24–25's two mutations and their mixes),
+/// composed statically so the chain runs at the engine's full speed.
+pub fn uniform_or_walk(p_uniform: f64, lo: f64, hi: f64, width: f64) -> Mix2<Uniform, Walk> {
+    Mix2::new(p_uniform, Uniform::new(lo, hi), Walk { width })
+}
+
 /// One of the 1D mutations, chosen at run time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Step1D {
@@ -244,6 +311,7 @@ pub enum Step1D {
     Walk(Walk),
     Exp(ExpStep),
     Ramp(Ramp),
+    Gauss(Gauss),
 }
 
 impl Step1D {
@@ -259,6 +327,9 @@ impl Step1D {
     pub fn ramp(lo: f64, hi: f64) -> Step1D {
         Step1D::Ramp(Ramp { lo, width: hi - lo })
     }
+    pub fn gauss(sigma: f64) -> Step1D {
+        Step1D::Gauss(Gauss { sigma })
+    }
 }
 
 impl Mutation<f64> for Step1D {
@@ -271,6 +342,7 @@ impl Mutation<f64> for Step1D {
             Step1D::Walk(m) => m.propose(x, rng),
             Step1D::Exp(m) => m.propose(x, rng),
             Step1D::Ramp(m) => m.propose(x, rng),
+            Step1D::Gauss(m) => m.propose(x, rng),
         }
     }
     fn ln_density(&self, x: &f64, y: &f64) -> f64 {
@@ -279,6 +351,7 @@ impl Mutation<f64> for Step1D {
             Step1D::Walk(m) => m.ln_density(x, y),
             Step1D::Exp(m) => m.ln_density(x, y),
             Step1D::Ramp(m) => m.ln_density(x, y),
+            Step1D::Gauss(m) => m.ln_density(x, y),
         }
     }
     fn is_symmetric(&self) -> bool {
@@ -290,6 +363,7 @@ impl Mutation<f64> for Step1D {
             Step1D::Walk(m) => m.kind_names(),
             Step1D::Exp(m) => m.kind_names(),
             Step1D::Ramp(m) => m.kind_names(),
+            Step1D::Gauss(m) => m.kind_names(),
         }
     }
 }
@@ -323,13 +397,76 @@ impl Mutation<f64> for WrapWalk {
         }
     }
 
+    /// `(number of wrapped preimages of y) / width`: the displacements
+    /// `y − x + k` (k an integer) inside `(−width/2, width/2)`.
+    fn ln_density(&self, &x: &f64, &y: &f64) -> f64 {
+        let d = y - x;
+        if self.width == 0.0 {
+            return if wrap01(d) == 0.0 {
+                f64::INFINITY
+            } else {
+                f64::NEG_INFINITY
+            };
+        }
+        let half = 0.5 * self.width;
+        let preimages = (half - d).ceil() - (-half - d).floor() - 1.0;
+        (preimages.max(0.0) / self.width).ln()
+    }
+
     fn kind_names(&self) -> Vec<String> {
         vec!["wrap-walk".into()]
     }
 }
 
+/// ln Σ_k p_k T_k from the terms `(p_k, ln T_k)`, without leaving the log
+/// domain: a path of many coordinates has densities far beyond e^709, and a
+/// term of probability 0 contributes nothing even where its T_k is an atom.
+pub fn ln_mixture(terms: impl IntoIterator<Item = (f64, f64)>) -> f64 {
+    // One pass, rescaling the running sum whenever a larger term arrives.
+    let (mut max, mut sum) = (f64::NEG_INFINITY, 0.0);
+    for (p, ln_t) in terms {
+        // p NaN counts as no term, like p = 0.
+        if p.is_nan() || p <= 0.0 || ln_t == f64::NEG_INFINITY {
+            continue;
+        }
+        let l = p.ln() + ln_t;
+        if !l.is_finite() {
+            // An atom (+inf) outweighs any density; NaN is passed on.
+            return l;
+        }
+        if l > max {
+            sum = sum * (max - l).exp() + 1.0;
+            max = l;
+        } else {
+            sum += (l - max).exp();
+        }
+    }
+    if sum == 0.0 {
+        f64::NEG_INFINITY
+    } else {
+        max + sum.ln()
+    }
+}
+
+/// Whether a step of length `r` is the fixed length `size`, to the rounding
+/// of `x ± size` at coordinates of magnitude `scale`.
+#[inline]
+pub fn on_atom(r: f64, size: f64, scale: f64) -> bool {
+    (r - size).abs() <= 4.0 * f64::EPSILON * scale.max(size)
+}
+
+/// The two displacements on the circle [0, 1) that take x to y: `d` forward
+/// and `1 − d` backward, `d = wrap01(y − x)`; a step shorter than 1 took
+/// one of them.
+#[inline]
+pub fn circle_displacements(x: f64, y: f64) -> [f64; 2] {
+    let d = wrap01(y - x);
+    [d, 1.0 - d]
+}
+
 /// Mutation k chosen with probability p_k each step, from a list made at
-/// run time (e.g. typed on the command line).
+/// run time (e.g. typed on the command line). For components of different
+/// types, box them: `Mixture::new(vec![(0.9, boxed(walk)), (0.1, boxed(mine))])`.
 ///
 /// Where any component is asymmetric the mixture's transition density is
 /// T(x -> x') = Σ_k p_k T_k(x -> x'), so every component's density enters the
@@ -343,9 +480,12 @@ pub struct Mixture<M> {
     names: Vec<String>,
 }
 
-impl<M: Mutation<f64>> Mixture<M> {
+impl<M> Mixture<M> {
     /// Components with non-negative weights, normalised to probabilities.
-    pub fn new(weighted: Vec<(f64, M)>) -> Result<Self, String> {
+    pub fn new<S>(weighted: Vec<(f64, M)>) -> Result<Self, String>
+    where
+        M: Mutation<S>,
+    {
         if weighted.is_empty() {
             return Err("a mixture needs at least one mutation".into());
         }
@@ -392,11 +532,11 @@ impl<M: Mutation<f64>> Mixture<M> {
     }
 }
 
-impl<M: Mutation<f64>> Mutation<f64> for Mixture<M> {
+impl<S, M: Mutation<S>> Mutation<S> for Mixture<M> {
     const SYMMETRIC: bool = M::SYMMETRIC;
 
     #[inline(always)]
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, x: &S, rng: &mut Rng) -> Proposal<S> {
         let kind = match self.cumulative.len() {
             1 => 0,
             // The slides' two-mutation mixes: one comparison, no loop.
@@ -413,21 +553,188 @@ impl<M: Mutation<f64>> Mutation<f64> for Mixture<M> {
         Proposal { state, kind }
     }
 
-    fn ln_density(&self, x: &f64, y: &f64) -> f64 {
-        let t: f64 = self
-            .components
-            .iter()
-            .zip(&self.probabilities)
-            .map(|(m, p)| p * m.ln_density(x, y).exp())
-            .sum();
-        t.ln()
+    fn ln_density(&self, x: &S, y: &S) -> f64 {
+        ln_mixture(
+            self.probabilities
+                .iter()
+                .zip(&self.components)
+                .map(|(&p, m)| (p, m.ln_density(x, y))),
+        )
     }
 
     fn is_symmetric(&self) -> bool {
         self.components.iter().all(|m| m.is_symmetric())
     }
 
+    #[inline(always)]
+    fn observe(&mut self, kind: usize, accepted: bool) {
+        if let Some(m) = self.components.get_mut(kind) {
+            m.observe(0, accepted);
+        }
+    }
+
     fn kind_names(&self) -> Vec<String> {
         self.names.clone()
+    }
+}
+
+/// A mutation with its type erased, so that one [`Mixture`] can hold
+/// mutations of different types ([`boxed`]).
+pub trait AnyMutation<S>: Send + Sync {
+    fn propose_any(&self, x: &S, rng: &mut Rng) -> Proposal<S>;
+    fn ln_density_any(&self, x: &S, y: &S) -> f64;
+    fn is_symmetric_any(&self) -> bool;
+    fn observe_any(&mut self, kind: usize, accepted: bool);
+    fn kind_names_any(&self) -> Vec<String>;
+    fn clone_box(&self) -> Box<dyn AnyMutation<S>>;
+}
+
+impl<S, M: Mutation<S> + Clone + Send + Sync + 'static> AnyMutation<S> for M {
+    fn propose_any(&self, x: &S, rng: &mut Rng) -> Proposal<S> {
+        self.propose(x, rng)
+    }
+    fn ln_density_any(&self, x: &S, y: &S) -> f64 {
+        self.ln_density(x, y)
+    }
+    fn is_symmetric_any(&self) -> bool {
+        self.is_symmetric()
+    }
+    fn observe_any(&mut self, kind: usize, accepted: bool) {
+        self.observe(kind, accepted);
+    }
+    fn kind_names_any(&self) -> Vec<String> {
+        self.kind_names()
+    }
+    fn clone_box(&self) -> Box<dyn AnyMutation<S>> {
+        Box::new(self.clone())
+    }
+}
+
+/// `m` with its type erased, for a mixture of different types.
+pub fn boxed<S, M: Mutation<S> + Clone + Send + Sync + 'static>(m: M) -> Box<dyn AnyMutation<S>> {
+    Box::new(m)
+}
+
+impl<S: 'static> Clone for Box<dyn AnyMutation<S>> {
+    fn clone(&self) -> Self {
+        (**self).clone_box()
+    }
+}
+
+impl<S: 'static> std::fmt::Debug for Box<dyn AnyMutation<S>> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "AnyMutation({})", (**self).kind_names_any().join("+"))
+    }
+}
+
+// `(**self)` throughout: the box is itself a `Mutation`, hence an
+// `AnyMutation` by the blanket impl, and `self.propose_any` would call the
+// box's own impl, which calls this one: an endless loop.
+
+/// Whether the boxed mutation is symmetric is known only at run time, so
+/// the type says "maybe not" and `is_symmetric` answers for the instance.
+impl<S: 'static> Mutation<S> for Box<dyn AnyMutation<S>> {
+    const SYMMETRIC: bool = false;
+    fn propose(&self, x: &S, rng: &mut Rng) -> Proposal<S> {
+        (**self).propose_any(x, rng)
+    }
+    fn ln_density(&self, x: &S, y: &S) -> f64 {
+        (**self).ln_density_any(x, y)
+    }
+    fn is_symmetric(&self) -> bool {
+        (**self).is_symmetric_any()
+    }
+    fn observe(&mut self, kind: usize, accepted: bool) {
+        (**self).observe_any(kind, accepted);
+    }
+    fn kind_names(&self) -> Vec<String> {
+        (**self).kind_names_any()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::acceptance_general;
+    use crate::testing::proposals_fit_density;
+
+    /// Proposals of `m` from x against exp(ln_density(x, ·)) on [0, 1).
+    fn fit(m: &impl Mutation<f64>, x: f64, density: impl Fn(f64) -> f64, hints: &[f64]) -> f64 {
+        proposals_fit_density(
+            |rng| m.propose(&x, rng).state,
+            density,
+            (0.0, 1.0),
+            hints,
+            40,
+            200_000,
+            5,
+        )
+        .p_value
+    }
+
+    #[test]
+    fn a_wrapped_walk_has_the_density_of_every_preimage() {
+        // 1.7 wraps more than once: most of the circle has two preimages.
+        for (width, x) in [(0.3, 0.9), (0.3, 0.05), (1.7, 0.4)] {
+            let m = WrapWalk { width };
+            let ends: Vec<f64> = [-0.5, 0.5].iter().map(|s| wrap01(x + s * width)).collect();
+            let p = fit(&m, x, |y| m.ln_density(&x, &y).exp(), &ends);
+            assert!(p > 1e-3, "width {width} at {x}: p = {p}");
+        }
+        // The unwrapped walk's density misses the mass that wrapped round.
+        let (m, x) = (WrapWalk { width: 0.3 }, 0.9);
+        let walk = Walk { width: 0.3 };
+        let p = fit(&m, x, |y| walk.ln_density(&x, &y).exp(), &[0.75, 0.05]);
+        assert!(p < 1e-6, "p = {p}");
+    }
+
+    #[test]
+    fn the_exponential_step_has_its_density_and_the_fixed_one_its_atoms() {
+        let (m, x) = (ExpStep::new(0.01, 0.2), 0.5);
+        let hints = [0.3, 0.49, 0.51, 0.7];
+        assert!(fit(&m, x, |y| m.ln_density(&x, &y).exp(), &hints) > 1e-3);
+        // Uniform in r instead of ∝ 1/r: the trap of coursework 04.
+        let wrong = |y: f64| {
+            let r = (y - x).abs();
+            if (0.01..=0.2).contains(&r) {
+                0.5 / 0.19
+            } else {
+                0.0
+            }
+        };
+        assert!(fit(&m, x, wrong, &hints) < 1e-6);
+
+        let fixed = ExpStep::new(0.1, 0.1);
+        let mut rng = crate::rng::stream(1, 0);
+        for x in [0.3, 1e-300, 7.0, 1e9] {
+            let y = fixed.propose(&x, &mut rng).state;
+            let (forward, reverse) = (fixed.ln_density(&x, &y), fixed.ln_density(&y, &x));
+            assert_eq!(
+                (forward, reverse),
+                (f64::INFINITY, f64::INFINITY),
+                "{x} -> {y}"
+            );
+            assert_eq!(fixed.ln_density(&x, &(x + 0.05)), f64::NEG_INFINITY);
+            // Equal atoms either way: the acceptance is f's ratio alone.
+            assert_eq!(acceptance_general(2.0, 1.0, forward, reverse), 0.5);
+        }
+    }
+
+    #[test]
+    fn mixtures_add_densities_in_the_log_domain() {
+        let naive = (0.3 * 2.0f64 + 0.7 * 0.5).ln();
+        let l = ln_mixture([(0.3, 2.0f64.ln()), (0.7, 0.5f64.ln())]);
+        assert!((l - naive).abs() < 1e-15);
+        // Path densities beyond e^709 stay finite.
+        let big = ln_mixture([(0.5, 1000.0), (0.5, 1000.0)]);
+        assert!((big - 1000.0).abs() < 1e-12, "{big}");
+        // A zero-probability atom contributes nothing; a real one dominates.
+        assert_eq!(ln_mixture([(0.0, f64::INFINITY), (1.0, 0.0)]), 0.0);
+        assert_eq!(
+            ln_mixture([(0.5, f64::INFINITY), (0.5, 0.0)]),
+            f64::INFINITY
+        );
+        assert_eq!(ln_mixture([(0.5, f64::NEG_INFINITY)]), f64::NEG_INFINITY);
+        assert_eq!(ln_mixture(std::iter::empty()), f64::NEG_INFINITY);
     }
 }

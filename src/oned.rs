@@ -1,9 +1,14 @@
 //! Studies of chains on an interval: many independent runs of one mutation
 //! strategy, with the error of their histograms at checkpoints.
 
-use crate::engine::{Acceptance, Chain, InvalidTarget, Mutation, Recorder, Target, run_parallel};
+use serde::{Deserialize, Serialize};
+
+use crate::curve::{ErrorPoint, Runs};
+use crate::engine::{
+    Acceptance, Chain, InvalidTarget, Mutation, Recorder, Target, Visited, run_parallel,
+};
 use crate::rng::{Rng, uniform};
-use crate::stats::{ErrorCurve, ErrorPoint, Histogram, Trace, l1_error};
+use crate::stats::{BatchedHistogram, Histogram, HistogramMixing, histogram_mixing, l1_error};
 
 /// f restricted to [lo, hi]: zero outside, where f itself is never evaluated.
 #[derive(Debug, Clone, Copy)]
@@ -44,9 +49,18 @@ impl Start {
     }
 }
 
-/// Independent runs of one strategy, each recording expected values into a
-/// histogram of `reference.len()` bins on [lo, hi] and measuring the L1
-/// error against the reference bin probabilities at every checkpoint.
+/// What a chain's histogram records each step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Recording {
+    /// Slide 15: x with weight 1 − a and x′ with weight a.
+    ExpectedValues,
+    /// Slide 13: the state after the step, weight 1.
+    Visited,
+}
+
+/// Independent runs of one strategy, each recording into a histogram of
+/// `reference.len()` bins on [lo, hi] and measuring the L1 error against the
+/// reference bin probabilities at every checkpoint.
 pub struct L1Study<'a> {
     pub lo: f64,
     pub hi: f64,
@@ -54,16 +68,38 @@ pub struct L1Study<'a> {
     pub checkpoints: &'a [u64],
     pub runs: usize,
     pub start: Start,
+    pub recording: Recording,
 }
 
 /// What the runs of an [`L1Study`] measured.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct L1Outcome {
-    pub curve: ErrorCurve,
-    pub acceptance: Acceptance,
+    /// Each run's L1 error at every checkpoint.
+    pub runs: Runs,
+    /// Each run's proposal and acceptance counts.
+    pub acceptance: Vec<Acceptance>,
+    /// Names of the mutation kinds, as indexed in the counts.
     pub kinds: Vec<String>,
-    /// Each run's L1 error at the last checkpoint.
-    pub final_errors: Vec<f64>,
+}
+
+impl L1Outcome {
+    /// The counts of all runs together.
+    pub fn total_acceptance(&self) -> Acceptance {
+        let mut a = Acceptance::default();
+        for r in &self.acceptance {
+            a.merge(r);
+        }
+        a
+    }
+
+    /// Each run's acceptance rate of the kind named `kind` (empty when no
+    /// kind has that name).
+    pub fn rates_of(&self, kind: &str) -> Vec<f64> {
+        match self.kinds.iter().position(|k| k == kind) {
+            Some(k) => self.acceptance.iter().map(|a| a.rate_of(k)).collect(),
+            None => Vec::new(),
+        }
+    }
 }
 
 impl L1Study<'_> {
@@ -98,61 +134,83 @@ impl L1Study<'_> {
         let bins = self.reference.len();
         let runs = run_parallel(self.runs, seed, |_, mut rng| {
             let x0 = self.start.draw(&mut rng);
-            let mut rec = (Histogram::new(self.lo, self.hi, bins), extra());
+            let hist = Histogram::new(self.lo, self.hi, bins);
             let mut chain = Chain::new(target, mutation.clone(), x0, rng)?;
             let mut measured = Vec::with_capacity(self.checkpoints.len());
-            let points = chain.run_checkpoints(self.checkpoints, &mut rec, |(h, r)| {
-                measured.push(measure(r));
-                l1_error(&h.masses(), self.reference)
-            })?;
+            let points = match self.recording {
+                Recording::ExpectedValues => {
+                    let mut rec = (hist, extra());
+                    chain.run_checkpoints(self.checkpoints, &mut rec, |(h, r)| {
+                        measured.push(measure(r));
+                        l1_error(&h.masses(), self.reference)
+                    })?
+                }
+                Recording::Visited => {
+                    let mut rec = (Visited(hist), extra());
+                    chain.run_checkpoints(self.checkpoints, &mut rec, |(h, r)| {
+                        measured.push(measure(r));
+                        l1_error(&h.0.masses(), self.reference)
+                    })?
+                }
+            };
             Ok((points, chain.stats, measured))
         });
         let mut per_run: Vec<Vec<ErrorPoint>> = Vec::with_capacity(runs.len());
         let mut measured = Vec::with_capacity(runs.len());
-        let mut acceptance = Acceptance::default();
+        let mut acceptance = Vec::with_capacity(runs.len());
         for r in runs {
             let (points, stats, m) = r?;
-            acceptance.merge(&stats);
+            acceptance.push(stats);
             per_run.push(points);
             measured.push(m);
         }
-        let final_errors = per_run
-            .iter()
-            .map(|r| r.last().map_or(f64::NAN, |p| p.error))
-            .collect();
         Ok((
             L1Outcome {
-                curve: ErrorCurve::average(&per_run),
+                runs: Runs::new(per_run),
                 acceptance,
                 kinds: mutation.kind_names(),
-                final_errors,
             },
             measured,
         ))
     }
 }
 
-/// Effective sample size per step of a strategy: the mean over `runs`
-/// chains of `steps` steps of ESS(x)/steps (trace thinned to 2^16 values).
-pub fn ess_per_step<T, M>(
+/// `n` starts spread over [lo, hi]: one uniform draw in each of `n` equal
+/// strata, so chains begin apart and a stuck one cannot hide behind the others.
+pub fn stratified_starts(lo: f64, hi: f64, n: usize, rng: &mut Rng) -> Vec<f64> {
+    (0..n)
+        .map(|c| lo + (hi - lo) * (c as f64 + uniform(rng)) / n as f64)
+        .collect()
+}
+
+/// How well `chains` chains of `steps` steps, started at stratified points of
+/// [lo, hi], agree on the histogram of `bins` bins: the batch-means effective
+/// sample size of the pooled histogram and the largest R̂ of its bins, from
+/// `batches` equal batches per chain. Chains run in parallel; the result does
+/// not depend on the thread count.
+#[allow(clippy::too_many_arguments)]
+pub fn histogram_mixing_of<T, M>(
     target: &T,
     mutation: &M,
-    start: Start,
+    (lo, hi): (f64, f64),
+    bins: usize,
     steps: u64,
-    runs: usize,
+    chains: usize,
+    batches: usize,
     seed: u64,
-) -> Result<f64, InvalidTarget>
+) -> Result<HistogramMixing, InvalidTarget>
 where
     T: Target<f64> + Sync,
     M: Mutation<f64> + Clone + Sync,
 {
-    let ess = run_parallel(runs, seed, |_, mut rng| {
-        let x0 = start.draw(&mut rng);
-        let mut trace = Trace::new(1 << 16);
-        let mut chain = Chain::new(target, mutation.clone(), x0, rng)?;
-        chain.run(steps, &mut trace)?;
-        Ok(trace.ess() / steps as f64)
+    let starts = stratified_starts(lo, hi, chains, &mut crate::rng::stream(seed, u64::MAX));
+    let len = (steps / batches as u64).max(1);
+    let masses = run_parallel(chains, seed, |c, rng| {
+        let mut rec = BatchedHistogram::new(lo, hi, bins, batches, len);
+        let mut chain = Chain::new(target, mutation.clone(), starts[c], rng)?;
+        chain.run(len * batches as u64, &mut rec)?;
+        Ok(rec.masses())
     });
-    let ess: Result<Vec<f64>, InvalidTarget> = ess.into_iter().collect();
-    Ok(crate::stats::mean(&ess?))
+    let masses: Result<Vec<_>, InvalidTarget> = masses.into_iter().collect();
+    Ok(histogram_mixing(&masses?))
 }

@@ -6,7 +6,9 @@ use std::sync::Once;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use crate::curve::CurvePoint;
 use crate::error::{Error, Result};
 
 const FONT: &str = "sans-serif";
@@ -68,6 +70,32 @@ impl Line {
         self.markers = true;
         self
     }
+
+    /// A mean curve against run time, its 95% interval as a band.
+    pub fn mean_vs_time(name: impl Into<String>, curve: &[CurvePoint]) -> Line {
+        Line::banded(name, curve, |p| p.seconds.0)
+    }
+
+    /// A mean curve against work (steps, samples), its 95% interval as a band.
+    pub fn mean_vs_steps(name: impl Into<String>, curve: &[CurvePoint]) -> Line {
+        Line::banded(name, curve, |p| p.steps as f64)
+    }
+
+    /// The band's lower edge is kept above a twentieth of the mean, so a band
+    /// that reaches 0 stays drawable on a log axis.
+    fn banded(
+        name: impl Into<String>,
+        curve: &[CurvePoint],
+        x: impl Fn(&CurvePoint) -> f64,
+    ) -> Line {
+        Line::new(name, curve.iter().map(|p| (x(p), p.error.value)).collect()).with_band(
+            curve
+                .iter()
+                .filter(|p| p.error.hi.is_finite())
+                .map(|p| (x(p), p.error.lo.max(p.error.value / 20.0), p.error.hi))
+                .collect(),
+        )
+    }
 }
 
 /// A chart of lines against a common x axis.
@@ -93,6 +121,8 @@ pub enum Corner {
     UpperLeft,
     LowerRight,
     LowerLeft,
+    /// Halfway up the right edge (for curves that hug the top and bottom).
+    MiddleRight,
 }
 
 impl LineChart {
@@ -175,6 +205,49 @@ pub fn save_histograms_png(
     save_png(path, size, &fig)
 }
 
+/// A histogram panel and a line chart side by side under one title (the
+/// playground's histogram beside its chains' traces), as one PNG at `path`.
+pub fn save_histogram_and_chart_png(
+    path: &Path,
+    title: &str,
+    panel: &HistPanel,
+    chart: &LineChart,
+) -> Result<()> {
+    let fig = PairFigure {
+        title,
+        panel,
+        chart,
+    };
+    save_png(path, (1380, 500), &fig)
+}
+
+struct PairFigure<'a> {
+    title: &'a str,
+    panel: &'a HistPanel,
+    chart: &'a LineChart,
+}
+
+impl Figure for PairFigure<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String> {
+        let root = root
+            .titled(self.title, (FONT, 22).into_font().style(FontStyle::Bold))
+            .map_err(err)?;
+        let (left, right) = root.split_horizontally(700);
+        let ymax = self
+            .panel
+            .density
+            .iter()
+            .chain(self.panel.reference.iter().map(|(_, y)| y))
+            .fold(0.0f64, |m, &v| if v.is_finite() { m.max(v) } else { m })
+            * 1.08;
+        draw_histogram(&left, self.panel, ymax.max(1e-300))?;
+        draw_line_chart(&right, self.chart)
+    }
+}
+
 fn hist_figure<'a>(
     title: &'a str,
     panels: &'a [HistPanel],
@@ -253,13 +326,21 @@ fn save_both<F: Figure>(dir: &Path, stem: &str, size: (u32, u32), fig: &F) -> Re
     Ok(format!("{stem}.png"))
 }
 
+/// Drawn into an RGB buffer by plotters, encoded by the `image` crate (the
+/// one PNG encoder of the workbench).
 fn save_png<F: Figure>(path: &Path, size: (u32, u32), fig: &F) -> Result<()> {
     register_font();
-    let root = BitMapBackend::new(path, size).into_drawing_area();
-    root.fill(&WHITE).map_err(err).map_err(failed)?;
-    fig.draw(&root).map_err(failed)?;
-    root.present()
-        .map_err(|e| Error::failed(format!("cannot write {}: {e:?}", path.display())))
+    let mut buffer = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, size).into_drawing_area();
+        root.fill(&WHITE).map_err(err).map_err(failed)?;
+        fig.draw(&root).map_err(failed)?;
+        root.present().map_err(err).map_err(failed)?;
+    }
+    image::RgbImage::from_raw(size.0, size.1, buffer)
+        .ok_or_else(|| Error::failed("plot buffer has the wrong size"))?
+        .save(path)
+        .map_err(|e| Error::failed(format!("cannot write {}: {e}", path.display())))
 }
 
 fn save_svg<F: Figure>(path: &Path, size: (u32, u32), fig: &F) -> Result<()> {
@@ -464,6 +545,7 @@ fn draw_line_chart<DB: DrawingBackend>(
             Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
             Corner::LowerRight => SeriesLabelPosition::LowerRight,
             Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+            Corner::MiddleRight => SeriesLabelPosition::MiddleRight,
         })
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(180, 180, 180))
@@ -524,4 +606,231 @@ fn draw_histogram<DB: DrawingBackend>(
         .draw()
         .map_err(err)?;
     Ok(())
+}
+
+/// A ratio measured over a grid of two scales (e.g. resolution × time step),
+/// each cell coloured on a log scale centred on 1 (blue below, red above,
+/// white at 1) and labelled with its value and 95% interval; the ratio = 1
+/// contour (ln ratio interpolated linearly between cell centres); one cell
+/// outlined (the slide's setting). Cells are equally spaced whatever the
+/// scales' values: the axes are labelled with them.
+#[derive(Debug, Clone, Default)]
+pub struct RatioMap {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    /// Column and row labels, left to right and bottom to top.
+    pub columns: Vec<String>,
+    pub rows: Vec<String>,
+    /// `cells[row][column]`: the ratio with its interval, if measured.
+    pub cells: Vec<Vec<Option<crate::stats::Estimate>>>,
+    /// (row, column, label) of the outlined cell.
+    pub mark: Option<(usize, usize, String)>,
+}
+
+impl RatioMap {
+    /// Write `dir/stem.png` and `dir/stem.svg`; returns the PNG's file name.
+    pub fn save(&self, dir: &Path, stem: &str) -> Result<String> {
+        let w = (150 * self.columns.len().max(1) + 200) as u32;
+        let h = (86 * self.rows.len().max(1) + 190) as u32;
+        save_both(dir, stem, (w.max(700), h), self)
+    }
+
+    /// The ratio = 1 contour in cell coordinates (marching squares on
+    /// ln ratio at the cell centres): segments ((x0, y0), (x1, y1)).
+    pub fn contour(&self) -> Vec<((f64, f64), (f64, f64))> {
+        let g = |r: usize, c: usize| -> Option<f64> {
+            self.cells
+                .get(r)?
+                .get(c)?
+                .and_then(|e| (e.value > 0.0).then(|| e.value.ln()))
+        };
+        let mut out = Vec::new();
+        for r in 0..self.rows.len().saturating_sub(1) {
+            for c in 0..self.columns.len().saturating_sub(1) {
+                let corners = [(c, r), (c + 1, r), (c + 1, r + 1), (c, r + 1)];
+                let Some(v) = corners
+                    .iter()
+                    .map(|&(x, y)| g(y, x))
+                    .collect::<Option<Vec<f64>>>()
+                else {
+                    continue;
+                };
+                let mut pts = Vec::new();
+                for k in 0..4 {
+                    let (a, b) = (v[k], v[(k + 1) % 4]);
+                    if (a < 0.0) != (b < 0.0) {
+                        let s = a / (a - b);
+                        let (p, q) = (corners[k], corners[(k + 1) % 4]);
+                        pts.push((
+                            p.0 as f64 + s * (q.0 as f64 - p.0 as f64),
+                            p.1 as f64 + s * (q.1 as f64 - p.1 as f64),
+                        ));
+                    }
+                }
+                for pair in pts.chunks(2) {
+                    if let [a, b] = pair {
+                        out.push((*a, *b));
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Text of `size` in `colour`, centred horizontally at its point.
+fn centred_text(size: u32, colour: RGBColor, v: VPos) -> TextStyle<'static> {
+    (FONT, size)
+        .into_font()
+        .color(&colour)
+        .pos(Pos::new(HPos::Center, v))
+}
+
+/// Blue (ratio ≤ 1/10) through white (1) to red (≥ 10), on ln ratio.
+fn ratio_colour(r: f64) -> RGBColor {
+    if !(r > 0.0 && r.is_finite()) {
+        return RGBColor(200, 200, 200);
+    }
+    let s = (r.ln() / 10f64.ln()).clamp(-1.0, 1.0);
+    let (end, s) = if s < 0.0 {
+        ((44.0, 110.0, 190.0), -s)
+    } else {
+        ((200.0, 50.0, 40.0), s)
+    };
+    let mix = |e: f64| (255.0 + (e - 255.0) * s).round() as u8;
+    RGBColor(mix(end.0), mix(end.1), mix(end.2))
+}
+
+impl Figure for RatioMap {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String> {
+        let (nx, ny) = (self.columns.len().max(1), self.rows.len().max(1));
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, (FONT, 20).into_font().style(FontStyle::Bold))
+            .margin(14)
+            .margin_bottom(34)
+            .x_label_area_size(52)
+            .y_label_area_size(90)
+            .build_cartesian_2d(-0.5..nx as f64 - 0.5, -0.5..ny as f64 - 0.5)
+            .map_err(err)?;
+        let pick = |labels: &[String], v: f64| -> String {
+            let i = v.round();
+            if (v - i).abs() < 1e-6 && i >= 0.0 {
+                labels.get(i as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        };
+        let fx = |v: &f64| pick(&self.columns, *v);
+        let fy = |v: &f64| pick(&self.rows, *v);
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .x_labels(4 * nx + 1)
+            .y_labels(4 * ny + 1)
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
+            .label_style((FONT, 14))
+            .axis_desc_style((FONT, 16))
+            .draw()
+            .map_err(err)?;
+        for (r, row) in self.cells.iter().enumerate() {
+            for (c, cell) in row.iter().enumerate() {
+                let (x, y) = (c as f64, r as f64);
+                let colour = cell.map_or(RGBColor(225, 225, 225), |e| ratio_colour(e.value));
+                chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)],
+                        colour.filled(),
+                    )))
+                    .map_err(err)?;
+                let Some(e) = cell else { continue };
+                let verdict = if e.hi < 1.0 {
+                    "< 1"
+                } else if e.lo > 1.0 {
+                    "> 1"
+                } else {
+                    "≈ 1?"
+                };
+                let lines = [
+                    (format!("{}  ({verdict})", format_number(e.value)), 0.12, 15),
+                    (
+                        format!("[{}, {}]", format_number(e.lo), format_number(e.hi)),
+                        -0.18,
+                        12,
+                    ),
+                ];
+                for (text, dy, size) in lines {
+                    chart
+                        .draw_series(std::iter::once(Text::new(
+                            text,
+                            (x, y + dy),
+                            centred_text(size, BLACK, VPos::Center),
+                        )))
+                        .map_err(err)?;
+                }
+            }
+        }
+        let contour = ShapeStyle::from(BLACK).stroke_width(3);
+        for (a, b) in self.contour() {
+            chart
+                .draw_series(std::iter::once(PathElement::new(vec![a, b], contour)))
+                .map_err(err)?;
+        }
+        if let Some((r, c, _)) = &self.mark {
+            let (x, y) = (*c as f64, *r as f64);
+            let style = ShapeStyle::from(RGBColor(20, 20, 20)).stroke_width(4);
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x - 0.46, y - 0.46), (x + 0.46, y + 0.46)],
+                    style,
+                )))
+                .map_err(err)?;
+        }
+        // The key under the plot, where it hides no cell.
+        let (w, h) = root.dim_in_pixel();
+        let key = format!(
+            "black line: ratio = 1{}; (< 1) / (> 1): the 95% interval is below / above 1, (≈ 1?): unresolved",
+            self.mark
+                .as_ref()
+                .map_or(String::new(), |(_, _, l)| format!("; outlined cell: {l}"))
+        );
+        root.draw(&Text::new(
+            key,
+            (w as i32 / 2, h as i32 - 12),
+            centred_text(13, RGBColor(60, 60, 60), VPos::Bottom),
+        ))
+        .map_err(err)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod ratio_map_tests {
+    use super::*;
+    use crate::stats::Estimate;
+
+    #[test]
+    fn the_contour_crosses_where_the_ratio_passes_one() {
+        // ln ratio = x − 0.5 in cell units: the contour is the line x = 0.5.
+        let e = |v: f64| Some(Estimate::exact(v, 4));
+        let m = RatioMap {
+            columns: vec!["a".into(), "b".into()],
+            rows: vec!["p".into(), "q".into()],
+            cells: vec![
+                vec![e((-0.5f64).exp()), e(0.5f64.exp())],
+                vec![e((-0.5f64).exp()), e(0.5f64.exp())],
+            ],
+            ..Default::default()
+        };
+        let c = m.contour();
+        assert_eq!(c.len(), 1);
+        let ((x0, _), (x1, _)) = c[0];
+        assert!((x0 - 0.5).abs() < 1e-12 && (x1 - 0.5).abs() < 1e-12);
+    }
 }

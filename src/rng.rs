@@ -34,6 +34,31 @@ pub fn uniform(rng: &mut Rng) -> f64 {
     (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
+/// A uniform ξ in [0, 1) with 53 random bits and, from the same draw, a
+/// fair sign: the pair a symmetric step ±r(ξ) needs, for one generator call.
+#[inline(always)]
+pub fn uniform_and_sign(rng: &mut Rng) -> (f64, bool) {
+    use rand::Rng as _;
+    let bits = rng.next_u64();
+    (
+        (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64),
+        bits & 1 == 1,
+    )
+}
+
+/// FNV-1a of bytes: a stable 64-bit fingerprint (cache keys, scene identity).
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+    })
+}
+
+/// A stream index named by a label ("panel mix", "sweep 0.1"), so that a
+/// named part of an experiment keeps its numbers when others are added.
+pub fn hash_label(label: &str) -> u64 {
+    fnv1a(label.as_bytes())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,15 +1,20 @@
-//! `metro run`: resolve parameters, run experiments, write each report
-//! atomically (temporary folder, then rename) and refresh the index.
+//! `metro run` and `metro report`: measure (or read saved measurements),
+//! judge, draw, and write each report atomically (temporary folder, then
+//! rename), then refresh the index.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use serde_json::{Value, json};
 
 use crate::error::{Error, Result};
-use crate::experiment::{Ctx, Entry, merge};
+use crate::experiment::{Ctx, Entry, Experiment, Rendered, RunOf};
+use crate::params::{ParamSet, merge};
 use crate::report::Report;
+use crate::verdict::Status;
+
+/// The file that holds a run's measurements.
+pub const MEASUREMENTS: &str = "measurements.json";
 
 /// The overrides that apply to experiment `name`: flat keys, then its own
 /// `[name]` section; other experiments' sections are left out.
@@ -28,19 +33,62 @@ pub fn overrides_for(name: &str, all: &toml::Table, names: &[&str]) -> toml::Tab
 
 /// Run one experiment into `out/<name>/`, replacing the previous report only
 /// once the new one is complete.
-pub fn run_one(entry: &Entry, overrides: &toml::Table, ctx: &Ctx, out: &Path) -> Result<Value> {
+pub fn run_one(entry: &Entry, overrides: &toml::Table, ctx: &Ctx, out: &Path) -> Result<Rendered> {
+    replace_atomically(out, entry.name, |tmp| {
+        let text = (entry.measure)(overrides, ctx, tmp)?;
+        std::fs::write(tmp.join(MEASUREMENTS), &text)?;
+        (entry.render)(&text, tmp)
+    })
+}
+
+/// Re-draw `from/<name>/` from its saved measurements into `out/<name>/`
+/// (the same folder by default), without running anything.
+pub fn report_one(entry: &Entry, from: &Path, out: &Path) -> Result<Rendered> {
+    let path = from.join(entry.name).join(MEASUREMENTS);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        Error::bad(format!(
+            "{}: cannot read {} ({e}); run `metro run {}` first",
+            entry.name,
+            path.display(),
+            entry.name
+        ))
+    })?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| Error::bad(format!("--out {}: {e}", out.display())))?;
+    let source = from.join(entry.name);
+    replace_atomically(out, entry.name, |tmp| {
+        std::fs::write(tmp.join(MEASUREMENTS), &text)?;
+        // The measured images travel with their measurements.
+        for f in std::fs::read_dir(&source)? {
+            let path = f?.path();
+            if path.extension().is_some_and(|e| e == "exr")
+                && let Some(name) = path.file_name()
+            {
+                std::fs::copy(&path, tmp.join(name))?;
+            }
+        }
+        (entry.render)(&text, tmp)
+    })
+}
+
+/// Fill a hidden temporary folder with `fill`, then swap it in for
+/// `out/<name>`; on failure the previous report stays as it was.
+fn replace_atomically<T>(
+    out: &Path,
+    name: &str,
+    fill: impl FnOnce(&Path) -> Result<T>,
+) -> Result<T> {
     std::fs::create_dir_all(out)?;
-    clean_stale(out, entry.name)?;
-    let tmp = out.join(format!(".{}.tmp-{}", entry.name, std::process::id()));
+    clean_stale(out, name)?;
+    let tmp = out.join(format!(".{name}.tmp-{}", std::process::id()));
     if tmp.exists() {
         std::fs::remove_dir_all(&tmp)?;
     }
     std::fs::create_dir_all(&tmp)?;
-    let result = write_report(entry, overrides, ctx, &tmp);
-    match result {
-        Ok(summary) => {
-            let dest = out.join(entry.name);
-            let old = out.join(format!(".{}.old-{}", entry.name, std::process::id()));
+    match fill(&tmp) {
+        Ok(v) => {
+            let dest = out.join(name);
+            let old = out.join(format!(".{name}.old-{}", std::process::id()));
             if dest.exists() {
                 std::fs::rename(&dest, &old)?;
             }
@@ -48,13 +96,103 @@ pub fn run_one(entry: &Entry, overrides: &toml::Table, ctx: &Ctx, out: &Path) ->
             if old.exists() {
                 std::fs::remove_dir_all(&old)?;
             }
-            Ok(summary)
+            Ok(v)
         }
         Err(e) => {
             let _ = std::fs::remove_dir_all(&tmp);
             Err(e)
         }
     }
+}
+
+/// Judge and draw a run into `dir`: figures, README.md, results.json and
+/// params.toml (the run's parameters, ready for `--config`).
+pub fn render<E: Experiment>(run: &RunOf<E>, dir: &Path) -> Result<Rendered> {
+    let claims = E::judge(run);
+    let mut report = Report::new(dir);
+    E::draw(run, &claims, &mut report)?;
+
+    let params = toml::Table::try_from(&run.params).map_err(|e| Error::failed(e.to_string()))?;
+    let defaults = toml::Table::try_from(E::Params::defaults(run.quick))
+        .map_err(|e| Error::failed(e.to_string()))?;
+    let header = format!(
+        "{} (slides {}): the parameters of this report's run (seed {}{}).\n\
+         Run again with `metro run {} --seed {}{} --config params.toml`.",
+        E::NAME,
+        E::SLIDES,
+        run.seed,
+        if run.quick { ", --quick" } else { "" },
+        E::NAME,
+        run.seed,
+        if run.quick { " --quick" } else { "" },
+    );
+    let toml_text =
+        crate::params::commented_toml(&run.params, &E::Params::defaults(true), &header)?;
+    std::fs::write(dir.join("params.toml"), toml_text)?;
+
+    let results = json!({
+        "experiment": E::NAME,
+        "slides": E::SLIDES,
+        "summary": E::SUMMARY,
+        "seed": run.seed,
+        "quick": run.quick,
+        "threads": run.threads,
+        "params": params,
+        "elapsed_s": run.elapsed,
+        "claims": claims,
+        "series": report.series,
+        "results": report.results,
+    });
+    let text = serde_json::to_string_pretty(&results).map_err(|e| Error::failed(e.to_string()))?;
+    std::fs::write(dir.join("results.json"), text + "\n")?;
+
+    let meta = format!(
+        "*Regenerate with `{}`. Size: {}; seed {}; {} thread(s); measured in {:.1} s. \
+         Numbers: [`results.json`](results.json) (verdicts, curves), \
+         [`measurements.json`](measurements.json) (everything measured; `metro report {}` \
+         re-draws this page from it); parameters: [`params.toml`](params.toml).*",
+        regenerate_command(E::NAME, run.seed, run.quick, &params, &defaults),
+        if run.quick { "quick" } else { "full" },
+        run.seed,
+        run.threads,
+        run.elapsed.0,
+        E::NAME,
+    );
+    let md = report.markdown(E::NAME, E::SLIDES, E::SUMMARY, &meta, &claims);
+    std::fs::write(dir.join("README.md"), md)?;
+    Ok(Rendered {
+        claims,
+        elapsed: run.elapsed,
+    })
+}
+
+/// The command that reproduces a run: every parameter that differs from the
+/// defaults as `--set`, or `--config params.toml` when that would be long.
+fn regenerate_command(
+    name: &str,
+    seed: u64,
+    quick: bool,
+    params: &toml::Table,
+    defaults: &toml::Table,
+) -> String {
+    let mut cmd = format!(
+        "metro run {name}{} --seed {seed}",
+        if quick { " --quick" } else { "" }
+    );
+    let diff = crate::params::differences(params, defaults);
+    let sets: Vec<String> = diff
+        .iter()
+        .map(|(k, v)| format!("--set {k}={}", v.to_string().replace('"', "'")))
+        .collect();
+    if sets.iter().map(String::len).sum::<usize>() > 160 {
+        cmd.push_str(" --config params.toml");
+    } else {
+        for s in sets {
+            cmd.push(' ');
+            cmd.push_str(&s);
+        }
+    }
+    cmd
 }
 
 /// Tidy what a killed run of `name` left in `out`: its half-written
@@ -103,40 +241,27 @@ fn is_other_live_process(pid: u32) -> bool {
     proc.join(pid.to_string()).exists()
 }
 
-fn write_report(entry: &Entry, overrides: &toml::Table, ctx: &Ctx, dir: &Path) -> Result<Value> {
-    let mut report = Report::new(dir);
-    let start = Instant::now();
-    let params = (entry.run)(overrides, ctx, &mut report)?;
-    let elapsed = start.elapsed().as_secs_f64();
-    let results = json!({
-        "experiment": entry.name,
-        "slides": entry.slides,
-        "summary": entry.summary,
-        "seed": ctx.seed,
-        "quick": ctx.quick,
-        "threads": ctx.threads,
-        "params": params,
-        "elapsed_s": elapsed,
-        "claims": report.claims,
-        "series": report.series,
-        "results": report.results,
-    });
-    let text = serde_json::to_string_pretty(&results).map_err(|e| Error::failed(e.to_string()))?;
-    std::fs::write(dir.join("results.json"), text + "\n")?;
-    let size = if ctx.quick { "quick" } else { "full" };
-    let command = if ctx.quick {
-        format!("metro run {} --quick --seed {}", entry.name, ctx.seed)
-    } else {
-        format!("metro run {} --seed {}", entry.name, ctx.seed)
-    };
-    let meta = format!(
-        "*Regenerate with `{command}`. Size: {size}; seed {}; {} thread(s); run time {:.1} s. \
-         Numbers: [`results.json`](results.json); parameters: `metro params {}`.*",
-        ctx.seed, ctx.threads, elapsed, entry.name
-    );
-    let md = report.markdown(entry.name, entry.slides, entry.summary, &meta);
-    std::fs::write(dir.join("README.md"), md)?;
-    Ok(results)
+/// What two runs of one seed must agree on, read from a report folder: the
+/// measurements without their run times, and every verdict not judged on
+/// the clock.
+pub fn reproducible(entry: &Entry, dir: &Path) -> Result<Value> {
+    let text = std::fs::read_to_string(dir.join(MEASUREMENTS))?;
+    let measurements: Value = serde_json::from_str(&(entry.without_clock)(&text, dir)?)
+        .map_err(|e| Error::failed(e.to_string()))?;
+    let results: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("results.json"))?)
+        .map_err(|e| Error::failed(e.to_string()))?;
+    let claims: Vec<Value> = results["claims"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter(|c| c["wall_clock"] != json!(true))
+        .cloned()
+        .collect();
+    let mut m = measurements;
+    if let Value::Object(o) = &mut m {
+        o.remove("threads");
+    }
+    Ok(json!({ "measurements": m, "claims": claims }))
 }
 
 /// Rewrite `out/README.md` from every `out/*/results.json` there.
@@ -161,21 +286,29 @@ pub fn write_index(out: &Path, order: &[&str]) -> Result<()> {
     let mut s = String::from(
         "# Metropolis workbench — reports\n\n\
          Each experiment reproduces one result of the lecture \"Metropolis Sampling\" \
-         (M. Pharr, cs348b, 2003) and checks its claims against measured numbers. \
+         (M. Pharr, cs348b, 2003) and checks its claims against measured numbers. A claim \
+         **holds** or **fails** only when the 95% interval of its measured quantity, over \
+         independent replicates, clears its threshold; otherwise it is **unresolved**. \
          Regenerate everything with `cargo run --release -- run all`.\n\n\
-         | experiment | slides | claims that held | size | seed | run time |\n|---|---|---|---|---|---|\n",
+         | experiment | slides | ✅ holds | ❌ fails | ⚠️ unresolved | size | seed | run time |\n\
+         |---|---|---|---|---|---|---|---|\n",
     );
+    let status_of = |c: &Value| -> Status {
+        serde_json::from_value(c["status"].clone()).unwrap_or(Status::Unresolved)
+    };
     for (_, path, v) in &found {
         let name = v["experiment"].as_str().unwrap_or("?");
         let claims = v["claims"].as_array().cloned().unwrap_or_default();
-        let held = claims.iter().filter(|c| c["holds"] == json!(true)).count();
+        let count = |st: Status| claims.iter().filter(|c| status_of(c) == st).count();
         let _ = writeln!(
             s,
-            "| [`{name}`]({}/README.md) — {} | {} | {held} / {} | {} | {} | {:.1} s |",
+            "| [`{name}`]({}/README.md) — {} | {} | {} | {} | {} | {} | {} | {:.1} s |",
             path.file_name().unwrap().to_string_lossy(),
             v["summary"].as_str().unwrap_or(""),
             v["slides"].as_str().unwrap_or(""),
-            claims.len(),
+            count(Status::Holds),
+            count(Status::Fails),
+            count(Status::Unresolved),
             if v["quick"] == json!(true) {
                 "quick"
             } else {
@@ -189,14 +322,10 @@ pub fn write_index(out: &Path, order: &[&str]) -> Result<()> {
     for (_, _, v) in &found {
         let name = v["experiment"].as_str().unwrap_or("?");
         for c in v["claims"].as_array().into_iter().flatten() {
-            let mark = if c["holds"] == json!(true) {
-                "✅"
-            } else {
-                "❌"
-            };
             let _ = writeln!(
                 s,
-                "- {mark} `{name}`: {}",
+                "- {} `{name}`: {}",
+                status_of(c).mark(),
                 c["claim"].as_str().unwrap_or("")
             );
         }

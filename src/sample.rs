@@ -1,34 +1,53 @@
 //! `metro sample`: the coursework playground. A 1D target typed as an
-//! expression, a mixture of mutations typed as specs, a histogram compared
-//! with the quadrature of the normalised target.
+//! expression, a mixture of mutations typed as specs, chains started at
+//! stratified points, a histogram compared with the quadrature of the
+//! normalised target — and the numbers that say whether to trust it: the
+//! batch-means ESS and R̂ across chains, the mass and crossings of each mode,
+//! and with `--repeat K` the mean and 95% interval of every number over K
+//! seeds, so that two mixes can be compared honestly.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
 use serde::Serialize;
 
-use crate::engine::{Acceptance, Chain, run_parallel};
+use crate::engine::{Acceptance, Chain, Recorder, run_parallel};
 use crate::error::{Error, Result};
 use crate::expr::Expr;
 use crate::mutations::{Mixture, Step1D};
-use crate::oned::Interval;
-use crate::plot::{HistPanel, save_histograms_png};
-use crate::stats::{Histogram, Trace, l1_error};
+use crate::oned::{Interval, stratified_starts};
+use crate::plot::{HistPanel, Line, LineChart, save_histogram_and_chart_png};
+use crate::rng::derive_seed;
+use crate::stats::interval::{self, Estimate};
+use crate::stats::{BatchedHistogram, Histogram, RHAT_LIMIT, Trace, histogram_mixing, l1_error};
 
-/// Probe points used to find a start and to check the target.
+/// Probe points used to check the target before sampling.
 pub const PROBES: usize = 64;
+/// Batches per chain whose bin masses give the ESS and R̂.
+const BATCHES: usize = 20;
+/// Points of the grid on which modes are found.
+const MODE_GRID: usize = 2048;
+/// Two peaks are separate modes when f between them falls below this share
+/// of the lower peak.
+const MODE_DIP: f64 = 0.01;
+/// Characters of the target shown in a figure's title.
+const TITLE_CHARS: usize = 60;
 
 #[derive(Args, Debug)]
 #[command(
-    after_help = "SPEC: uniform[@W] | walk:WIDTH[@W] | exp:RMIN:RMAX[@W]   (W: weight, default 1; weights are normalised)\n  \
+    after_help = "SPEC: uniform[@W] | walk:WIDTH[@W] | gauss:SIGMA[@W] | exp:RMIN:RMAX[@W]   (W: weight, default 1; weights are normalised)\n  \
     uniform        x' uniform on the domain (mutate1 of slide 24)\n  \
     walk:WIDTH     x' = x + WIDTH·(ξ − 0.5) (walk:0.1 is mutate2 of slide 25)\n  \
+    gauss:SIGMA    x' = x + SIGMA·z, z standard normal\n  \
     exp:RMIN:RMAX  x' = x ± r, r = RMAX·e^(−ln(RMAX/RMIN)ξ), random sign (slide 44)\n\n\
     EXPR: a function of x with + - * / ^, parentheses, exp log sqrt abs sin cos min max, pi, e,\n  \
     comparisons < <= > >= == != (giving 1 or 0) and if(cond, a, b). Example:\n  \
-    metro sample --target '(x-0.5)^2' --domain 0,1 --mutation uniform@0.1 --mutation walk:0.1@0.9 --plot f1.png"
+    metro sample --target '(x-0.5)^2' --domain 0,1 --mutation uniform@0.1 --mutation walk:0.1@0.9 --plot f1.png\n\n\
+    Chains start at stratified points of the domain (one per equal stratum) unless --start is given,\n\
+    so a chain stuck in one mode shows as disagreement: R̂ above 1.05 is flagged. With --repeat K every\n\
+    number is the mean and 95% interval over K seeds."
 )]
 pub struct SampleArgs {
     /// Target f(x) >= 0 as an expression of x, e.g. '(x-0.5)^2'.
@@ -41,33 +60,87 @@ pub struct SampleArgs {
     #[arg(long = "mutation", value_name = "SPEC")]
     mutations: Vec<String>,
     /// Mutations per chain.
-    #[arg(long, default_value_t = 1_000_000)]
+    #[arg(long, default_value_t = 1_000_000, allow_hyphen_values = true)]
     steps: u64,
-    /// Independent chains (seeds derived from --seed); their histograms are summed.
-    #[arg(long, default_value_t = 1)]
+    /// Independent chains (seeds derived from --seed), started at stratified
+    /// points of the domain; their histograms are summed, and their
+    /// disagreement is what R̂ and the ESS measure.
+    #[arg(long, default_value_t = 4, allow_hyphen_values = true)]
     chains: usize,
     /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     threads: Option<usize>,
-    /// Start state (default: the first of 64 evenly spaced points, the bin centres of 64 bins, with f > 0).
+    /// Start every chain here (default: one uniform point in each of `chains`
+    /// equal strata of the domain, so a chain stuck in one mode shows).
     #[arg(long, allow_hyphen_values = true)]
     start: Option<f64>,
     /// Histogram bins.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, allow_hyphen_values = true)]
     bins: usize,
-    /// Seed.
-    #[arg(long, default_value_t = crate::cli::DEFAULT_SEED)]
+    /// Seed (repeat k uses a seed derived from it).
+    #[arg(long, default_value_t = crate::experiment::DEFAULT_SEED, allow_hyphen_values = true)]
     seed: u64,
-    /// Write the results as JSON to FILE (`-` for standard output).
+    /// Run K independent repeats (seeds derived from --seed) and report the
+    /// mean and 95% interval of every number, to compare two mixes.
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
+    repeat: usize,
+    /// Write the results as JSON to FILE (`-` for standard output, which then
+    /// holds only the JSON; the summary goes to stderr).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
-    /// Draw the histogram against the reference density into FILE.png.
+    /// Draw the histogram against the reference density, beside the chains'
+    /// traces, into FILE.png (the first repeat).
     #[arg(long, value_name = "FILE.png")]
     plot: Option<PathBuf>,
 }
 
+/// A region of the domain holding one mode of the target.
+#[derive(Debug, Clone, Serialize)]
+pub struct Mode {
+    pub lo: f64,
+    pub hi: f64,
+    /// Its exact share of the target's mass (quadrature).
+    pub exact_mass: f64,
+    /// The share of the recorded weight the chains put there.
+    pub mass: f64,
+    /// Moves of a chain's state from one mode region to another, per chain.
+    pub crossings_per_chain: f64,
+}
+
+/// One run of all chains.
+#[derive(Debug, Clone, Serialize)]
+pub struct Once {
+    pub seed: u64,
+    pub acceptance_rate: f64,
+    pub acceptance_by_mutation: BTreeMap<String, f64>,
+    pub density: Vec<f64>,
+    pub l1_error: f64,
+    /// Effective sample size of the pooled histogram, from batch means of
+    /// all chains around the pooled histogram.
+    pub ess: f64,
+    /// Gelman–Rubin R̂ of the chains' batch masses; above 1.05 the chains
+    /// disagree and the histogram is not to be trusted.
+    pub rhat: f64,
+    pub modes: Vec<Mode>,
+    #[serde(skip)]
+    traces: Vec<(Vec<f64>, u64)>,
+}
+
+/// The mean and 95% interval of each number over the repeats.
+#[derive(Debug, Clone, Serialize)]
+pub struct Repeated {
+    pub repeats: usize,
+    pub l1_error: Estimate,
+    pub ess: Estimate,
+    pub rhat: Estimate,
+    pub acceptance_rate: Estimate,
+    /// Per mode region: its share of the weight, and crossings per chain.
+    pub mode_mass: Vec<Estimate>,
+    pub mode_crossings: Vec<Estimate>,
+}
+
 /// What `--json` writes.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Serialize)]
 pub struct SampleResult {
     pub steps: u64,
     pub chains: usize,
@@ -78,6 +151,13 @@ pub struct SampleResult {
     pub reference_density: Vec<f64>,
     pub l1_error: f64,
     pub ess: f64,
+    pub rhat: f64,
+    pub modes: Vec<Mode>,
+    /// With `--repeat K` > 1: every repeat, and their means with intervals.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub repeated: Option<Repeated>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub repeats: Vec<Once>,
     pub elapsed_s: f64,
 }
 
@@ -117,6 +197,13 @@ pub fn parse_mutation(spec: &str, lo: f64, hi: f64) -> Result<(String, f64, Step
             }
             Step1D::walk(w)
         }
+        ["gauss", s] => {
+            let s = number(s, "SIGMA")?;
+            if s <= 0.0 {
+                return Err(bad(&format!("SIGMA must be > 0, got {s}")));
+            }
+            Step1D::gauss(s)
+        }
         ["exp", a, b] => {
             let (rmin, rmax) = (number(a, "RMIN")?, number(b, "RMAX")?);
             if rmin <= 0.0 {
@@ -129,7 +216,7 @@ pub fn parse_mutation(spec: &str, lo: f64, hi: f64) -> Result<(String, f64, Step
         }
         _ => {
             return Err(bad(
-                "expected uniform[@W], walk:WIDTH[@W] or exp:RMIN:RMAX[@W]",
+                "expected uniform[@W], walk:WIDTH[@W], gauss:SIGMA[@W] or exp:RMIN:RMAX[@W]",
             ));
         }
     };
@@ -154,6 +241,100 @@ pub fn parse_domain(s: &str) -> Result<(f64, f64)> {
     Ok((a, b))
 }
 
+/// A path the run will write: its folder must exist, so a typo fails before
+/// the chains run rather than after.
+fn writable(option: &str, path: &Path) -> Result<()> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        return Err(Error::bad(format!(
+            "{option} {}: the folder {} does not exist",
+            path.display(),
+            dir.display()
+        )));
+    }
+    if path.is_dir() {
+        return Err(Error::bad(format!(
+            "{option} {}: is a folder, not a file",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
+/// The mode regions of f on [lo, hi]: between two neighbouring peaks of f
+/// on a grid, a cut wherever f falls below `MODE_DIP` of the lower peak (at
+/// the middle of the lowest stretch, so a zero gap is cut in its middle).
+/// One region, the whole domain, when f has a single mode.
+pub fn mode_regions(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> Vec<(f64, f64)> {
+    let n = MODE_GRID;
+    let h = (hi - lo) / n as f64;
+    let x = |i: f64| lo + h * (i + 0.5);
+    let y: Vec<f64> = (0..n).map(|i| f(x(i as f64))).collect();
+    let maxima: Vec<usize> = (0..n)
+        .filter(|&k| y[k] > 0.0 && (k == 0 || y[k] > y[k - 1]) && (k + 1 == n || y[k] >= y[k + 1]))
+        .collect();
+    let mut cuts = Vec::new();
+    if let Some(&first) = maxima.first() {
+        let (mut peak, mut at) = (y[first], first);
+        for &m in &maxima[1..] {
+            let dip = y[at..=m].iter().copied().fold(f64::INFINITY, f64::min);
+            if dip < MODE_DIP * peak.min(y[m]) {
+                let low: Vec<usize> = (at..=m).filter(|&k| y[k] == dip).collect();
+                cuts.push(x((low[0] + low[low.len() - 1]) as f64 / 2.0));
+                peak = y[m];
+            } else {
+                peak = peak.max(y[m]);
+            }
+            at = m;
+        }
+    }
+    let mut bounds = vec![lo];
+    bounds.extend(cuts);
+    bounds.push(hi);
+    bounds.windows(2).map(|w| (w[0], w[1])).collect()
+}
+
+/// Which mode region each state is in, and the moves between regions.
+struct Regions {
+    cuts: Vec<f64>,
+    weight: Vec<f64>,
+    current: Option<usize>,
+    crossings: u64,
+}
+
+impl Regions {
+    fn new(modes: &[(f64, f64)]) -> Regions {
+        Regions {
+            cuts: modes.iter().skip(1).map(|m| m.0).collect(),
+            weight: vec![0.0; modes.len()],
+            current: None,
+            crossings: 0,
+        }
+    }
+    fn of(&self, x: f64) -> usize {
+        self.cuts.partition_point(|&c| c <= x)
+    }
+}
+
+impl Recorder<f64> for Regions {
+    #[inline(always)]
+    fn record(&mut self, x: &f64, w: f64) {
+        let k = self.of(*x);
+        self.weight[k] += w;
+    }
+    #[inline(always)]
+    fn end_step(&mut self, x: &f64) {
+        let k = self.of(*x);
+        if self.current.is_some_and(|c| c != k) {
+            self.crossings += 1;
+        }
+        self.current = Some(k);
+    }
+}
+
 pub fn run(args: SampleArgs) -> Result<()> {
     let (lo, hi) = parse_domain(&args.domain)?;
     let expr = Expr::parse(&args.target)
@@ -172,6 +353,19 @@ pub fn run(args: SampleArgs) -> Result<()> {
     }
     if args.steps == 0 {
         return Err(Error::bad("--steps must be >= 1, got 0"));
+    }
+    if args.repeat == 0 || args.repeat > 10_000 {
+        return Err(Error::bad(format!(
+            "--repeat must be in 1..=10000, got {}",
+            args.repeat
+        )));
+    }
+    crate::threads::thread_count(args.threads)?;
+    if let Some(p) = args.json.as_ref().filter(|p| p.as_os_str() != "-") {
+        writable("--json", p)?;
+    }
+    if let Some(p) = &args.plot {
+        writable("--plot", p)?;
     }
     let specs: Vec<String> = if args.mutations.is_empty() {
         vec!["uniform@0.1".into(), "walk:0.1@0.9".into()]
@@ -198,10 +392,7 @@ pub fn run(args: SampleArgs) -> Result<()> {
 
     let f = |x: f64| expr.eval(x);
     let target = Interval { lo, hi, f };
-    let probes: Vec<f64> = (0..PROBES)
-        .map(|i| lo + (hi - lo) * (i as f64 + 0.5) / PROBES as f64)
-        .collect();
-    for &x in &probes {
+    for x in (0..PROBES).map(|i| lo + (hi - lo) * (i as f64 + 0.5) / PROBES as f64) {
         let v = f(x);
         if !(v >= 0.0 && v.is_finite()) {
             return Err(Error::bad(format!(
@@ -210,110 +401,361 @@ pub fn run(args: SampleArgs) -> Result<()> {
             )));
         }
     }
-    let x0 = match args.start {
-        Some(x) => {
-            if !(x >= lo && x <= hi) {
-                return Err(Error::bad(format!("--start {x} is outside the domain [{lo}, {hi}]")));
-            }
-            x
-        }
-        None => *probes.iter().find(|&&x| f(x) > 0.0).ok_or_else(|| {
-            Error::bad(format!(
-                "--target {:?} is 0 at all {PROBES} probe points of [{lo}, {hi}]: give --start where f > 0",
-                args.target
-            ))
-        })?,
-    };
+    if let Some(x) = args.start
+        && !(x >= lo && x <= hi)
+    {
+        return Err(Error::bad(format!(
+            "--start {x} is outside the domain [{lo}, {hi}]"
+        )));
+    }
+    // ∫ f over the domain, bin by bin: nothing to sample when it is 0, and no
+    // normalised target when it is infinite or NaN.
+    let edges = Histogram::new(lo, hi, args.bins).edges();
+    let raw = crate::quadrature::bin_masses(f, &edges, Default::default());
+    let total = crate::stats::sum(&raw);
+    if !(total > 0.0 && total.is_finite()) {
+        return Err(Error::bad(format!(
+            "--target {:?}: its integral over [{lo}, {hi}] is {total}: there is no distribution to sample (f must integrate to a finite number > 0)",
+            args.target
+        )));
+    }
+    let reference: Vec<f64> = raw.iter().map(|m| m / total).collect();
+    let regions = mode_regions(f, lo, hi);
+    let exact_mode_mass: Vec<f64> = regions
+        .iter()
+        .map(|&(a, b)| crate::quadrature::integrate(f, a, b, Default::default()).value / total)
+        .collect();
+
     let bad_target =
         |e: crate::engine::InvalidTarget| Error::bad(format!("--target {:?}: {e}", args.target));
-
+    let batch = args.steps.div_ceil(BATCHES as u64);
     let started = Instant::now();
-    let runs = crate::cli::with_threads(args.threads, |_| {
-        run_parallel(args.chains, args.seed, |_, rng| {
-            let mut rec = (Histogram::new(lo, hi, args.bins), Trace::new(1 << 16));
-            let mut chain = Chain::new(&target, mixture.clone(), x0, rng)?;
+    let once = |seed: u64| -> Result<Once> {
+        let starts = match args.start {
+            Some(x) => vec![x; args.chains],
+            None => stratified_starts(lo, hi, args.chains, &mut crate::rng::stream(seed, u64::MAX)),
+        };
+        let runs = run_parallel(args.chains, seed, |c, rng| {
+            let mut rec = (
+                (
+                    Histogram::new(lo, hi, args.bins),
+                    BatchedHistogram::new(lo, hi, args.bins, BATCHES, batch),
+                ),
+                (Regions::new(&regions), Trace::new(512)),
+            );
+            let mut chain = Chain::new(&target, mixture.clone(), starts[c], rng)?;
             chain.run(args.steps, &mut rec)?;
-            Ok((rec.0, rec.1.ess(), chain.stats))
+            let ((h, b), (r, t)) = rec;
+            Ok((h, b.masses(), chain.stats, r, t))
+        });
+        let mut hist = Histogram::new(lo, hi, args.bins);
+        let mut acceptance = Acceptance::default();
+        let mut batches = Vec::new();
+        let mut mode_weight = vec![0.0; regions.len()];
+        let mut crossings = 0u64;
+        let mut traces = Vec::new();
+        for r in runs {
+            let (h, b, s, reg, t) = r.map_err(bad_target)?;
+            hist.merge(&h);
+            acceptance.merge(&s);
+            // A chain shorter than the batches has empty ones: leave them out.
+            batches.push(
+                b.into_iter()
+                    .filter(|m| m.iter().sum::<f64>() > 0.0)
+                    .collect::<Vec<_>>(),
+            );
+            for (w, v) in mode_weight.iter_mut().zip(&reg.weight) {
+                *w += v;
+            }
+            crossings += reg.crossings;
+            traces.push((t.values, t.stride));
+        }
+        let nb = batches.iter().map(Vec::len).min().unwrap_or(0);
+        for b in &mut batches {
+            b.truncate(nb);
+        }
+        let mixing = histogram_mixing(&batches);
+        let weight: f64 = mode_weight.iter().sum();
+        let width = (hi - lo) / args.bins as f64;
+        let masses = hist.masses();
+        Ok(Once {
+            seed,
+            acceptance_rate: acceptance.rate(),
+            acceptance_by_mutation: labels
+                .iter()
+                .enumerate()
+                .map(|(k, l)| (l.clone(), acceptance.rate_of(k)))
+                .collect(),
+            density: masses.iter().map(|m| m / width).collect(),
+            l1_error: l1_error(&masses, &reference),
+            ess: mixing.ess,
+            rhat: mixing.rhat,
+            modes: regions
+                .iter()
+                .zip(&exact_mode_mass)
+                .zip(&mode_weight)
+                .map(|((&(a, b), &exact), &w)| Mode {
+                    lo: a,
+                    hi: b,
+                    exact_mass: exact,
+                    mass: w / weight,
+                    crossings_per_chain: crossings as f64 / args.chains as f64,
+                })
+                .collect(),
+            traces,
         })
-    })?;
+    };
+    let all: Vec<Once> = crate::threads::with_threads(args.threads, |_| {
+        (0..args.repeat)
+            .map(|k| {
+                once(if k == 0 {
+                    args.seed
+                } else {
+                    derive_seed(args.seed, k as u64)
+                })
+            })
+            .collect::<Result<Vec<_>>>()
+    })??;
     let elapsed = started.elapsed().as_secs_f64();
-    let mut hist = Histogram::new(lo, hi, args.bins);
-    let mut acceptance = Acceptance::default();
-    let mut ess = 0.0;
-    for r in runs {
-        let (h, e, s) = r.map_err(bad_target)?;
-        hist.merge(&h);
-        acceptance.merge(&s);
-        ess += e;
-    }
-
-    let edges = hist.edges();
-    let reference = crate::stats::reference_masses(f, &edges);
+    let first = &all[0];
     let width = (hi - lo) / args.bins as f64;
-    let masses = hist.masses();
+    let repeated = (args.repeat > 1).then(|| {
+        let of = |g: &dyn Fn(&Once) -> f64| interval::mean(&all.iter().map(g).collect::<Vec<_>>());
+        Repeated {
+            repeats: args.repeat,
+            l1_error: of(&|o| o.l1_error),
+            ess: of(&|o| o.ess),
+            rhat: of(&|o| o.rhat),
+            acceptance_rate: of(&|o| o.acceptance_rate),
+            mode_mass: (0..regions.len())
+                .map(|k| of(&|o| o.modes[k].mass))
+                .collect(),
+            mode_crossings: (0..regions.len())
+                .map(|k| of(&|o| o.modes[k].crossings_per_chain))
+                .collect(),
+        }
+    });
     let result = SampleResult {
         steps: args.steps,
         chains: args.chains,
-        acceptance_rate: acceptance.rate(),
-        acceptance_by_mutation: labels
-            .iter()
-            .enumerate()
-            .map(|(k, l)| (l.clone(), acceptance.rate_of(k)))
-            .collect(),
-        density: masses.iter().map(|m| m / width).collect(),
+        acceptance_rate: first.acceptance_rate,
+        acceptance_by_mutation: first.acceptance_by_mutation.clone(),
+        density: first.density.clone(),
         reference_density: reference.iter().map(|m| m / width).collect(),
-        l1_error: l1_error(&masses, &reference),
-        edges,
-        ess,
+        l1_error: first.l1_error,
+        edges: edges.clone(),
+        ess: first.ess,
+        rhat: first.rhat,
+        modes: first.modes.clone(),
+        repeated,
+        repeats: if args.repeat > 1 {
+            all.clone()
+        } else {
+            Vec::new()
+        },
         elapsed_s: elapsed,
     };
 
-    crate::cli::emit(&format!(
-        "{} steps × {} chain(s) in {:.3} s: acceptance {:.4}, L1 error {:.5} ({} bins), ESS {:.0}\n",
-        result.steps,
-        result.chains,
-        elapsed,
-        result.acceptance_rate,
-        result.l1_error,
-        args.bins,
-        result.ess
-    ))?;
-    for (k, v) in &result.acceptance_by_mutation {
-        crate::cli::emit(&format!("  acceptance of {k}: {v:.4}\n"))?;
-    }
+    // The summary goes to stdout, unless stdout is the JSON's.
+    let to_stdout = args.json.as_ref().is_none_or(|p| p.as_os_str() != "-");
+    let say = |text: &str| -> Result<()> {
+        if to_stdout {
+            crate::stdout::emit(text)
+        } else {
+            eprint!("{text}");
+            Ok(())
+        }
+    };
+    say(&summary(&args, &result, &labels, elapsed))?;
     if let Some(path) = &args.json {
         let text =
             serde_json::to_string_pretty(&result).map_err(|e| Error::failed(e.to_string()))? + "\n";
         if path.as_os_str() == "-" {
-            crate::cli::emit(&text)?;
+            crate::stdout::emit(&text)?;
         } else {
             std::fs::write(path, text)
                 .map_err(|e| Error::bad(format!("--json {}: {e}", path.display())))?;
         }
     }
     if let Some(path) = &args.plot {
-        let step: Vec<(f64, f64)> = result
-            .edges
-            .windows(2)
-            .zip(&result.reference_density)
-            .flat_map(|(e, &d)| [(e[0], d), (e[1], d)])
-            .collect();
-        let panel = HistPanel {
-            title: format!(
-                "L1 = {:.4}, acceptance {:.3}",
-                result.l1_error, result.acceptance_rate
-            ),
-            edges: result.edges.clone(),
-            density: result.density.clone(),
-            reference: step,
-            reference_name: "normalised target (quadrature)".into(),
-        };
-        let title = format!(
-            "f(x) = {} — {} steps × {} chain(s)",
-            args.target, args.steps, args.chains
-        );
-        save_histograms_png(path, &title, &[panel], 1)
-            .map_err(|e| Error::bad(format!("--plot {}: {e}", path.display())))?;
+        plot(path, &args, &result, &first.traces)?;
     }
     Ok(())
+}
+
+fn rhat_flag(rhat: f64) -> String {
+    if rhat.is_nan() {
+        "  ⚠ R̂ needs 2 or more chains: the ESS of one chain cannot see a mode it never visits"
+            .into()
+    } else if rhat > RHAT_LIMIT {
+        format!("  ⚠ R̂ > {RHAT_LIMIT}: the chains disagree, the histogram is not to be trusted")
+    } else {
+        String::new()
+    }
+}
+
+fn summary(args: &SampleArgs, r: &SampleResult, labels: &[String], elapsed: f64) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    match &r.repeated {
+        None => {
+            let _ = writeln!(
+                s,
+                "{} steps × {} chain(s) in {:.3} s: acceptance {:.4}, L1 error {:.5} ({} bins), ESS {:.0}, R̂ {:.3}{}",
+                r.steps,
+                r.chains,
+                elapsed,
+                r.acceptance_rate,
+                r.l1_error,
+                args.bins,
+                r.ess,
+                r.rhat,
+                rhat_flag(r.rhat)
+            );
+            for (k, v) in &r.acceptance_by_mutation {
+                let _ = writeln!(s, "  acceptance of {k}: {v:.4}");
+            }
+            if r.modes.len() > 1 {
+                for m in &r.modes {
+                    let _ = writeln!(
+                        s,
+                        "  mode [{:.4}, {:.4}]: mass {:.4} (exact {:.4})",
+                        m.lo, m.hi, m.mass, m.exact_mass
+                    );
+                }
+                let _ = writeln!(
+                    s,
+                    "  crossings between modes: {:.1} per chain",
+                    r.modes[0].crossings_per_chain
+                );
+            }
+        }
+        Some(q) => {
+            let _ = writeln!(
+                s,
+                "{} repeats of {} steps × {} chain(s) in {:.3} s, mean [95% interval]:",
+                q.repeats, r.steps, r.chains, elapsed
+            );
+            let _ = writeln!(s, "  L1 error ({} bins): {}", args.bins, q.l1_error.show());
+            let _ = writeln!(s, "  ESS: {}", q.ess.show());
+            let _ = writeln!(s, "  R̂: {}{}", q.rhat.show(), rhat_flag(q.rhat.value));
+            let _ = writeln!(s, "  acceptance: {}", q.acceptance_rate.show());
+            for (k, l) in labels.iter().enumerate() {
+                let e = interval::mean(
+                    &r.repeats
+                        .iter()
+                        .map(|o| o.acceptance_by_mutation.get(l).copied().unwrap_or(f64::NAN))
+                        .collect::<Vec<_>>(),
+                );
+                let _ = k;
+                let _ = writeln!(s, "  acceptance of {l}: {}", e.show());
+            }
+            if r.modes.len() > 1 {
+                for (m, e) in r.modes.iter().zip(&q.mode_mass) {
+                    let _ = writeln!(
+                        s,
+                        "  mode [{:.4}, {:.4}]: mass {} (exact {:.4})",
+                        m.lo,
+                        m.hi,
+                        e.show(),
+                        m.exact_mass
+                    );
+                }
+                let _ = writeln!(
+                    s,
+                    "  crossings between modes per chain: {}",
+                    q.mode_crossings[0].show()
+                );
+            }
+        }
+    }
+    s
+}
+
+/// `text`, cut at `n` characters with an ellipsis at the end.
+fn shorten(text: &str, n: usize) -> String {
+    if text.chars().count() <= n {
+        text.to_string()
+    } else {
+        format!("{}…", text.chars().take(n - 1).collect::<String>())
+    }
+}
+
+fn plot(
+    path: &Path,
+    args: &SampleArgs,
+    r: &SampleResult,
+    traces: &[(Vec<f64>, u64)],
+) -> Result<()> {
+    let step: Vec<(f64, f64)> = r
+        .edges
+        .windows(2)
+        .zip(&r.reference_density)
+        .flat_map(|(e, &d)| [(e[0], d), (e[1], d)])
+        .collect();
+    let panel = HistPanel {
+        // "R-hat": the combining hat of R̂ does not render in the plot font.
+        title: format!(
+            "L1 = {:.4}, acceptance {:.3}, R-hat = {:.3}{}",
+            r.l1_error,
+            r.acceptance_rate,
+            r.rhat,
+            if r.rhat > RHAT_LIMIT {
+                " (chains disagree)"
+            } else {
+                ""
+            }
+        ),
+        edges: r.edges.clone(),
+        density: r.density.clone(),
+        reference: step,
+        reference_name: "normalised target (quadrature)".into(),
+    };
+    let mut chart = LineChart::new(
+        format!("Traces of the {} chains (thinned)", traces.len().min(8)),
+        "mutation",
+        "x",
+    );
+    for (k, (t, stride)) in traces.iter().take(8).enumerate() {
+        chart = chart.line(Line::new(
+            format!("chain {}", k + 1),
+            t.iter()
+                .enumerate()
+                .map(|(i, &x)| ((i as u64 * stride) as f64, x))
+                .collect(),
+        ));
+    }
+    let title = format!(
+        "f(x) = {} — {} steps × {} chain(s)",
+        shorten(&args.target, TITLE_CHARS),
+        args.steps,
+        args.chains
+    );
+    save_histogram_and_chart_png(path, &title, &panel, &chart)
+        .map_err(|e| Error::bad(format!("--plot {}: {e}", path.display())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn modes_split_at_zeros_and_deep_dips_only() {
+        let two =
+            |x: f64| (-((x - 0.25) / 0.02).powi(2)).exp() + (-((x - 0.75) / 0.02).powi(2)).exp();
+        let m = mode_regions(two, 0.0, 1.0);
+        assert_eq!(m.len(), 2, "{m:?}");
+        assert!((m[0].1 - 0.5).abs() < 0.01, "{m:?}");
+        let gap = |x: f64| if (x - 0.5).abs() < 0.1 { 0.0 } else { 1.0 };
+        assert_eq!(mode_regions(gap, 0.0, 1.0).len(), 2);
+        assert_eq!(
+            mode_regions(|x| (x - 0.5) * (x - 0.5) + 0.1, 0.0, 1.0).len(),
+            1
+        );
+        assert_eq!(
+            mode_regions(|x| 1.0 + 0.5 * (10.0 * x).sin(), 0.0, 1.0).len(),
+            1
+        );
+        assert_eq!(shorten("abcdef", 4), "abc…");
+    }
 }

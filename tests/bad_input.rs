@@ -75,7 +75,7 @@ fn bad_set_values_are_rejected_naming_the_key() {
         // negative counts and out-of-range values
         ("runs=-1", &["runs", ">= 0"]),
         ("mutations=-5", &["mutations"]),
-        ("runs=1", &["runs", ">= 2"]),
+        ("runs=1", &["runs", "3..=100000"]),
         ("runs=1e30", &["runs"]),
         ("runs=99999999999999999999", &["runs"]),
         ("walk_width=0", &["walk_width", "> 0"]),
@@ -83,15 +83,15 @@ fn bad_set_values_are_rejected_naming_the_key() {
         ("walk_width=nan", &["walk_width"]),
         ("walk_width=inf", &["walk_width"]),
         ("panel_bins=0", &["panel_bins", "1..=10000"]),
-        ("error_bins=0", &["error_bins", "1..=10000"]),
+        ("error_bins=0", &["error_bins", "2..=10000"]),
         ("mix_uniform=1.5", &["mix_uniform", "[0, 1]"]),
         ("mix_uniform=-0.1", &["mix_uniform", "[0, 1]"]),
         ("sweep=[2.0]", &["sweep", "[0, 1]"]),
         ("sweep=[]", &["sweep"]),
-        ("ess_mutations=10", &["ess_mutations", ">= 1000"]),
+        ("ess_mutations=10", &["ess_mutations", "1000..="]),
         // unknown keys, also in an experiment's own section
-        ("bogus=1", &["bogus", "unknown field"]),
-        ("mutate-mix.bogus=1", &["bogus", "unknown field"]),
+        ("bogus=1", &["bogus", "unknown parameter"]),
+        ("mutate-mix.bogus=1", &["bogus", "unknown parameter"]),
         ("mutate-mix.runs=x", &["runs"]),
         ("stability.bogus=1", &["stability", "bogus"]),
         ("mutate-mix=3", &["mutate-mix", "experiment"]),
@@ -180,7 +180,7 @@ fn bad_config_files_are_rejected() {
         (write("type.toml", b"runs = \"many\"\n"), vec!["runs"]),
         (
             write("unknown.toml", b"[mutate-mix]\nrunz = 3\n"),
-            vec!["runz", "unknown field"],
+            vec!["runz", "unknown parameter"],
         ),
         (
             write("range.toml", b"[mutate-mix]\nwalk_width = -1.0\n"),

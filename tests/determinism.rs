@@ -1,57 +1,48 @@
-//! Same seed → the same results.json, run to run and whatever the thread
-//! count, for every experiment `metro list` names (so new experiments are
-//! covered as they are registered). Timing is set aside by the documented
-//! rule `metro::report::strip_timing`.
+//! Same seed → the same measurements and verdicts, whatever the thread count
+//! and whatever the cache holds, for every experiment `metro list` names (so
+//! new experiments are covered as they are registered); and `metro report`
+//! re-draws every report byte for byte from its saved measurements.
 //!
-//! This is the one test that runs every quick experiment (three times: one
-//! thread, two threads, two threads again); other tests run single ones.
+//! What two runs must agree on is `metro::runner::reproducible`: the
+//! measurements with every run time (`metro::curve::Seconds`) hidden, and
+//! every verdict not marked as resting on the clock. This is the one test
+//! that runs every quick experiment (three times: one thread with an empty
+//! cache, two threads with the cache the first run filled, two threads with
+//! another empty cache); other tests run single ones.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use serde_json::Value;
 
-fn metro(args: &[&str]) -> std::process::Output {
+fn metro(args: &[&str], cache: &Path) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_metro"))
+        .env("METRO_CACHE_DIR", cache)
         .args(args)
         .output()
         .expect("metro runs")
 }
 
-fn experiments() -> Vec<String> {
-    let out = metro(&["list"]);
-    assert!(out.status.success());
-    String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
-        .collect()
-}
-
-fn run_all(dir: &Path, threads: &str) {
-    let out = metro(&[
-        "run",
-        "all",
-        "--quick",
-        "--seed",
-        "11",
-        "--threads",
-        threads,
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
+fn run_all(dir: &Path, threads: &str, cache: &Path) {
+    let out = metro(
+        &[
+            "run",
+            "all",
+            "--quick",
+            "--seed",
+            "11",
+            "--threads",
+            threads,
+            "--out",
+            dir.to_str().unwrap(),
+        ],
+        cache,
+    );
     assert!(
         out.status.success(),
         "run all --threads {threads}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-}
-
-fn results(dir: &Path, name: &str) -> Value {
-    let text = std::fs::read_to_string(dir.join(name).join("results.json"))
-        .unwrap_or_else(|e| panic!("{name}: no results.json: {e}"));
-    let mut v: Value = serde_json::from_str(&text).unwrap();
-    metro::report::strip_timing(&mut v);
-    v
 }
 
 /// The first place two values differ, as a JSON path.
@@ -87,65 +78,124 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
-#[test]
-fn same_seed_same_results_across_runs_and_thread_counts() {
-    let names = experiments();
-    assert!(names.iter().any(|n| n == "mutate-mix"), "{names:?}");
-    let (one, two, again) = (tmp("t1"), tmp("t2"), tmp("t2b"));
-    run_all(&one, "1");
-    run_all(&two, "2");
-    run_all(&again, "2");
-    let mut failures = Vec::new();
-    for name in &names {
-        let (a, b, c) = (
-            results(&one, name),
-            results(&two, name),
-            results(&again, name),
-        );
-        assert!(
-            a["series"].is_object() && a["claims"].is_array(),
-            "{name}: {a}"
-        );
-        if let Some(d) = first_difference(&b, &c, "") {
-            failures.push(format!("{name}, run to run with 2 threads: {d}"));
+/// Every file of `a`, byte for byte equal to the same file in `b`.
+fn same_files(a: &Path, b: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut names: Vec<PathBuf> = std::fs::read_dir(a)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    names.sort();
+    for f in names {
+        let name = f.file_name().unwrap();
+        match std::fs::read(b.join(name)) {
+            Ok(other) if other == std::fs::read(&f).unwrap() => {}
+            Ok(_) => out.push(format!("{} differs", f.display())),
+            Err(_) => out.push(format!(
+                "{} is missing from {}",
+                name.to_string_lossy(),
+                b.display()
+            )),
         }
+    }
+    out
+}
+
+#[test]
+fn same_seed_same_results_across_threads_and_caches_and_reports_redraw_byte_for_byte() {
+    let entries = metro_experiments::all();
+    let (cache_a, cache_b) = (tmp("cache-a"), tmp("cache-b"));
+    let (cold, warm, other) = (tmp("cold-1"), tmp("warm-2"), tmp("cold-2"));
+    run_all(&cold, "1", &cache_a);
+    run_all(&warm, "2", &cache_a);
+    run_all(&other, "2", &cache_b);
+    let mut failures = Vec::new();
+    for e in &entries {
+        let view = |dir: &Path| metro::runner::reproducible(e, &dir.join(e.name)).unwrap();
+        let (a, b, c) = (view(&cold), view(&warm), view(&other));
         if let Some(d) = first_difference(&a, &b, "") {
-            failures.push(format!("{name}, 1 vs 2 threads: {d}"));
+            failures.push(format!(
+                "{}, cold cache 1 thread vs warm cache 2 threads: {d}",
+                e.name
+            ));
+        }
+        if let Some(d) = first_difference(&b, &c, "") {
+            failures.push(format!("{}, warm vs cold cache, 2 threads: {d}", e.name));
         }
     }
     assert!(
         failures.is_empty(),
-        "results differ (timing fields go by metro::report::is_timing_key):\n{}",
+        "runs of one seed differ:\n{}",
         failures.join("\n")
     );
+
+    // Re-drawing from the saved measurements gives the very same files.
+    let redrawn = tmp("redrawn");
+    let out = metro(
+        &[
+            "report",
+            "all",
+            "--from",
+            warm.to_str().unwrap(),
+            "--out",
+            redrawn.to_str().unwrap(),
+        ],
+        &cache_a,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for e in &entries {
+        failures.extend(same_files(&warm.join(e.name), &redrawn.join(e.name)));
+    }
+    assert!(
+        failures.is_empty(),
+        "metro report differs:\n{}",
+        failures.join("\n")
+    );
+    for d in [cache_a, cache_b, cold, warm, other, redrawn] {
+        let _ = std::fs::remove_dir_all(d);
+    }
 }
 
 /// The comparison can fail: a different seed changes the numbers.
 #[test]
 fn a_different_seed_is_detected() {
     let dir = tmp("seed");
+    let entries = metro_experiments::all();
+    let e = entries.iter().find(|e| e.name == "mutate-mix").unwrap();
     let mut vals = Vec::new();
     for seed in ["1", "2"] {
         let d = dir.join(seed);
-        let out = metro(&[
-            "run",
-            "mutate-mix",
-            "--quick",
-            "--seed",
-            seed,
-            "--out",
-            d.to_str().unwrap(),
-            "--set",
-            "runs=4",
-            "--set",
-            "sweep_runs=2",
-            "--set",
-            "mutations=20000",
-        ]);
-        assert!(out.status.success());
-        let mut v = results(&d, "mutate-mix");
-        v.as_object_mut().unwrap().remove("seed");
+        let out = metro(
+            &[
+                "run",
+                "mutate-mix",
+                "--quick",
+                "--seed",
+                seed,
+                "--out",
+                d.to_str().unwrap(),
+                "--set",
+                "runs=4",
+                "--set",
+                "sweep_runs=3",
+                "--set",
+                "mutations=20000",
+            ],
+            &dir.join("cache"),
+        );
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let mut v = metro::runner::reproducible(e, &d.join("mutate-mix")).unwrap();
+        v["measurements"].as_object_mut().unwrap().remove("seed");
         vals.push(v);
     }
     assert!(first_difference(&vals[0], &vals[1], "").is_some());
+    let _ = std::fs::remove_dir_all(&dir);
 }

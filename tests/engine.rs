@@ -1,6 +1,5 @@
 //! The engine's numerics and bookkeeping.
 
-use metro::cli::with_threads;
 use metro::engine::{
     Chain, Recorder, Visited, acceptance_general, acceptance_symmetric, run_parallel,
 };
@@ -8,6 +7,7 @@ use metro::mutations::{Mixture, Step1D};
 use metro::oned::Interval;
 use metro::rng::stream;
 use metro::stats::Histogram;
+use metro::threads::with_threads;
 
 #[test]
 fn acceptance_survives_zeros_and_extreme_ranges() {

@@ -147,6 +147,10 @@ impl Mutation<f64> for RampWithoutT {
     fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
         self.0.propose(x, rng)
     }
+    /// Never asked (the false `SYMMETRIC` is the defect).
+    fn ln_density(&self, x: &f64, y: &f64) -> f64 {
+        self.0.ln_density(x, y)
+    }
     fn kind_names(&self) -> Vec<String> {
         vec!["ramp without T".into()]
     }
@@ -175,6 +179,10 @@ impl Mutation<f64> for MixtureWithoutT {
     fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
         self.0.propose(x, rng)
     }
+    /// Never asked (the false `SYMMETRIC` is the defect).
+    fn ln_density(&self, x: &f64, y: &f64) -> f64 {
+        self.0.ln_density(x, y)
+    }
     fn kind_names(&self) -> Vec<String> {
         self.0.kind_names()
     }
@@ -196,4 +204,53 @@ fn the_same_test_rejects_a_chain_that_has_not_mixed() {
     // mutate2 alone from x0 = 0.05 after 100 steps is still near its start.
     let c = gof(bowl, Step1D::walk(0.1), 0.05, 100, bowl_mass, 2);
     assert_rejected(c, "unmixed mutate2 chain");
+}
+
+/// A Gaussian walk of the student's own type mixed with the ramp's
+/// independence sampler: different types in one mixture, boxed. With the
+/// walk's true density the mixture's Σ p_k T_k is right; with a walk that
+/// returns ln T = 0 (a "symmetric" mutation that forgot its density) the
+/// mixture's T is wrong and the test rejects it.
+#[derive(Clone, Copy)]
+struct MyGauss {
+    sigma: f64,
+    honest: bool,
+}
+
+impl Mutation<f64> for MyGauss {
+    const SYMMETRIC: bool = true;
+    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        metro::mutations::Gauss { sigma: self.sigma }.propose(x, rng)
+    }
+    fn ln_density(&self, x: &f64, y: &f64) -> f64 {
+        if self.honest {
+            metro::mutations::Gauss { sigma: self.sigma }.ln_density(x, y)
+        } else {
+            0.0
+        }
+    }
+    fn kind_names(&self) -> Vec<String> {
+        vec!["my gauss".into()]
+    }
+}
+
+fn boxed_mix(honest: bool) -> Mixture<Box<dyn metro::mutations::AnyMutation<f64>>> {
+    use metro::mutations::boxed;
+    Mixture::new(vec![
+        (0.5, boxed(MyGauss { sigma: 0.1, honest })),
+        (0.5, boxed(Step1D::ramp(0.0, 1.0))),
+    ])
+    .unwrap()
+}
+
+#[test]
+fn a_mixture_of_different_types_samples_correctly() {
+    let c = gof(square, boxed_mix(true), 0.5, 300, square_mass, 7);
+    assert_passes(c, "boxed gauss + ramp");
+}
+
+#[test]
+fn the_same_test_rejects_a_mixed_component_that_forgot_its_density() {
+    let c = gof(square, boxed_mix(false), 0.5, 300, square_mass, 7);
+    assert_rejected(c, "boxed gauss without its density + ramp");
 }

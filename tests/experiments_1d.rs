@@ -2,15 +2,16 @@
 //! statistical claims of the start-up bias strategies, with fixed seeds.
 
 use metro::engine::Chain;
-use metro::estimators::{BiasMse, MeanOf, resampled_start, two_sided_z, uniform_draw};
-use metro::experiment::Experiment;
+use metro::estimators::{BiasMse, MeanOf, resampled_start, uniform_draw};
+use metro::params::ParamSet;
 use metro::rng::{Rng, stream, uniform};
-use metro_experiments::startup_bias::{Setup, StartupBias, Strategy, estimates, g};
+use metro::stats::interval::z_quantile;
+use metro_experiments::startup_bias::{Params, Setup, Strategy, estimates, g};
 
 const RUNS: usize = 20_000;
 
 fn setup() -> Setup {
-    Setup::new(&StartupBias::params(true))
+    Setup::new(&Params::defaults(true))
 }
 
 #[test]
@@ -107,7 +108,7 @@ fn stats_of(s: &Setup, st: Strategy, n: u64, seed: u64) -> BiasMse {
 #[test]
 fn weighted_starts_are_unbiased_and_a_fixed_start_is_not() {
     let s = setup();
-    let z_family = two_sided_z(0.05 / 6.0);
+    let z_family = z_quantile(1.0 - 0.05 / 12.0);
     for (k, n) in [1u64, 10, 100].into_iter().enumerate() {
         for st in [Strategy::Weighted, Strategy::Resampled(8)] {
             let b = stats_of(&s, st, n, 11 + k as u64);
@@ -182,7 +183,7 @@ use metro::engine::Target as _;
 #[test]
 fn the_unbiasedness_check_rejects_broken_weights() {
     let s = setup();
-    let z_family = two_sided_z(0.05 / 6.0);
+    let z_family = z_quantile(1.0 - 0.05 / 12.0);
     for v in [Broken::Unweighted, Broken::MaxWeight(8)] {
         for n in [1u64, 10] {
             let mut rng = stream(21, 0);

@@ -9,7 +9,7 @@ use std::path::Path;
 use std::process::Command;
 
 use metro::error::Error;
-use metro::experiment::{merge, parse_set, read_config};
+use metro::params::{merge, parse_set, read_config};
 use metro::rng::{Rng, stream, uniform};
 use metro::runner::overrides_for;
 
@@ -27,7 +27,7 @@ fn known_keys() -> Vec<String> {
     let mut keys = Vec::new();
     for e in metro_experiments::all() {
         keys.push(e.name.to_string());
-        let t: toml::Table = toml::from_str(&(e.params_toml)(true)).unwrap();
+        let t: toml::Table = toml::from_str(&(e.params_toml)(true).unwrap()).unwrap();
         for (k, v) in &t {
             keys.push(k.clone());
             if let toml::Value::Table(sub) = v {
@@ -166,7 +166,7 @@ fn config_text(rng: &mut Rng) -> String {
 }
 
 /// Resolve `overrides` for every experiment, as `metro run all` would.
-fn resolve_all(overrides: &toml::Table, quick: bool) -> Vec<Result<serde_json::Value, Error>> {
+fn resolve_all(overrides: &toml::Table, quick: bool) -> Vec<Result<toml::Table, Error>> {
     let all = metro_experiments::all();
     let names: Vec<&str> = all.iter().map(|e| e.name).collect();
     all.iter()

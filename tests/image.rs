@@ -1,17 +1,19 @@
 //! Metropolis image sampling (slides 37–45): convergence to the stratified
 //! reference, rejection of broken normalisations, determinism across thread
-//! counts, the exponential mutation's radius density, and complete --quick
-//! reports.
+//! counts, the exponential mutation's radius density, the motion-following
+//! perturbation's density and stationarity, the travel measurement, and
+//! complete --quick reports.
 
 mod common;
 
-use metro::engine::{Chain, Mutation, Recorder};
+use metro::engine::{Chain, Mutation, Proposal, Recorder};
 use metro::image_mlt::{
-    ExpScale, Local, Luminance, MltSettings, Shaded, Splat, StartUp, Strategy, Traced, Uvt,
-    render_metropolis,
+    ExpScale, Follow, Local, Luminance, Mechanism, MltSettings, MotionField, Shaded, Splat,
+    StartUp, Strategy, Traced, Uvt, render_metropolis,
 };
 use metro::render::{Film, Filter, Scene, render_stratified};
 use metro::rng::stream;
+use metro::rng::{Rng, uniform};
 use metro::stats::chi_square;
 
 const FILTER: Filter = Filter::Tent { radius: 1.0 };
@@ -228,7 +230,7 @@ fn bad_exponential_parameters_are_bad_input() {
         .find(|e| e.name == "exponential-mutation")
         .unwrap();
     for (k, v) in [("rmin", "0.0"), ("rmin", "100.0"), ("rmin", "-1.0")] {
-        let t = metro::experiment::parse_set(&format!("{k}={v}")).unwrap();
+        let t = metro::params::parse_set(&format!("{k}={v}")).unwrap();
         let err = (e.resolve)(true, &t).unwrap_err();
         assert_eq!(err.exit_code(), 2, "{err}");
         assert!(err.to_string().contains("rm"), "{err}");
@@ -242,29 +244,244 @@ fn image_setup_keys_are_set_and_checked() {
     let all = metro_experiments::all();
     for name in ["motion-blur", "exponential-mutation"] {
         let e = all.iter().find(|e| e.name == name).unwrap();
-        let t = metro::experiment::parse_set("setup.spp=32").unwrap();
+        let t = metro::params::parse_set("setup.spp=12").unwrap();
         let p = (e.resolve)(true, &t).unwrap();
-        assert_eq!(p["setup"]["spp"], 32, "{name}");
-        assert_eq!(p["setup"]["width"], 96, "{name}");
+        assert_eq!(p["setup"]["spp"].as_integer(), Some(12), "{name}");
+        assert_eq!(p["setup"]["width"].as_integer(), Some(144), "{name}");
         for (set, key) in [
             ("setup.spp=1", "setup.spp"),
-            ("setup.startup_spp=16", "setup.startup_spp"),
-            ("setup.reference_spp=32", "setup.reference_spp"),
+            ("setup.startup_spp=16", "startup_spp"),
+            ("setup.reference_spp=32", "reference_spp"),
+            ("setup.reference_spp=257", "reference_spp"),
             ("setup.width=4", "setup.width"),
+            ("setup.seeds=1", "setup.seeds"),
             ("setup.p_new=1.5", "setup.p_new"),
             ("setup.bright_threshold=inf", "setup.bright_threshold"),
             ("setup.exposure=0", "setup.exposure"),
             ("setup.per_decade=0", "setup.per_decade"),
             ("setup.spp=\"x\"", "setup.spp"),
             ("setup.bogus=1", "bogus"),
-            ("spp=32", "spp"),
+            ("spp=32", "setup.spp"),
         ] {
-            let t = metro::experiment::parse_set(set).unwrap();
+            let t = metro::params::parse_set(set).unwrap();
             let err = (e.resolve)(true, &t).unwrap_err();
             assert_eq!(err.exit_code(), 2, "{name} {set}: {err}");
             assert!(err.to_string().contains(key), "{name} {set}: {err}");
         }
     }
+}
+
+/// A target that is 1 on Ω and 0 outside: every correct chain keeps the
+/// uniform distribution on Ω.
+fn flat(scene: &Scene) -> impl Fn(&Uvt) -> f64 + Copy {
+    let (w, h) = (scene.width() as f64, scene.height() as f64);
+    move |x: &Uvt| {
+        let inside =
+            (0.0..=w).contains(&x.u) && (0.0..=h).contains(&x.v) && (0.0..=1.0).contains(&x.t);
+        inside as u8 as f64
+    }
+}
+
+/// The motion-following perturbation with its transition density ignored
+/// (claimed symmetric): the broken variant.
+#[derive(Clone)]
+struct AssumedSymmetric(Follow);
+
+impl Mutation<Uvt> for AssumedSymmetric {
+    const SYMMETRIC: bool = true;
+    fn propose(&self, x: &Uvt, rng: &mut Rng) -> Proposal<Uvt> {
+        self.0.propose(x, rng)
+    }
+    /// Right, but never asked: the false `SYMMETRIC` is the defect.
+    fn ln_density(&self, x: &Uvt, y: &Uvt) -> f64 {
+        self.0.ln_density(x, y)
+    }
+    fn kind_names(&self) -> Vec<String> {
+        self.0.kind_names()
+    }
+}
+
+/// Fraction of `chains` independent chains, each started uniformly on Ω and
+/// run `steps` steps on the flat target, that end on a moving object's image.
+fn fraction_on_movers<M: Mutation<Uvt> + Clone>(
+    scene: &Scene,
+    m: &M,
+    chains: usize,
+    steps: u64,
+) -> f64 {
+    let field = MotionField::of(scene);
+    let f = flat(scene);
+    let (w, h) = (scene.width() as f64, scene.height() as f64);
+    let mut on = 0;
+    for c in 0..chains {
+        let mut rng = stream(31, c as u64);
+        let x0 = Uvt {
+            u: w * uniform(&mut rng),
+            v: h * uniform(&mut rng),
+            t: uniform(&mut rng),
+        };
+        let mut chain = Chain::new(&f, m.clone(), x0, rng).unwrap();
+        chain.run(steps, &mut ()).unwrap();
+        on += field.mover_at(&chain.x).is_some() as usize;
+    }
+    on as f64 / chains as f64
+}
+
+/// The velocity v(x) changes where a move enters or leaves a ball's image,
+/// so the mutation is not symmetric; with its density in the acceptance the
+/// chain keeps the uniform distribution (the share of Ω on the balls'
+/// images), and claimed symmetric it does not.
+#[test]
+fn motion_following_keeps_the_target_only_with_its_density() {
+    let scene = Scene::default_motion_blur(96, 64);
+    let field = MotionField::of(&scene);
+    let mut rng = stream(30, 0);
+    let n = 2_000_000;
+    let volume = (0..n)
+        .filter(|_| {
+            let x = Uvt {
+                u: 96.0 * uniform(&mut rng),
+                v: 64.0 * uniform(&mut rng),
+                t: uniform(&mut rng),
+            };
+            field.mover_at(&x).is_some()
+        })
+        .count() as f64
+        / n as f64;
+    let follow = Follow::new(&scene, 0.0, 1.0, 0.05);
+    assert!(!follow.is_symmetric());
+    let chains = 40_000;
+    let se = (volume * (1.0 - volume) / chains as f64).sqrt();
+    let good = fraction_on_movers(&scene, &follow, chains, 200);
+    let broken = fraction_on_movers(&scene, &AssumedSymmetric(follow.clone()), chains, 200);
+    let z = |p: f64| (p - volume) / se;
+    println!(
+        "share of Ω on the balls {volume:.5}; correct {good:.5} (z {:.1}), assumed symmetric {broken:.5} (z {:.1})",
+        z(good),
+        z(broken)
+    );
+    assert!(
+        z(good).abs() < 4.0,
+        "correct chain off the uniform share: z = {}",
+        z(good)
+    );
+    assert!(
+        z(broken).abs() > 8.0,
+        "the broken chain should be caught: z = {}",
+        z(broken)
+    );
+}
+
+/// Proposals lie where the density says they may, ε = Δ(u, v) − v(x)Δt is
+/// uniform in its box, and the density integrates to 1; a box that ignores
+/// the velocity breaks the first check.
+#[test]
+fn motion_following_proposals_match_their_density() {
+    let scene = Scene::default_motion_blur(192, 128);
+    let field = MotionField::of(&scene);
+    let (du, dt) = (3.0, 0.2);
+    let follow = Follow::new(&scene, 0.0, du, dt);
+    let mover = &field.movers[0];
+    let (cu, cv, _, _) = mover.at(0.5);
+    let x = Uvt {
+        u: cu,
+        v: cv,
+        t: 0.5,
+    };
+    let (vu, vv) = field.velocity(&x);
+    assert!(vu.hypot(vv) > 50.0, "the fast ball moves: v = ({vu}, {vv})");
+    let mut rng = stream(40, 0);
+    let bins = 20;
+    let mut counts = vec![0.0; bins];
+    let n = 100_000;
+    for _ in 0..n {
+        let y = follow.propose(&x, &mut rng).state;
+        assert!(
+            follow.local_density(&x, &y) > 0.0,
+            "{y:?} outside its own support"
+        );
+        let e = (y.u - x.u - vu * (y.t - x.t)) / du;
+        counts[(((e + 1.0) / 2.0 * bins as f64) as usize).min(bins - 1)] += 1.0;
+    }
+    let p = chi_square(&counts, &vec![1.0 / bins as f64; bins]).p_value;
+    assert!(p > 1e-3, "ε not uniform: p = {p}");
+    // ∫ T(x → y) dy = 1, by uniform points of a box around the support.
+    let (hu, hv) = (vu.abs() * dt + du, vv.abs() * dt + du);
+    let vol = (2.0 * hu) * (2.0 * hv) * (2.0 * dt);
+    let m = 400_000;
+    let integral = (0..m)
+        .map(|_| {
+            let y = Uvt {
+                u: x.u + hu * (2.0 * uniform(&mut rng) - 1.0),
+                v: x.v + hv * (2.0 * uniform(&mut rng) - 1.0),
+                t: x.t + dt * (2.0 * uniform(&mut rng) - 1.0),
+            };
+            follow.local_density(&x, &y)
+        })
+        .sum::<f64>()
+        * vol
+        / m as f64;
+    assert!((integral - 1.0).abs() < 0.05, "∫T = {integral}");
+    // Slide 41's box with the same sizes ignores v: its proposals are mostly
+    // outside the motion-following density's support.
+    let plain = Strategy::new(&scene, 0.0, Local::Fixed { du, dt });
+    let outside = (0..10_000)
+        .filter(|_| follow.local_density(&x, &plain.propose(&x, &mut rng).state) == 0.0)
+        .count();
+    assert!(
+        outside > 5_000,
+        "only {outside} of 10000 box proposals outside"
+    );
+}
+
+/// Travel along a streak: a window that starts and ends on the same ball
+/// counts the change of the position along its streak; one that ends
+/// elsewhere does not.
+#[test]
+fn travel_is_measured_along_the_streak() {
+    let scene = Scene::default_motion_blur(192, 128);
+    let field = MotionField::of(&scene);
+    let m = &field.movers[0];
+    let (su, sv) = m.streak();
+    let length = su.hypot(sv);
+    let on = |t: f64| {
+        let (u, v, _, _) = m.at(t);
+        let l = scene.radiance(u, v, t);
+        Shaded {
+            x: Uvt { u, v, t },
+            l,
+        }
+    };
+    let lag = 10;
+    let mut rec = Mechanism::new(&scene, &field, (1.0, 0.001), lag, stream(1, 0));
+    // Window 1: t = 0.2 → 0.7 on ball 0 (half a streak). Window 2: ends off
+    // every ball (not counted).
+    let off = Shaded {
+        x: Uvt {
+            u: 1.0,
+            v: 127.0,
+            t: 0.5,
+        },
+        l: scene.radiance(1.0, 127.0, 0.5),
+    };
+    for step in 0..=(2 * lag) {
+        let s = match step {
+            s if s < lag => on(0.2),
+            s if s < 2 * lag => on(0.7),
+            _ => off,
+        };
+        rec.end_step(&s);
+    }
+    let summary = rec.summary();
+    assert_eq!(summary.windows, 1);
+    assert_eq!(summary.windows_started, 2);
+    assert!(
+        (summary.travel_frac2 - 0.25).abs() < 1e-9,
+        "{}",
+        summary.travel_frac2
+    );
+    assert!((summary.travel_px2.sqrt() - 0.5 * length).abs() < 1e-6 * length);
+    assert!(summary.on_mover as u64 == 2 * lag);
 }
 
 #[test]
@@ -278,11 +495,19 @@ fn quick_runs_produce_complete_reports() {
     for name in ["motion-blur", "exponential-mutation"] {
         let all = metro_experiments::all();
         let e = all.iter().find(|e| e.name == name).unwrap();
-        let v = metro::runner::run_one(e, &toml::Table::new(), &ctx, &dir).unwrap();
+        let rendered = metro::runner::run_one(e, &toml::Table::new(), &ctx, &dir).unwrap();
         let folder = dir.join(name);
-        let (readme, json, _) = common::read_report(&folder);
-        assert_eq!(v["experiment"], name);
+        let (readme, json, shown) = common::read_report(&folder);
+        assert_eq!(json["experiment"], name);
+        assert!(rendered.claims.len() >= 5);
         assert!(json["claims"].as_array().unwrap().len() >= 5);
+        for c in json["claims"].as_array().unwrap() {
+            assert!(c["replicates"].as_u64().unwrap() >= 3, "{c}");
+            assert!(
+                c.get("ci").is_some(),
+                "every claim carries its interval: {c}"
+            );
+        }
         assert!(
             json["series"]["rmse_vs_time:stratified"]
                 .as_array()
@@ -291,6 +516,21 @@ fn quick_runs_produce_complete_reports() {
                 >= 3
         );
         assert!(readme.contains("### Verdicts"));
+        assert!(shown >= 6, "{name}: {shown} images shown");
+        // Images at native size: every <img> of a film is as wide as the film
+        // (or a zoom, which says so).
+        assert!(readme.contains("width=\"144\""), "{name}");
+        assert!(readme.contains("zoom ×"), "{name}");
+        // `metro report` re-draws the same verdicts from measurements.json.
+        let again = dir.join("again");
+        metro::runner::report_one(e, &dir, &again).unwrap();
+        let (_, json2, _) = common::read_report(&again.join(name));
+        assert_eq!(json["claims"], json2["claims"], "{name}");
+        if name == "motion-blur" {
+            let keys: Vec<&String> = json["series"].as_object().unwrap().keys().collect();
+            assert!(keys.iter().any(|k| k.contains("regime")), "{keys:?}");
+            assert!(json["results"]["regime"].as_array().unwrap().len() >= 4);
+        }
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

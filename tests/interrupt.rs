@@ -57,7 +57,8 @@ fn quick_run(out: &Path) {
 }
 
 /// Start a slow run (bigger than --quick) and wait until it is half way: its
-/// temporary folder exists and holds the first figure.
+/// temporary folder exists (the runner makes it before measuring, and fills
+/// it only when the measurements are done), and it has measured a while.
 fn start_slow_run(out: &Path) -> Child {
     let child = metro()
         .args([
@@ -78,13 +79,17 @@ fn start_slow_run(out: &Path) -> Child {
         .spawn()
         .unwrap();
     let tmp = out.join(format!(".mutate-mix.tmp-{}", child.id()));
-    // A generous bound for a loaded machine: the first figure comes after
-    // three 10,000-step chains, well under a second normally.
+    // A generous bound for a loaded machine: the folder comes at once.
     let deadline = Instant::now() + Duration::from_secs(120);
-    while !tmp.join("histograms.png").exists() || !tmp.join("histograms.svg").exists() {
-        assert!(Instant::now() < deadline, "the run never got half way");
+    while !tmp.exists() {
+        assert!(Instant::now() < deadline, "the run never started measuring");
         std::thread::sleep(Duration::from_millis(20));
     }
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(
+        !tmp.join("measurements.json").exists(),
+        "the slow run finished before it could be interrupted"
+    );
     child
 }
 

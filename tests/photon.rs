@@ -4,16 +4,20 @@
 
 mod common;
 
+use rayon::prelude::*;
+
 use metro::engine::{Chain, Mutation};
 use metro::error::Error;
 use metro::experiment::Ctx;
 use metro::photon::mcmc::THETA_FLOOR;
 use metro::photon::{
-    ChainConfig, Estimator, MeasurementGrid, PhotonScene, PrimaryMutation, Theta, Uniform,
-    VisibilityChain, mean_luminance, wrap01,
+    Aimed, ChainConfig, Estimator, MeasurementGrid, PathMutation, PhotonScene, PointEss,
+    PrimaryMutation, Region, Theta, Uniform, VisibilityChain, lum, mean_luminance, region_means,
+    wrap01,
 };
 use metro::render::geometry::Vec3;
-use metro::rng::{stream, uniform};
+use metro::rng::{Rng, stream, uniform, uniform_and_sign};
+use metro::stats::interval::{self, bonferroni, difference_at};
 use metro::stats::mean_ci95;
 
 #[test]
@@ -137,7 +141,7 @@ fn open_scene_mcmc_agrees_with_uniform_photon_tracing() {
         // The broken variant: the chain's sum over N without the V_c factor.
         let k = 1.0 / c.iterations as f64;
         unscaled.push(mean_luminance(
-            &c.sum.iter().map(|&s| s * k).collect::<Vec<Vec3>>(),
+            &c.sum().iter().map(|&s| s * k).collect::<Vec<Vec3>>(),
         ));
     }
     let (mu, ciu) = mean_ci95(&uni);
@@ -232,17 +236,347 @@ fn quick_run_writes_a_complete_report() {
     let (_readme, results, shown) = common::read_report(&dir);
     let claims = results["claims"].as_array().unwrap();
     assert!(claims.len() >= 10, "{} claims", claims.len());
-    for c in claims {
-        assert!(c["holds"].is_boolean() && c["evidence"].as_str().is_some_and(|e| !e.is_empty()));
-    }
     let series = results["series"].as_object().unwrap();
     for scene in ["slit", "two-slits", "open"] {
-        assert!(
-            series.contains_key(&format!("error_vs_time:{scene}:uniform")),
-            "no uniform curve for {scene}"
-        );
-        assert!(series.contains_key(&format!("error_vs_time:{scene}:adaptive")));
+        for method in ["uniform", "adaptive"] {
+            let key = format!("error_vs_time:{scene}:{method}");
+            assert!(series.contains_key(&key), "no {key}");
+        }
     }
+    let speedup = series["speedup_vs_vc"].as_array().unwrap();
+    assert!(speedup.len() >= 5, "{} sweep points", speedup.len());
+    let vcs: Vec<f64> = speedup.iter().map(|p| p[0].as_f64().unwrap()).collect();
+    assert!(
+        vcs[0] > 1e-3 && *vcs.last().unwrap() < 1e-4,
+        "V_c range {vcs:?}"
+    );
+    assert!(results["results"]["speedup_vs_vc"]["slope"]["value"].is_number());
     assert!(shown >= 20, "{shown} images");
+    // `metro report` re-draws the same page from measurements.json.
+    let readme = std::fs::read(dir.join("README.md")).unwrap();
+    metro::runner::report_one(entry, &out, &out).unwrap();
+    assert_eq!(std::fs::read(dir.join("README.md")).unwrap(), readme);
     let _ = std::fs::remove_dir_all(&out);
+}
+
+// ------------------------------------------------ chain against uniform tracing
+
+/// Each region's share of the image's mean luminance, then the mean itself:
+/// the shares test the distribution the chain samples (V̂_c cancels), the
+/// mean its normalisation.
+fn summary(values: &[Vec3], regions: &[Region]) -> Vec<f64> {
+    let mean = mean_luminance(values);
+    let mut out: Vec<f64> = region_means(values, regions)
+        .iter()
+        .map(|r| r / mean)
+        .collect();
+    out.push(mean);
+    out
+}
+
+struct ChainRun {
+    summary: Vec<f64>,
+    acceptance: f64,
+}
+
+/// Uniform tracing's summaries, and its visible paths in all runs.
+fn uniform_runs(
+    scene: &PhotonScene,
+    grid: &MeasurementGrid,
+    runs: u64,
+    paths: u64,
+    seed: u64,
+) -> (Vec<Vec<f64>>, u64) {
+    let regions = grid.surface_regions();
+    let out: Vec<(Vec<f64>, u64)> = (0..runs)
+        .into_par_iter()
+        .map(|r| {
+            let mut u = Uniform::new(scene, grid, stream(seed, r));
+            u.run(paths);
+            (summary(&u.estimate(), &regions), u.visible)
+        })
+        .collect();
+    let visible = out.iter().map(|o| o.1).sum();
+    (out.into_iter().map(|o| o.0).collect(), visible)
+}
+
+fn chain_runs<M: PathMutation>(
+    scene: &PhotonScene,
+    grid: &MeasurementGrid,
+    runs: u64,
+    iterations: u64,
+    seed: u64,
+    mutation: impl Fn() -> M + Sync,
+) -> Vec<ChainRun> {
+    let regions = grid.surface_regions();
+    (0..runs)
+        .into_par_iter()
+        .map(|r| {
+            let mut c =
+                VisibilityChain::with_mutation(scene, grid, config(), mutation(), stream(seed, r))
+                    .unwrap();
+            c.run(iterations);
+            ChainRun {
+                summary: summary(&c.estimate(), &regions),
+                acceptance: c.acceptance(),
+            }
+        })
+        .collect()
+}
+
+/// Every region's share and the mean agree between chain and uniform
+/// tracing: Welch intervals of the difference, Bonferroni over `tests`
+/// simultaneous comparisons, all contain 0. Err names the first that does not.
+fn agree(
+    uniform: &[Vec<f64>],
+    chain: &[ChainRun],
+    names: &[&str],
+    tests: usize,
+) -> Result<(), String> {
+    let level = bonferroni(tests);
+    for (k, name) in names.iter().enumerate() {
+        let u: Vec<f64> = uniform.iter().map(|s| s[k]).collect();
+        let c: Vec<f64> = chain.iter().map(|s| s.summary[k]).collect();
+        let d = difference_at(&c, &u, level);
+        if !(d.lo <= 0.0 && 0.0 <= d.hi) {
+            return Err(format!(
+                "{name}: chain − uniform = {} (uniform {})",
+                d.show(),
+                interval::mean(&u).show()
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The adaptation holds the acceptance at its target: the mean over runs
+/// of the cumulative acceptance (Student t) within 0.234 ± 0.02.
+fn at_target(chain: &[ChainRun]) -> Result<(), String> {
+    let a = interval::mean(&chain.iter().map(|c| c.acceptance).collect::<Vec<_>>());
+    if a.lo >= 0.214 && a.hi <= 0.254 {
+        Ok(())
+    } else {
+        Err(format!("acceptance {}", a.show()))
+    }
+}
+
+/// The paper's move with the clamp a wrong "wrap" would do: the proposal
+/// is no longer symmetric, and the chain piles up at the faces of [0, 1)^D.
+struct ClampedWrap(PrimaryMutation);
+
+/// A move that ignores θ (it moves as if θ were 1, its starting value): the
+/// adaptation runs, but nothing it learns reaches the proposals.
+struct IgnoresTheta(PrimaryMutation);
+
+fn move_with(theta: f64, x: &[f64], out: &mut Vec<f64>, rng: &mut Rng, wrap: impl Fn(f64) -> f64) {
+    out.clear();
+    out.extend(x.iter().map(|&c| {
+        let (xi, minus) = uniform_and_sign(rng);
+        let d = xi.powf(1.0 / theta + 1.0);
+        wrap(if minus { c - d } else { c + d })
+    }));
+}
+
+impl PathMutation for ClampedWrap {
+    fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Rng) {
+        move_with(self.0.theta, x, out, rng, |y| {
+            y.clamp(0.0, 1.0 - f64::EPSILON / 2.0)
+        });
+    }
+    fn update(&mut self, accepted: bool) {
+        self.0.update(accepted)
+    }
+    fn theta(&self) -> f64 {
+        self.0.theta
+    }
+}
+
+impl PathMutation for IgnoresTheta {
+    fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Rng) {
+        move_with(1.0, x, out, rng, wrap01);
+    }
+    fn update(&mut self, accepted: bool) {
+        self.0.update(accepted)
+    }
+    fn theta(&self) -> f64 {
+        self.0.theta
+    }
+}
+
+/// Where it matters: V_c ≈ 1e-3, so nearly every iteration is a mutation
+/// (a replica-exchange jump every ~1000), on `slit` (one visible island) and
+/// `two-slits` (two). The correct chain agrees with uniform tracing on every
+/// surface and holds its acceptance at the target; a clamping wrap is caught
+/// by the surfaces, a move that ignores θ by the acceptance.
+#[test]
+fn chain_agrees_with_uniform_tracing_per_region_where_vc_is_small() {
+    let scenes = [
+        PhotonScene::slit(24, 24, 0.05),
+        PhotonScene::two_slits(24, 24, 0.08),
+    ];
+    let (runs, paths, iterations) = (12, 2_000_000, 200_000);
+    let adaptive = || PrimaryMutation::new(config().theta);
+    for (i, scene) in scenes.iter().enumerate() {
+        let grid = MeasurementGrid::new(scene, 0.08);
+        let regions = grid.surface_regions();
+        let mut names: Vec<&str> = regions.iter().map(|r| r.name).collect();
+        names.push("mean luminance");
+        // Both scenes' comparisons at once.
+        let tests = 2 * names.len();
+        let seed = 40 + 10 * i as u64;
+        let (u, _) = uniform_runs(scene, &grid, runs, paths, seed);
+        let good = chain_runs(scene, &grid, runs, iterations, seed + 1, adaptive);
+        agree(&u, &good, &names, tests).unwrap_or_else(|e| panic!("{}: {e}", scene.name));
+        at_target(&good).unwrap_or_else(|e| panic!("{}: {e}", scene.name));
+        let clamped = chain_runs(scene, &grid, runs, iterations, seed + 2, || {
+            ClampedWrap(adaptive())
+        });
+        assert!(
+            agree(&u, &clamped, &names, tests).is_err(),
+            "{}: a clamping wrap must be rejected",
+            scene.name
+        );
+        let blind = chain_runs(scene, &grid, runs, iterations, seed + 3, || {
+            IgnoresTheta(adaptive())
+        });
+        assert!(
+            at_target(&blind).is_err(),
+            "{}: a move that ignores θ must be rejected",
+            scene.name
+        );
+    }
+}
+
+/// The aimed tracer of the references is the same estimator as uniform
+/// tracing: every surface's share, the mean and V_c agree; a reference 5%
+/// too bright (an opening 2.5% too wide) is rejected.
+#[test]
+fn aimed_photon_tracing_agrees_with_uniform_tracing() {
+    let scene = PhotonScene::two_slits(24, 24, 0.08);
+    let grid = MeasurementGrid::new(&scene, 0.08);
+    let regions = grid.surface_regions();
+    let (runs, paths) = (8, 2_000_000);
+    let (u, visible) = uniform_runs(&scene, &grid, runs, paths, 70);
+    let aimed: Vec<(Vec<f64>, f64)> = (0..8u64)
+        .into_par_iter()
+        .map(|r| {
+            let mut a = Aimed::new(&scene, &grid, stream(71, r)).expect("openings");
+            a.run(100_000);
+            (summary(&a.estimate(), &regions), a.vc())
+        })
+        .collect();
+    let k = regions.len() + 1;
+    let level = bonferroni(k + 1);
+    let check = |scale: f64| -> bool {
+        (0..k).all(|i| {
+            let a: Vec<f64> = aimed
+                .iter()
+                .map(|(s, _)| if i == k - 1 { s[i] * scale } else { s[i] })
+                .collect();
+            let b: Vec<f64> = u.iter().map(|s| s[i]).collect();
+            let d = difference_at(&a, &b, level);
+            d.lo <= 0.0 && 0.0 <= d.hi
+        })
+    };
+    assert!(check(1.0), "aimed and uniform tracing disagree");
+    assert!(!check(1.05), "a 5% brighter reference must be rejected");
+    // V_c: the aimed weighted mean against uniform tracing's proportion.
+    let v_aimed = interval::mean(&aimed.iter().map(|a| a.1).collect::<Vec<_>>());
+    let v_uniform = interval::proportion(visible, runs * paths);
+    assert!(
+        v_aimed.lo <= v_uniform.hi && v_uniform.lo <= v_aimed.hi,
+        "V_c aimed {} vs uniform {}",
+        v_aimed.show(),
+        v_uniform.show()
+    );
+}
+
+/// The per-point batch-means ESS predicts the variance the runs really
+/// have: Σ_j Var(Ŷ_j) = Σ_j w_j / ESS from the batches of each run, against
+/// the spread of the estimates over independent runs — for uniform tracing
+/// (whose ESS is then its visible paths), for the chain's estimate and for
+/// its average with V_c known. Batches shorter than the chain's
+/// autocorrelation time (a broken variant) see too little variance and are
+/// caught.
+#[test]
+fn batch_means_ess_matches_the_spread_over_runs() {
+    let scene = PhotonScene::slit(24, 24, 0.05);
+    let grid = MeasurementGrid::new(&scene, 0.08);
+    let runs = 48u64;
+    // Σ_j of the variance over runs of the luminance at point j.
+    let spread = |est: Vec<Vec<f64>>| -> f64 {
+        (0..est[0].len())
+            .map(|j| metro::stats::variance(&est.iter().map(|e| e[j]).collect::<Vec<_>>()))
+            .sum()
+    };
+    let lums = |e: &[Vec3]| -> Vec<f64> { e.iter().map(|&v| lum(v)).collect() };
+    let mean = |v: Vec<f64>| metro::stats::mean(&v);
+    let uniform_paths = 400_000u64;
+    let u: Vec<(Vec<f64>, PointEss, u64)> = (0..runs)
+        .into_par_iter()
+        .map(|r| {
+            let mut u =
+                Uniform::new(&scene, &grid, stream(81, r)).with_batches(20, uniform_paths / 20);
+            u.run(uniform_paths);
+            (lums(&u.estimate()), u.ess().unwrap(), u.visible)
+        })
+        .collect();
+    let ess_u = mean(u.iter().map(|o| o.1.ess).collect());
+    let vis_u = mean(u.iter().map(|o| o.2 as f64).collect());
+    assert!(
+        (ess_u / vis_u - 1.0).abs() < 0.15,
+        "uniform ESS {ess_u} vs visible paths {vis_u}"
+    );
+    let predicted_u = mean(u.iter().map(|o| o.1.per_path / o.1.ess).collect());
+    let ratio_u = spread(u.into_iter().map(|o| o.0).collect()) / predicted_u;
+    assert!(
+        (0.75..1.33).contains(&ratio_u),
+        "uniform: spread / predicted = {ratio_u}"
+    );
+
+    // The chain: its estimate V̂_c·m̂, and its average m̂ scaled by one V_c.
+    let iterations = 50_000u64;
+    let chain_with = |batches: usize| -> (f64, f64) {
+        let out: Vec<(Vec<f64>, Vec<f64>, PointEss, f64)> = (0..runs)
+            .into_par_iter()
+            .map(|r| {
+                let mut c = VisibilityChain::new(&scene, &grid, config(), stream(80, r))
+                    .unwrap()
+                    .with_batches(batches, iterations / batches as u64);
+                c.run(iterations);
+                let k = 1.0 / c.iterations as f64;
+                let average: Vec<Vec3> = c.sum().iter().map(|&s| s * k).collect();
+                (
+                    lums(&c.estimate()),
+                    lums(&average),
+                    c.ess().unwrap(),
+                    c.vc(),
+                )
+            })
+            .collect();
+        let vc = mean(out.iter().map(|o| o.3).collect());
+        let predicted = mean(out.iter().map(|o| o.2.per_path / o.2.ess).collect());
+        let predicted_known = mean(
+            out.iter()
+                .map(|o| o.2.per_path / o.2.ess_known_vc.unwrap())
+                .collect(),
+        );
+        let full = spread(out.iter().map(|o| o.0.clone()).collect()) / predicted;
+        let known = vc * vc * spread(out.into_iter().map(|o| o.1).collect()) / predicted_known;
+        (full, known)
+    };
+    let (full, known) = chain_with(20);
+    assert!(
+        (0.6..1.67).contains(&full),
+        "chain: spread / predicted = {full}"
+    );
+    assert!(
+        (0.75..1.33).contains(&known),
+        "chain, V_c known: spread / predicted = {known}"
+    );
+    let (_, short) = chain_with(10_000);
+    assert!(
+        short > 2.0,
+        "batches of 5 iterations must understate the variance: spread / predicted = {short}"
+    );
 }

@@ -23,8 +23,9 @@ fn quick_run_writes_figures_results_and_index() {
     for f in [
         "README.md",
         "results.json",
-        "histograms.png",
-        "histograms.svg",
+        "slide27.png",
+        "slide27.svg",
+        "slide28.png",
         "l1_vs_time.png",
         "l1_vs_time.svg",
         "l1_vs_mutations.png",
@@ -50,7 +51,14 @@ fn quick_run_writes_figures_results_and_index() {
             .all(|w| w[1][0].as_f64() >= w[0][0].as_f64()),
         "time increases"
     );
-    assert!(md.contains("### Verdicts") && md.contains("histograms.png"));
+    assert!(md.contains("### Verdicts") && md.contains("slide27.png"));
+    // Slide 27's own comparison is a verdict.
+    assert!(
+        claims
+            .iter()
+            .any(|c| c["claim"].as_str().unwrap().starts_with("Slide 27")),
+        "no slide-27 verdict"
+    );
     let index = std::fs::read_to_string(out.join("README.md")).unwrap();
     assert!(index.contains("mutate-mix/README.md"));
     // No temporary folders are left behind.

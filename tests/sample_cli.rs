@@ -75,7 +75,51 @@ fn sample_writes_the_documented_json_and_plot() {
     let l1 = v["l1_error"].as_f64().unwrap();
     assert!(l1 < 0.05, "L1 {l1}");
     assert!(v["ess"].as_f64().unwrap() > 1000.0);
+    assert!(v["rhat"].as_f64().unwrap() < 1.05);
     assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+}
+
+/// Two narrow bumps: a walk too short to cross is stuck in whichever bump
+/// each chain starts; chains started apart show it (R̂, no crossings, a far
+/// smaller ESS), while the right mix crosses and agrees. `--json -` is only
+/// JSON, and `--repeat` gives intervals.
+#[test]
+fn a_stuck_chain_does_not_look_best() {
+    let bumps = "exp(-(x-0.25)^2/0.0008)+exp(-(x-0.75)^2/0.0008)";
+    let run = |mutations: &[&str]| {
+        let mut args = vec![
+            "sample", "--target", bumps, "--domain", "0,1", "--steps", "200000", "--repeat", "3",
+            "--json", "-",
+        ];
+        for m in mutations {
+            args.extend(["--mutation", m]);
+        }
+        let out = metro(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        // stdout is the JSON alone; the summary went to stderr.
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout is JSON");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("repeats of"));
+        v
+    };
+    let stuck = run(&["walk:0.05"]);
+    let mixed = run(&["walk:0.05@0.9", "uniform@0.1"]);
+    let q = |v: &serde_json::Value, k: &str| v["repeated"][k]["value"].as_f64().unwrap();
+    assert!(q(&stuck, "rhat") > 2.0, "{}", stuck["repeated"]);
+    assert!(q(&mixed, "rhat") < 1.05, "{}", mixed["repeated"]);
+    assert!(q(&mixed, "ess") > 10.0 * q(&stuck, "ess"));
+    assert_eq!(stuck["modes"].as_array().unwrap().len(), 2);
+    assert_eq!(stuck["modes"][0]["crossings_per_chain"], 0.0);
+    assert!(mixed["modes"][0]["crossings_per_chain"].as_f64().unwrap() > 100.0);
+    assert_eq!(stuck["repeats"].as_array().unwrap().len(), 3);
+    let hw = |v: &serde_json::Value| {
+        let e = &v["repeated"]["l1_error"];
+        e["hi"].as_f64().unwrap() - e["lo"].as_f64().unwrap()
+    };
+    assert!(hw(&mixed) > 0.0);
 }
 
 #[test]
@@ -132,10 +176,11 @@ fn every_bad_input_exits_2_with_one_line() {
             &["--target", "1/(x-0.5)^2 * 0 + 1/0", "--domain", "0,1"],
             "inf",
         ),
-        (&["--target", "0", "--domain", "0,1"], "64 probe points"),
+        (&["--target", "0", "--domain", "0,1"], "integral"),
+        (&["--target", "1/x", "--domain", "0,1"], "integral"),
         (
-            &["--target", "if(x < 0.001, 1, 0)", "--domain", "0,1"],
-            "64 probe points",
+            &["--target", "if(abs(x-0.5) < 0.1, 0, 0)", "--domain", "0,1"],
+            "integral",
         ),
         // Negative only between probe points: found while sampling.
         (
@@ -235,7 +280,25 @@ fn every_bad_input_exits_2_with_one_line() {
             &["--target", "x", "--domain", "0,1", "--steps", "0"],
             "--steps",
         ),
-        (&["--target", "x", "--domain", "0,1", "--steps", "-5"], ""),
+        (
+            &["--target", "x", "--domain", "0,1", "--steps", "-5"],
+            "--steps",
+        ),
+        (
+            &["--target", "x", "--domain", "0,1", "--repeat", "0"],
+            "--repeat",
+        ),
+        (
+            &[
+                "--target",
+                "x",
+                "--domain",
+                "0,1",
+                "--plot",
+                "/nonexistent/dir/f.png",
+            ],
+            "--plot",
+        ),
         (
             &["--target", "x", "--domain", "0,1", "--start", "2"],
             "--start",

@@ -185,3 +185,51 @@ impl MeasurementGrid {
             .collect()
     }
 }
+
+/// A named group of measurement points.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Region {
+    pub name: &'static str,
+    pub points: Vec<u32>,
+}
+
+impl MeasurementGrid {
+    /// The measurement points grouped by the room surface they lie on, told
+    /// apart by the direction their normal faces (the rooms are axis-aligned
+    /// boxes): floor, ceiling, back wall and the two side walls. Empty groups
+    /// are left out.
+    pub fn surface_regions(&self) -> Vec<Region> {
+        const NAMES: [&str; 6] = [
+            "floor",
+            "ceiling",
+            "back wall",
+            "wall x = 0",
+            "wall x = 1",
+            "front wall",
+        ];
+        let mut points: Vec<Vec<u32>> = vec![Vec::new(); NAMES.len()];
+        for (j, mp) in self.points.iter().enumerate() {
+            let n = mp.normal;
+            let k = if n.y > 0.5 {
+                0
+            } else if n.y < -0.5 {
+                1
+            } else if n.z < -0.5 {
+                2
+            } else if n.x > 0.5 {
+                3
+            } else if n.x < -0.5 {
+                4
+            } else {
+                5
+            };
+            points[k].push(j as u32);
+        }
+        NAMES
+            .iter()
+            .zip(points)
+            .filter(|(_, p)| !p.is_empty())
+            .map(|(&name, points)| Region { name, points })
+            .collect()
+    }
+}

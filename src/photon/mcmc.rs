@@ -18,15 +18,14 @@
 
 use std::time::Instant;
 
+use crate::curve::{ErrorPoint, Seconds};
 use crate::engine::{Acceptance, Mutation, Proposal};
 use crate::error::{Error, Result};
+use crate::mutations::circle_displacements;
 use crate::render::geometry::Vec3;
 use crate::rng::Rng;
-use crate::stats::{ErrorPoint, Trace};
 
-/// Values kept of the chain's autocorrelation trace (thinned beyond).
-const TRACE_CAPACITY: usize = 1 << 19;
-
+use super::batches::{PointBatches, PointEss};
 use super::grid::MeasurementGrid;
 use super::scene::PhotonScene;
 use super::tracer::{Fresh, Lazy, MAX_DIM, PathInfo, trace};
@@ -96,11 +95,9 @@ impl PrimaryMutation {
     /// One coordinate's move.
     #[inline(always)]
     pub fn move_coordinate(&self, x: f64, rng: &mut Rng) -> f64 {
-        use rand::Rng as _;
-        let bits = rng.next_u64();
-        let xi = (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+        let (xi, minus) = crate::rng::uniform_and_sign(rng);
         let delta = xi.powf(1.0 / self.theta + 1.0);
-        wrap01(if bits & 1 == 0 { x + delta } else { x - delta })
+        wrap01(if minus { x - delta } else { x + delta })
     }
 
     /// Mutate every coordinate of `x` into `out` (reused, no allocation once
@@ -130,11 +127,50 @@ impl Mutation<Vec<f64>> for PrimaryMutation {
         self.mutate_into(x, &mut y, rng);
         Proposal { state: y, kind: 0 }
     }
+    /// Per coordinate, `|Δ| = ξ^k` (k = 1/θ + 1) has density
+    /// `(1/k)|Δ|^(1/k − 1)` on (0, 1], halved for the sign, summed over the
+    /// two displacements on the circle that reach the new value.
+    fn ln_density(&self, x: &Vec<f64>, y: &Vec<f64>) -> f64 {
+        let k = 1.0 / self.theta + 1.0;
+        let f = |r: f64| (0.5 / k) * r.powf(1.0 / k - 1.0);
+        x.iter()
+            .zip(y)
+            .map(|(&a, &b)| {
+                let [d, e] = circle_displacements(a, b);
+                (f(d) + f(e)).ln()
+            })
+            .sum()
+    }
     fn observe(&mut self, _kind: usize, accepted: bool) {
         self.update(accepted);
     }
     fn kind_names(&self) -> Vec<String> {
         vec!["primary-sample mutation".into()]
+    }
+}
+
+/// A mutation of primary sample space the visibility chain can run: the
+/// paper's [`PrimaryMutation`], or (in tests) a deliberately broken one.
+pub trait PathMutation {
+    /// Mutate every coordinate of `x` into `out` (reused buffer).
+    fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Rng);
+    /// Told after each mutation whether it was accepted.
+    fn update(&mut self, accepted: bool);
+    /// The mutation size now.
+    fn theta(&self) -> f64;
+}
+
+impl PathMutation for PrimaryMutation {
+    #[inline]
+    fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Rng) {
+        PrimaryMutation::mutate_into(self, x, out, rng)
+    }
+    #[inline]
+    fn update(&mut self, accepted: bool) {
+        PrimaryMutation::update(self, accepted)
+    }
+    fn theta(&self) -> f64 {
+        self.theta
     }
 }
 
@@ -147,11 +183,6 @@ struct Path {
     u: Vec<f64>,
     contribs: Vec<Contribution>,
     info: PathInfo,
-    /// Luminance-weighted mean pixel column and row of the contributions:
-    /// where the path's light lands, whose autocorrelation measures how fast
-    /// the chain forgets (the total luminance would not: every visible
-    /// photon carries about the same flux).
-    centroid: (f64, f64),
 }
 
 impl Path {
@@ -160,7 +191,6 @@ impl Path {
             u: Vec::with_capacity(MAX_DIM),
             contribs: Vec::with_capacity(256),
             info: PathInfo::default(),
-            centroid: (0.0, 0.0),
         }
     }
     /// Trace the stored u (creating coordinates it lacks) and keep only the
@@ -175,19 +205,48 @@ impl Path {
         };
         self.info = trace(scene, grid, &mut c, |j, v| contribs.push((j, v)));
         self.u.truncate(self.info.dims);
-        let (mut w, mut cx, mut cy) = (0.0, 0.0, 0.0);
-        for &(j, v) in &self.contribs {
-            let (y, px) = (super::lum(v), grid.points[j as usize].pixel);
-            w += y;
-            cx += y * (px % grid.width) as f64;
-            cy += y * (px / grid.width) as f64;
-        }
-        self.centroid = if w > 0.0 {
-            (cx / w, cy / w)
-        } else {
-            (0.0, 0.0)
-        };
     }
+}
+
+/// The luminance a path gives each distinct point (a path can pass near a
+/// point more than once), for the batch means.
+#[derive(Debug, Clone)]
+struct Aggregator {
+    slot: Vec<u32>,
+    out: Vec<(u32, f64)>,
+}
+
+impl Aggregator {
+    fn new(points: usize) -> Aggregator {
+        Aggregator {
+            slot: vec![u32::MAX; points],
+            out: Vec::with_capacity(256),
+        }
+    }
+    fn aggregate(&mut self, contribs: &[Contribution]) -> &[(u32, f64)] {
+        self.out.clear();
+        for &(j, v) in contribs {
+            let s = &mut self.slot[j as usize];
+            if *s == u32::MAX {
+                *s = self.out.len() as u32;
+                self.out.push((j, super::lum(v)));
+            } else {
+                self.out[*s as usize].1 += super::lum(v);
+            }
+        }
+        for &(j, _) in &self.out {
+            self.slot[j as usize] = u32::MAX;
+        }
+        &self.out
+    }
+}
+
+/// Batch means recorded during a run, for its effective sample size.
+struct Recording {
+    batches: PointBatches,
+    agg: Aggregator,
+    /// The current path's aggregated luminance.
+    current: Vec<(u32, f64)>,
 }
 
 /// Something whose estimate of the radiance at the measurement points
@@ -207,7 +266,7 @@ pub trait Estimator {
 pub fn error_curve<E: Estimator>(
     est: &mut E,
     checkpoints: &[u64],
-    setup_seconds: f64,
+    setup_seconds: Seconds,
     mut error: impl FnMut(&[Vec3]) -> f64,
     mut at_checkpoint: impl FnMut(&E, usize),
 ) -> Result<Vec<ErrorPoint>> {
@@ -216,7 +275,7 @@ pub fn error_curve<E: Estimator>(
     for (i, &c) in checkpoints.iter().enumerate() {
         let start = Instant::now();
         est.advance_to(c)?;
-        seconds += start.elapsed().as_secs_f64();
+        seconds += crate::curve::since(start);
         out.push(ErrorPoint {
             steps: est.done(),
             seconds,
@@ -239,6 +298,8 @@ pub struct Uniform<'s> {
     pub visible_light0: u64,
     /// Photons that reached a measurement point (and so were recorded).
     pub recorded: u64,
+    recording: Option<Recording>,
+    path: Vec<Contribution>,
 }
 
 impl<'s> Uniform<'s> {
@@ -252,23 +313,58 @@ impl<'s> Uniform<'s> {
             visible: 0,
             visible_light0: 0,
             recorded: 0,
+            recording: None,
+            path: Vec::new(),
         }
     }
+
+    /// Also record batch means of `batches` batches of `len` paths (from
+    /// the next path on) for [`Uniform::ess`].
+    pub fn with_batches(mut self, batches: usize, len: u64) -> Uniform<'s> {
+        let points = self.grid.points.len();
+        self.recording = Some(Recording {
+            batches: PointBatches::new(points, batches, len),
+            agg: Aggregator::new(points),
+            current: Vec::new(),
+        });
+        self
+    }
+
     pub fn run(&mut self, n: u64) {
         let sum = &mut self.sum;
         for _ in 0..n {
+            let path = &mut self.path;
+            path.clear();
+            let keep = self.recording.is_some();
             let info = trace(self.scene, self.grid, &mut Fresh(&mut self.rng), |j, v| {
-                sum[j as usize] += v
+                sum[j as usize] += v;
+                if keep {
+                    path.push((j, v));
+                }
             });
             self.visible += info.visible() as u64;
             self.visible_light0 += (info.visible() && info.light == 0) as u64;
             self.recorded += info.contributing as u64;
+            if let Some(r) = &mut self.recording
+                && let Some(b) = r.batches.batch_of(self.paths)
+                && info.visible()
+            {
+                let lum = r.agg.aggregate(path);
+                r.batches.add(b, lum, 1);
+                r.batches.add_visible(b);
+            }
+            self.paths += 1;
         }
-        self.paths += n;
     }
+
     /// V_c ≈ visible / paths.
     pub fn vc(&self) -> f64 {
         self.visible as f64 / self.paths.max(1) as f64
+    }
+
+    /// The per-point batch-means ESS (None without [`Uniform::with_batches`]).
+    pub fn ess(&self) -> Option<PointEss> {
+        self.recording.as_ref().map(|r| r.batches.uniform_ess())
     }
 }
 
@@ -301,17 +397,23 @@ pub struct ChainConfig {
 pub const KIND_MUTATION: usize = 0;
 pub const KIND_SWAP: usize = 1;
 
-/// The adaptive Markov chain photon tracer of Hachisuka & Jensen 2011.
-pub struct VisibilityChain<'s> {
+/// The adaptive Markov chain photon tracer of Hachisuka & Jensen 2011, with
+/// the paper's mutation or another [`PathMutation`].
+pub struct VisibilityChain<'s, M = PrimaryMutation> {
     scene: &'s PhotonScene,
     grid: &'s MeasurementGrid,
     config: ChainConfig,
     rng: Rng,
-    pub mutation: PrimaryMutation,
+    pub mutation: M,
     current: Path,
     proposal: Path,
-    /// Σ over iterations of the current path's contributions.
-    pub sum: Vec<Vec3>,
+    /// Σ over iterations of the current path's contributions, except the
+    /// last `hold` iterations (recorded when the path changes).
+    sum: Vec<Vec3>,
+    /// Iterations the current path has been recorded for but not yet added
+    /// to `sum`: a rejected mutation repeats the path, so its photons are
+    /// added once, times the count.
+    hold: u64,
     pub iterations: u64,
     /// Uniform samples drawn (start search included) and how many were visible.
     pub uniform_samples: u64,
@@ -327,24 +429,35 @@ pub struct VisibilityChain<'s> {
     /// previous iteration's.
     pub light_switches: u64,
     last_light: usize,
-    /// Where the current path's light lands (pixel column and row), per
-    /// iteration (thinned): the smaller ESS of the two is the chain's number
-    /// of effectively independent visible paths.
-    pub trace: (Trace, Trace),
+    recording: Option<Recording>,
     /// Seconds spent finding the visible start.
-    pub start_seconds: f64,
+    pub start_seconds: Seconds,
 }
 
 impl<'s> VisibilityChain<'s> {
     /// Step 7 of the algorithm: draw uniform samples until one is visible, at
     /// most `start_tries` of them; none visible is V_c = 0 (bad input: no
-    /// photon path reaches a measurement point).
+    /// photon path reaches a measurement point). The mutation is the
+    /// paper's, with `config.theta`.
     pub fn new(
         scene: &'s PhotonScene,
         grid: &'s MeasurementGrid,
         config: ChainConfig,
-        mut rng: Rng,
+        rng: Rng,
     ) -> Result<VisibilityChain<'s>> {
+        VisibilityChain::with_mutation(scene, grid, config, PrimaryMutation::new(config.theta), rng)
+    }
+}
+
+impl<'s, M: PathMutation> VisibilityChain<'s, M> {
+    /// [`VisibilityChain::new`] with another mutation (`config.theta` unused).
+    pub fn with_mutation(
+        scene: &'s PhotonScene,
+        grid: &'s MeasurementGrid,
+        config: ChainConfig,
+        mutation: M,
+        mut rng: Rng,
+    ) -> Result<VisibilityChain<'s, M>> {
         let start = Instant::now();
         let mut current = Path::with_capacity();
         let mut tries = 0;
@@ -367,7 +480,6 @@ impl<'s> VisibilityChain<'s> {
                 break;
             }
         }
-        let mutation = PrimaryMutation::new(config.theta);
         let last_light = current.info.light;
         Ok(VisibilityChain {
             scene,
@@ -378,6 +490,7 @@ impl<'s> VisibilityChain<'s> {
             current,
             proposal: Path::with_capacity(),
             sum: vec![Vec3::ZERO; grid.points.len()],
+            hold: 0,
             iterations: 0,
             uniform_samples: tries,
             uniform_visible: 1,
@@ -386,9 +499,23 @@ impl<'s> VisibilityChain<'s> {
             on_light0: 0,
             light_switches: 0,
             last_light,
-            trace: (Trace::new(TRACE_CAPACITY), Trace::new(TRACE_CAPACITY)),
-            start_seconds: start.elapsed().as_secs_f64(),
+            recording: None,
+            start_seconds: crate::curve::since(start),
         })
+    }
+
+    /// Also record batch means of `batches` batches of `len` iterations
+    /// (from the next iteration on) for [`VisibilityChain::ess`].
+    pub fn with_batches(mut self, batches: usize, len: u64) -> VisibilityChain<'s, M> {
+        let points = self.grid.points.len();
+        let mut agg = Aggregator::new(points);
+        let current = agg.aggregate(&self.current.contribs).to_vec();
+        self.recording = Some(Recording {
+            batches: PointBatches::new(points, batches, len),
+            agg,
+            current,
+        });
+        self
     }
 
     /// V_c ≈ (visible uniform samples) / (all uniform samples).
@@ -398,18 +525,62 @@ impl<'s> VisibilityChain<'s> {
 
     /// Path traces so far (start search, uniform chain and mutations).
     pub fn paths_traced(&self) -> u64 {
-        self.uniform_samples + self.mutation.mutations
-    }
-
-    /// Effectively independent visible paths: the smaller ESS of the two
-    /// centroid traces.
-    pub fn effective_paths(&self) -> f64 {
-        self.trace.0.ess().min(self.trace.1.ess())
+        self.uniform_samples + self.stats.proposed[KIND_MUTATION]
     }
 
     /// Traced paths that were visible.
     pub fn visible_traced(&self) -> u64 {
-        self.uniform_visible + self.mutation.accepted
+        self.uniform_visible + self.stats.accepted[KIND_MUTATION]
+    }
+
+    /// Cumulative acceptance rate of the mutations (0 before any).
+    pub fn acceptance(&self) -> f64 {
+        self.stats.rate_of(KIND_MUTATION)
+    }
+
+    /// The per-point batch-means ESS (None without [`VisibilityChain::with_batches`]).
+    pub fn ess(&self) -> Option<PointEss> {
+        let (vc, n) = (self.vc(), self.uniform_samples);
+        self.recording.as_ref().map(|r| r.batches.chain_ess(vc, n))
+    }
+
+    /// Σ over iterations of the current path's contributions.
+    pub fn sum(&self) -> Vec<Vec3> {
+        let mut s = self.sum.clone();
+        let h = self.hold as f64;
+        for &(j, v) in &self.current.contribs {
+            s[j as usize] += v * h;
+        }
+        s
+    }
+
+    /// Add the held iterations of the current path to the sums (the path
+    /// is about to change, or its batch ends).
+    #[inline]
+    fn flush(&mut self) {
+        if self.hold == 0 {
+            return;
+        }
+        let h = self.hold as f64;
+        for &(j, v) in &self.current.contribs {
+            self.sum[j as usize] += v * h;
+        }
+        if let Some(r) = &mut self.recording
+            && let Some(b) = r.batches.batch_of(self.iterations - 1)
+        {
+            r.batches.add(b, &r.current, self.hold);
+        }
+        self.hold = 0;
+    }
+
+    /// The current path has just been replaced.
+    #[inline]
+    fn changed(&mut self) {
+        if let Some(r) = &mut self.recording {
+            let lum = r.agg.aggregate(&self.current.contribs);
+            r.current.clear();
+            r.current.extend_from_slice(lum);
+        }
     }
 
     /// `n` iterations of the algorithm.
@@ -428,7 +599,9 @@ impl<'s> VisibilityChain<'s> {
             }
             if visible_uniform && self.config.replica_exchange {
                 // 2a. Replica exchange: accepted with probability V(u_I) = 1.
+                self.flush();
                 std::mem::swap(&mut self.current, &mut self.proposal);
+                self.changed();
             } else {
                 // 2b. Mutate the current state; accept iff the new path is visible.
                 self.mutation
@@ -439,26 +612,29 @@ impl<'s> VisibilityChain<'s> {
                 self.stats.accepted[KIND_MUTATION] += accepted as u64;
                 self.mutation.update(accepted);
                 if accepted {
+                    self.flush();
                     std::mem::swap(&mut self.current, &mut self.proposal);
+                    self.changed();
                 }
             }
             // 3. Record the current path's photons once (ordinary flux).
-            for &(j, v) in &self.current.contribs {
-                self.sum[j as usize] += v;
-            }
+            self.hold += 1;
             self.recorded += self.current.info.contributing as u64;
             let light = self.current.info.light;
             self.light_switches += (light != self.last_light) as u64;
             self.last_light = light;
             self.on_light0 += (light == 0) as u64;
-            self.trace.0.push(self.current.centroid.0);
-            self.trace.1.push(self.current.centroid.1);
             self.iterations += 1;
+            if let Some(r) = &self.recording
+                && self.iterations.is_multiple_of(r.batches.batch_len())
+            {
+                self.flush();
+            }
         }
     }
 }
 
-impl Estimator for VisibilityChain<'_> {
+impl<M: PathMutation> Estimator for VisibilityChain<'_, M> {
     fn advance_to(&mut self, n: u64) -> Result<()> {
         self.run(n.saturating_sub(self.iterations));
         Ok(())
@@ -466,9 +642,45 @@ impl Estimator for VisibilityChain<'_> {
     /// (V_c / N) Σ_iterations (photons of the current path).
     fn estimate(&self) -> Vec<Vec3> {
         let k = self.vc() / self.iterations.max(1) as f64;
-        self.sum.iter().map(|&s| s * k).collect()
+        self.sum().iter().map(|&s| s * k).collect()
     }
     fn done(&self) -> u64 {
         self.iterations
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::proposals_fit_density;
+
+    #[test]
+    fn the_primary_mutation_has_the_density_it_draws() {
+        let m = PrimaryMutation::new(Theta::Fixed(0.5));
+        // Near 0, so the steps that go left wrap round.
+        let x = 0.1013;
+        let fit = |m2: &PrimaryMutation| {
+            proposals_fit_density(
+                |r| m.move_coordinate(x, r),
+                // |Δ|^(−2/3) is integrable but infinite at y = x itself, a
+                // point of measure 0 the graded quadrature reaches.
+                |y| {
+                    Some(m2.ln_density(&vec![x], &vec![y]).exp())
+                        .filter(|t| t.is_finite())
+                        .unwrap_or(0.0)
+                },
+                (0.0, 1.0),
+                &[x],
+                40,
+                200_000,
+                8,
+            )
+            .p_value
+        };
+        let p = fit(&m);
+        assert!(p > 1e-3, "p = {p}");
+        // The density of another θ is told apart.
+        let q = fit(&PrimaryMutation::new(Theta::Fixed(0.3)));
+        assert!(q < 1e-6, "q = {q}");
     }
 }

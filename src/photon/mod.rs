@@ -9,30 +9,38 @@
 //!   coordinates created lazily.
 //! - [`mcmc`]: the mutation Δ = ±ξ^(1/θ+1) with wrap-around, its adaptation,
 //!   the replica-exchange loop, uniform photon tracing.
-//! - here: the reference (uniform photon tracing with many paths, cached under
-//!   the OS temp dir), error metrics and images.
+//! - [`portal`]: photons aimed through the openings (for references where
+//!   V_c is small).
+//! - [`batches`]: per-point batch means and the effective sample size.
+//! - [`study`]: one run of one method at checkpoints.
+//! - here: the reference (uniform or aimed photon tracing with many paths,
+//!   in [`crate::cache`]), error metrics and images.
 
+pub mod batches;
 pub mod grid;
 pub mod mcmc;
+pub mod portal;
 pub mod scene;
 pub mod study;
 pub mod tracer;
 
-pub use grid::{MeasurementGrid, MeasurementPoint, PixelHit};
+pub use batches::{PointBatches, PointEss};
+pub use grid::{MeasurementGrid, MeasurementPoint, PixelHit, Region};
 pub use mcmc::{
-    ChainConfig, Estimator, PrimaryMutation, TARGET_ACCEPTANCE, Theta, Uniform, VisibilityChain,
-    error_curve, wrap01,
+    ChainConfig, Estimator, PathMutation, PrimaryMutation, TARGET_ACCEPTANCE, Theta, Uniform,
+    VisibilityChain, error_curve, wrap01,
 };
-pub use scene::PhotonScene;
+pub use portal::Aimed;
+pub use scene::{Opening, PhotonScene};
 pub use study::{ChainPoint, Method, RunOutcome, Study};
-pub use tracer::{Coords, Fresh, Lazy, MAX_BOUNCES, MAX_DIM, PathInfo, trace};
+pub use tracer::{Coords, Fresh, Lazy, MAX_BOUNCES, MAX_DIM, PathInfo, propagate, trace};
 
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::render::geometry::Vec3;
 use crate::render::{Film, Filter, luminance};
+use crate::stats::interval::{self, Estimate};
 
 #[inline(always)]
 pub fn lum(v: Vec3) -> f64 {
@@ -42,6 +50,20 @@ pub fn lum(v: Vec3) -> f64 {
 /// Mean luminance of the radiance at the measurement points.
 pub fn mean_luminance(values: &[Vec3]) -> f64 {
     values.iter().map(|&v| lum(v)).sum::<f64>() / values.len().max(1) as f64
+}
+
+/// Mean luminance of each region's points.
+pub fn region_means(values: &[Vec3], regions: &[Region]) -> Vec<f64> {
+    regions
+        .iter()
+        .map(|r| {
+            r.points
+                .iter()
+                .map(|&j| lum(values[j as usize]))
+                .sum::<f64>()
+                / r.points.len().max(1) as f64
+        })
+        .collect()
 }
 
 /// Relative RMSE of the luminance at the measurement points:
@@ -57,60 +79,114 @@ pub fn relative_rmse(estimate: &[Vec3], reference: &[Vec3]) -> f64 {
     mse.sqrt() / mean_luminance(reference)
 }
 
-/// The reference: uniform photon tracing with many paths, in independent
-/// batches so that its own noise is known.
+/// How a reference was traced.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sampler {
+    /// Uniform photon tracing.
+    Uniform,
+    /// Photons aimed through the openings ([`portal`]).
+    Aimed,
+}
+
+/// The reference: photon tracing with many paths, in independent batches so
+/// that its own noise is known.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Reference {
     pub key: String,
+    pub sampler: Sampler,
     /// Radiance per measurement point (RGB).
     pub radiance: Vec<[f64; 3]>,
     /// Variance of the luminance estimate per point (from the batches).
     pub variance: Vec<f64>,
+    pub batches: usize,
     pub paths: u64,
+    /// Traced paths that were visible.
     pub visible: u64,
-    /// Visible paths from light 0 (the two-slits share).
-    pub visible_light0: u64,
-    pub seconds: f64,
+    /// V_c and its standard error: visible / paths (uniform), E[w·V] (aimed).
+    pub vc_estimate: f64,
+    pub vc_se: f64,
+    /// Share of V_c from light 0 (the two-slits share).
+    pub share_light0: f64,
+    pub seconds: crate::curve::Seconds,
 }
 
 impl Reference {
     pub fn values(&self) -> Vec<Vec3> {
         self.radiance.iter().map(|&a| Vec3::from_array(a)).collect()
     }
-    /// Brute-force V_c = visible / paths.
+    /// V_c from the reference's own paths.
     pub fn vc(&self) -> f64 {
-        self.visible as f64 / self.paths as f64
+        self.vc_estimate
     }
-    /// 95% half-width of V_c (binomial, normal approximation).
-    /// Share of the visible paths that start at light 0.
-    pub fn share_light0(&self) -> f64 {
-        self.visible_light0 as f64 / self.visible.max(1) as f64
+    /// V_c with its 95% interval: Clopper–Pearson for uniform tracing's
+    /// count, normal for the aimed paths' weighted mean (millions of paths).
+    pub fn vc_interval(&self) -> Estimate {
+        match self.sampler {
+            Sampler::Uniform => interval::proportion(self.visible, self.paths),
+            Sampler::Aimed => interval::normal(self.vc_estimate, self.vc_se, self.paths as usize),
+        }
     }
-    pub fn vc_ci95(&self) -> f64 {
-        let p = self.vc();
-        1.96 * (p * (1.0 - p) / self.paths as f64).sqrt()
-    }
-    /// The relative RMSE the reference itself is expected to have: the floor
-    /// under every measured error curve.
+    /// The relative RMSE the reference itself is expected to have, and so
+    /// adds to every measured error: sqrt(mean_j Var(Y_j)) / mean_j Y_j.
     pub fn noise_relative_rmse(&self) -> f64 {
         let var = self.variance.iter().sum::<f64>() / self.variance.len().max(1) as f64;
         var.sqrt() / mean_luminance(&self.values())
     }
+    /// [`Reference::noise_relative_rmse`] with a 95% interval that assumes
+    /// no more independent pieces of information than batches (B − 1
+    /// degrees of freedom, chi-square): wider than the truth, never narrower.
+    pub fn noise_relative_rmse_interval(&self) -> Estimate {
+        use statrs::distribution::{ChiSquared, ContinuousCDF};
+        let r = self.noise_relative_rmse();
+        let dof = (self.batches.max(2) - 1) as f64;
+        let q = |p: f64| {
+            ChiSquared::new(dof)
+                .map(|c| c.inverse_cdf(p))
+                .unwrap_or(f64::NAN)
+        };
+        Estimate {
+            value: r,
+            lo: r * (dof / q(0.975)).sqrt(),
+            hi: r * (dof / q(0.025)).sqrt(),
+            n: self.batches,
+        }
+    }
 }
 
 /// Uniform photon tracing with `paths` paths in `batches` parallel batches
-/// (seeded from `seed`, so thread-count independent), or the cached result
-/// of the very same computation from `cache_dir`.
+/// (seeded from `seed`, so thread-count independent); with `cached`, the
+/// result of the very same computation from [`crate::cache`] when there is one.
 pub fn reference(
     scene: &PhotonScene,
     grid: &MeasurementGrid,
     paths: u64,
     batches: usize,
     seed: u64,
-    cache_dir: Option<&Path>,
+    cached: bool,
 ) -> Result<Reference> {
+    reference_by(Sampler::Uniform, scene, grid, paths, batches, seed, cached)
+}
+
+/// [`reference`] traced by `sampler`; [`Sampler::Aimed`] needs a scene with
+/// openings.
+pub fn reference_by(
+    sampler: Sampler,
+    scene: &PhotonScene,
+    grid: &MeasurementGrid,
+    paths: u64,
+    batches: usize,
+    seed: u64,
+    cached: bool,
+) -> Result<Reference> {
+    if sampler == Sampler::Aimed && scene.openings.is_empty() {
+        return Err(Error::bad(format!(
+            "scene `{}` has no opening to aim photons through",
+            scene.name
+        )));
+    }
     let key = format!(
-        "metro photon reference v2; scene {} {:016x}; {}x{}; R {:e}; bounces {}; paths {paths}; batches {batches}; seed {seed}",
+        "metro photon reference v3; {sampler:?}; scene {} {:016x}; {}x{}; R {:e}; bounces {}; paths {paths}; batches {batches}; seed {seed}",
         scene.name,
         scene.fingerprint(),
         grid.width,
@@ -118,74 +194,110 @@ pub fn reference(
         grid.radius,
         MAX_BOUNCES
     );
-    let file: Option<PathBuf> = cache_dir.map(|d| {
-        let h = key.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-            (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
-        });
-        d.join(format!("photon-ref-{}-{h:016x}.json", scene.name))
-    });
-    if let Some(f) = &file
-        && let Ok(text) = std::fs::read_to_string(f)
-        && let Ok(r) = serde_json::from_str::<Reference>(&text)
-        && r.key == key
-        && r.radiance.len() == grid.points.len()
-    {
-        return Ok(r);
+    let compute = || -> Result<Reference> {
+        Ok(compute_reference(
+            sampler,
+            scene,
+            grid,
+            paths,
+            batches,
+            seed,
+            key.clone(),
+        ))
+    };
+    if cached {
+        crate::cache::get_or_compute("photon-reference", &key, compute)
+    } else {
+        compute()
     }
+}
+
+/// One batch of a reference: its estimate, visible paths, Σ of the V_c
+/// samples and their squares, and the part from light 0.
+struct Batch {
+    estimate: Vec<Vec3>,
+    visible: u64,
+    vc_sum: f64,
+    vc_sum_sq: f64,
+    vc_sum_light0: f64,
+}
+
+/// Photon tracing in `batches` parallel batches.
+fn compute_reference(
+    sampler: Sampler,
+    scene: &PhotonScene,
+    grid: &MeasurementGrid,
+    paths: u64,
+    batches: usize,
+    seed: u64,
+    key: String,
+) -> Reference {
     let start = std::time::Instant::now();
     let batches = batches.max(2);
     let per = paths.div_ceil(batches as u64);
-    let runs = crate::engine::run_parallel(batches, seed, |_, rng| {
-        let mut u = Uniform::new(scene, grid, rng);
-        u.run(per);
-        (u.estimate(), u.visible, u.visible_light0)
+    let runs = crate::engine::run_parallel(batches, seed, |_, rng| match sampler {
+        Sampler::Uniform => {
+            let mut u = Uniform::new(scene, grid, rng);
+            u.run(per);
+            let (v, v0) = (u.visible as f64, u.visible_light0 as f64);
+            Batch {
+                estimate: u.estimate(),
+                visible: u.visible,
+                vc_sum: v,
+                vc_sum_sq: v,
+                vc_sum_light0: v0,
+            }
+        }
+        Sampler::Aimed => {
+            let mut a = Aimed::new(scene, grid, rng).expect("openings checked");
+            a.run(per);
+            Batch {
+                estimate: a.estimate(),
+                visible: a.visible,
+                vc_sum: a.vc_sum,
+                vc_sum_sq: a.vc_sum_sq,
+                vc_sum_light0: a.vc_sum_light0,
+            }
+        }
     });
     let m = grid.points.len();
     let b = batches as f64;
     let mut radiance = vec![Vec3::ZERO; m];
-    let (mut visible, mut visible_light0) = (0, 0);
-    for (est, vis, vis0) in &runs {
-        visible_light0 += vis0;
-        for (r, &e) in radiance.iter_mut().zip(est) {
+    let (mut visible, mut s1, mut s2, mut s0) = (0, 0.0, 0.0, 0.0);
+    for run in &runs {
+        for (r, &e) in radiance.iter_mut().zip(&run.estimate) {
             *r += e * (1.0 / b);
         }
-        visible += vis;
+        visible += run.visible;
+        s1 += run.vc_sum;
+        s2 += run.vc_sum_sq;
+        s0 += run.vc_sum_light0;
     }
     let variance = (0..m)
         .map(|j| {
             let mean = lum(radiance[j]);
             runs.iter()
-                .map(|(e, _, _)| (lum(e[j]) - mean).powi(2))
+                .map(|r| (lum(r.estimate[j]) - mean).powi(2))
                 .sum::<f64>()
                 / (b - 1.0)
                 / b
         })
         .collect();
-    let r = Reference {
+    let n = (per * batches as u64) as f64;
+    let vc = s1 / n;
+    Reference {
         key,
+        sampler,
         radiance: radiance.iter().map(|v| v.to_array()).collect(),
         variance,
-        paths: per * batches as u64,
+        batches,
+        paths: n as u64,
         visible,
-        visible_light0,
-        seconds: start.elapsed().as_secs_f64(),
-    };
-    if let Some(f) = &file {
-        // A cache that cannot be written only costs time next run.
-        let _ = std::fs::create_dir_all(f.parent().unwrap_or(Path::new(".")));
-        let tmp = f.with_extension(format!("tmp-{}", std::process::id()));
-        if let Ok(text) = serde_json::to_string(&r)
-            && std::fs::write(&tmp, text).is_ok()
-        {
-            let _ = std::fs::rename(&tmp, f);
-        }
+        vc_estimate: vc,
+        vc_se: ((s2 / n - vc * vc).max(0.0) / n).sqrt(),
+        share_light0: if s1 > 0.0 { s0 / s1 } else { 0.0 },
+        seconds: crate::curve::since(start),
     }
-    Ok(r)
-}
-
-/// The default cache folder for references: `<OS temp dir>/metro-cache`.
-pub fn default_cache_dir() -> PathBuf {
-    std::env::temp_dir().join("metro-cache")
 }
 
 /// An image of the radiance at the measurement points: each pixel shows its
@@ -213,35 +325,4 @@ pub fn error_film(grid: &MeasurementGrid, values: &[Vec3], reference: &[Vec3]) -
         }
     }
     film
-}
-
-/// Each pixel repeated `s × s` times, so small images stay crisp when shown large.
-pub fn upscale(film: &Film, s: usize) -> Film {
-    let s = s.max(1);
-    let mut out = Film::new(film.width() * s, film.height() * s, film.filter());
-    for k in 0..out.height() {
-        for i in 0..out.width() {
-            out.set(i, k, film.get(i / s, k / s));
-        }
-    }
-    out
-}
-
-/// Save `film` upscaled by `s` as `dir/stem.png` (tone-mapped with
-/// `exposure`); returns the file name.
-pub fn save_image(film: &Film, dir: &Path, stem: &str, exposure: f64, s: usize) -> Result<String> {
-    let name = format!("{stem}.png");
-    upscale(film, s)
-        .save_png(dir.join(&name), exposure)
-        .map_err(|e| Error::failed(format!("writing {name}: {e}")))?;
-    Ok(name)
-}
-
-/// Save an error image upscaled by `s` in false colour (`max` = top of the scale).
-pub fn save_error_image(film: &Film, dir: &Path, stem: &str, max: f64, s: usize) -> Result<String> {
-    let name = format!("{stem}.png");
-    upscale(film, s)
-        .save_png_false_colour(dir.join(&name), max)
-        .map_err(|e| Error::failed(format!("writing {name}: {e}")))?;
-    Ok(name)
 }

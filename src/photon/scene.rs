@@ -64,6 +64,15 @@ pub enum Surface {
     Emitter { radiance: Vec3 },
 }
 
+/// An opening through which every photon of light `light` that can reach
+/// the camera room must pass straight from the light (the light's chamber
+/// is black): what lets [`crate::photon::portal`] aim photons at it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Opening {
+    pub light: usize,
+    pub quad: Quad,
+}
+
 /// Geometry, materials, lights and the camera of one photon scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PhotonScene {
@@ -77,6 +86,8 @@ pub struct PhotonScene {
     /// around a corner or through a (zero-thickness) wall to a coplanar floor.
     pub groups: Vec<u32>,
     pub lights: Vec<AreaLight>,
+    /// The openings of black light chambers (none in `open`).
+    pub openings: Vec<Opening>,
 }
 
 /// A square opening in an axis-aligned wall: centre (in the wall's two free
@@ -115,6 +126,7 @@ impl PhotonScene {
             surfaces: Vec::new(),
             groups: Vec::new(),
             lights: Vec::new(),
+            openings: Vec::new(),
         }
     }
 
@@ -152,12 +164,13 @@ impl PhotonScene {
     }
 
     /// The side wall `x = x` of the camera room (`y ∈ [0,1]`, `z ∈ [FRONT,1]`),
-    /// with a hole (centre `(y, z)`); its pieces form one surface.
-    fn side_wall(&mut self, x: f64, hole: Hole, albedo: Vec3) {
+    /// with a hole (centre `(y, z)`); its pieces form one surface. Returns
+    /// the hole as a quad (None when shut).
+    fn side_wall(&mut self, x: f64, hole: Hole, albedo: Vec3) -> Option<Quad> {
         let g = self.next_group();
         if hole.side <= 0.0 {
             self.wall_piece(Quad::rect_yz(0.0, 1.0, FRONT, 1.0, x), albedo, g);
-            return;
+            return None;
         }
         let (y0, y1) = (hole.c1 - hole.side / 2.0, hole.c1 + hole.side / 2.0);
         let (z0, z1) = (hole.c2 - hole.side / 2.0, hole.c2 + hole.side / 2.0);
@@ -165,6 +178,14 @@ impl PhotonScene {
         self.wall_piece(Quad::rect_yz(y1, 1.0, FRONT, 1.0, x), albedo, g);
         self.wall_piece(Quad::rect_yz(y0, y1, FRONT, z0, x), albedo, g);
         self.wall_piece(Quad::rect_yz(y0, y1, z1, 1.0, x), albedo, g);
+        Some(Quad::rect_yz(y0, y1, z0, z1, x))
+    }
+
+    /// Light `light` reaches the room only through `hole` (if open).
+    fn opening(&mut self, light: usize, hole: Option<Quad>) {
+        if let Some(quad) = hole {
+            self.openings.push(Opening { light, quad });
+        }
     }
 
     /// Floor, ceiling, back and front of the camera room.
@@ -206,7 +227,7 @@ impl PhotonScene {
         let mut s = PhotonScene::empty("slit", width, height);
         s.room_shell();
         s.side_wall(1.0, Hole::NONE, RED);
-        s.side_wall(
+        let hole = s.side_wall(
             0.0,
             Hole {
                 c1: 0.5,
@@ -216,6 +237,7 @@ impl PhotonScene {
             GREEN,
         );
         s.chamber(-0.6, 0.0, -0.6, BLACK, SLIT_LAMP);
+        s.opening(0, hole);
         s
     }
 
@@ -237,7 +259,7 @@ impl PhotonScene {
     pub fn two_slits(width: usize, height: usize, slit: f64) -> PhotonScene {
         let mut s = PhotonScene::empty("two-slits", width, height);
         s.room_shell();
-        s.side_wall(
+        let hole0 = s.side_wall(
             0.0,
             Hole {
                 c1: 0.35,
@@ -246,7 +268,7 @@ impl PhotonScene {
             },
             GREEN,
         );
-        s.side_wall(
+        let hole1 = s.side_wall(
             1.0,
             Hole {
                 c1: 0.65,
@@ -257,6 +279,8 @@ impl PhotonScene {
         );
         s.chamber(-0.6, 0.0, -0.6, BLACK, 0.3);
         s.chamber(1.0, 1.6, 1.6, BLACK, 0.3);
+        s.opening(0, hole0);
+        s.opening(1, hole1);
         // A black baffle hanging under each light's centre line: only the
         // half of the light nearer the room sees the hole, so the islands
         // also differ in the emission position (the near half of one light
@@ -281,10 +305,6 @@ impl PhotonScene {
     /// A stable fingerprint of the scene (its `Debug` form prints every float
     /// exactly), for reference caches.
     pub fn fingerprint(&self) -> u64 {
-        format!("{self:?}")
-            .bytes()
-            .fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-                (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
-            })
+        crate::rng::fnv1a(format!("{self:?}").as_bytes())
     }
 }

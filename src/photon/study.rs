@@ -1,18 +1,22 @@
 //! One run of one method on one scene, measured at checkpoints: the error
-//! against the reference vs run time, the chain's θ and acceptance, V_c, and
-//! what fraction of the traced paths contributed.
+//! against the reference vs run time, the chain's θ and acceptance, the V_c
+//! counts, what fraction of the traced paths contributed, and the per-point
+//! batch-means ESS.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use crate::curve::{ErrorPoint, Seconds};
 use crate::error::Result;
 use crate::render::geometry::Vec3;
 use crate::rng::Rng;
-use crate::stats::ErrorPoint;
 
+use super::batches::PointEss;
 use super::grid::MeasurementGrid;
-use super::mcmc::{ChainConfig, Estimator, Theta, Uniform, VisibilityChain, error_curve};
+use super::mcmc::{
+    ChainConfig, Estimator, KIND_MUTATION, Theta, Uniform, VisibilityChain, error_curve,
+};
+use super::relative_rmse;
 use super::scene::PhotonScene;
-use super::{mean_luminance, relative_rmse};
 
 /// What is run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -28,41 +32,49 @@ pub enum Method {
 }
 
 /// A chain's state at a checkpoint.
-#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ChainPoint {
     pub iterations: u64,
     pub theta: f64,
     /// Cumulative acceptance rate of the mutations (what the rule adapts on).
     pub acceptance: f64,
-    /// Acceptance of the mutations since the previous checkpoint.
-    pub recent_acceptance: f64,
+    /// Acceptance of the mutations since the previous checkpoint (None when
+    /// none was proposed).
+    pub recent_acceptance: Option<f64>,
 }
 
 /// Everything one run measured.
 #[derive(Clone, Debug)]
 pub struct RunOutcome {
     pub curve: Vec<ErrorPoint>,
+    /// Chain with [`Study::known_vc`]: the error of its average scaled by
+    /// the exact V_c, at the same checkpoints and times (else empty).
+    pub known_vc_curve: Vec<ErrorPoint>,
     /// The estimate at every checkpoint (only when asked for).
     pub estimates: Vec<Vec<Vec3>>,
     pub chain: Vec<ChainPoint>,
-    pub vc: f64,
+    /// The uniform samples behind the V_c estimate (uniform tracing: its
+    /// paths) and how many were visible.
+    pub uniform_samples: u64,
+    pub uniform_visible: u64,
     pub paths_traced: u64,
     pub visible_traced: u64,
     /// Photons that reached a measurement point and were recorded.
     pub recorded: u64,
     /// Fraction of iterations (chain) or visible paths (uniform) on light 0.
     pub share_light0: f64,
-    /// Mean luminance of the final estimate over the measurement points.
-    pub final_mean: f64,
-    /// Effectively independent visible paths: the visible paths of uniform
-    /// tracing; a chain's iterations / τ of its contribution trace.
-    pub effective_paths: f64,
     /// Times the chain's current path changed light.
     pub light_switches: u64,
+    /// Per-point batch-means ESS over the run ([`super::batches`]).
+    pub ess: Option<PointEss>,
     pub final_estimate: Vec<Vec3>,
 }
 
 impl RunOutcome {
+    /// V_c = visible / all of the run's uniform samples.
+    pub fn vc(&self) -> f64 {
+        self.uniform_visible as f64 / self.uniform_samples.max(1) as f64
+    }
     pub fn fraction_contributing(&self) -> f64 {
         self.visible_traced as f64 / self.paths_traced.max(1) as f64
     }
@@ -81,101 +93,120 @@ pub struct Study<'a> {
     pub chain_checkpoints: &'a [u64],
     /// Uniform samples a chain tries for a visible start.
     pub start_tries: u64,
+    /// Batches of the per-point ESS over each run (0: none).
+    pub ess_batches: usize,
+    /// The exact V_c (the reference's), when a chain should also be
+    /// measured as if it knew it: its average scaled by V_c instead of V̂_c.
+    pub known_vc: Option<f64>,
 }
 
 impl Study<'_> {
     /// Run `method`, measuring the relative RMSE against the reference at
     /// each checkpoint; `keep_estimates` also keeps the estimates there.
     pub fn run(&self, method: Method, keep_estimates: bool, rng: Rng) -> Result<RunOutcome> {
-        run_method(self, method, keep_estimates, rng)
-    }
-}
-
-fn run_method(s: &Study, method: Method, keep_estimates: bool, rng: Rng) -> Result<RunOutcome> {
-    let (scene, grid, reference) = (s.scene, s.grid, s.reference);
-    let mut estimates = Vec::new();
-    match method {
-        Method::Uniform => {
-            let mut u = Uniform::new(scene, grid, rng);
-            let curve = error_curve(
-                &mut u,
-                s.uniform_checkpoints,
-                0.0,
-                |e| relative_rmse(e, reference),
-                |u, _| {
-                    if keep_estimates {
-                        estimates.push(u.estimate());
-                    }
-                },
-            )?;
-            let final_estimate = u.estimate();
-            Ok(RunOutcome {
-                curve,
-                estimates,
-                chain: Vec::new(),
-                vc: u.vc(),
-                paths_traced: u.paths,
-                visible_traced: u.visible,
-                recorded: u.recorded,
-                share_light0: u.visible_light0 as f64 / u.visible.max(1) as f64,
-                final_mean: mean_luminance(&final_estimate),
-                effective_paths: u.visible as f64,
-                light_switches: 0,
-                final_estimate,
-            })
-        }
-        Method::Chain {
-            theta,
-            replica_exchange,
-        } => {
-            let config = ChainConfig {
+        let (scene, grid, reference) = (self.scene, self.grid, self.reference);
+        let mut estimates = Vec::new();
+        let batch_len =
+            |marks: &[u64]| marks.last().copied().unwrap_or(0) / self.ess_batches.max(1) as u64;
+        match method {
+            Method::Uniform => {
+                let mut u = Uniform::new(scene, grid, rng);
+                if self.ess_batches >= 2 {
+                    u = u.with_batches(self.ess_batches, batch_len(self.uniform_checkpoints));
+                }
+                let curve = error_curve(
+                    &mut u,
+                    self.uniform_checkpoints,
+                    Seconds(0.0),
+                    |e| relative_rmse(e, reference),
+                    |u, _| {
+                        if keep_estimates {
+                            estimates.push(u.estimate());
+                        }
+                    },
+                )?;
+                Ok(RunOutcome {
+                    curve,
+                    known_vc_curve: Vec::new(),
+                    estimates,
+                    chain: Vec::new(),
+                    uniform_samples: u.paths,
+                    uniform_visible: u.visible,
+                    paths_traced: u.paths,
+                    visible_traced: u.visible,
+                    recorded: u.recorded,
+                    share_light0: u.visible_light0 as f64 / u.visible.max(1) as f64,
+                    light_switches: 0,
+                    ess: u.ess(),
+                    final_estimate: u.estimate(),
+                })
+            }
+            Method::Chain {
                 theta,
                 replica_exchange,
-                start_tries: s.start_tries,
-            };
-            let mut c = VisibilityChain::new(scene, grid, config, rng)?;
-            let mut chain = Vec::with_capacity(s.chain_checkpoints.len());
-            let (mut last_m, mut last_a) = (0u64, 0u64);
-            let setup = c.start_seconds;
-            let curve = error_curve(
-                &mut c,
-                s.chain_checkpoints,
-                setup,
-                |e| relative_rmse(e, reference),
-                |c, _| {
-                    let m = &c.mutation;
-                    let dm = m.mutations - last_m;
-                    chain.push(ChainPoint {
-                        iterations: c.iterations,
-                        theta: m.theta,
-                        acceptance: m.acceptance(),
-                        recent_acceptance: if dm == 0 {
-                            f64::NAN
-                        } else {
-                            (m.accepted - last_a) as f64 / dm as f64
-                        },
-                    });
-                    (last_m, last_a) = (m.mutations, m.accepted);
-                    if keep_estimates {
-                        estimates.push(c.estimate());
-                    }
-                },
-            )?;
-            let final_estimate = c.estimate();
-            Ok(RunOutcome {
-                curve,
-                estimates,
-                chain,
-                vc: c.vc(),
-                paths_traced: c.paths_traced(),
-                visible_traced: c.visible_traced(),
-                recorded: c.recorded,
-                share_light0: c.on_light0 as f64 / c.iterations.max(1) as f64,
-                final_mean: mean_luminance(&final_estimate),
-                effective_paths: c.effective_paths(),
-                light_switches: c.light_switches,
-                final_estimate,
-            })
+            } => {
+                let config = ChainConfig {
+                    theta,
+                    replica_exchange,
+                    start_tries: self.start_tries,
+                };
+                let mut c = VisibilityChain::new(scene, grid, config, rng)?;
+                if self.ess_batches >= 2 {
+                    c = c.with_batches(self.ess_batches, batch_len(self.chain_checkpoints));
+                }
+                let mut chain = Vec::with_capacity(self.chain_checkpoints.len());
+                let mut known = Vec::new();
+                let (mut last_m, mut last_a) = (0u64, 0u64);
+                let setup = c.start_seconds;
+                let curve = error_curve(
+                    &mut c,
+                    self.chain_checkpoints,
+                    setup,
+                    |e| relative_rmse(e, reference),
+                    |c, _| {
+                        let (m, a) = (
+                            c.stats.proposed[KIND_MUTATION],
+                            c.stats.accepted[KIND_MUTATION],
+                        );
+                        chain.push(ChainPoint {
+                            iterations: c.iterations,
+                            theta: c.mutation.theta,
+                            acceptance: c.acceptance(),
+                            recent_acceptance: (m > last_m)
+                                .then(|| (a - last_a) as f64 / (m - last_m) as f64),
+                        });
+                        (last_m, last_a) = (m, a);
+                        if let Some(vc) = self.known_vc {
+                            let k = vc / c.iterations.max(1) as f64;
+                            let e: Vec<Vec3> = c.sum().iter().map(|&s| s * k).collect();
+                            known.push(relative_rmse(&e, reference));
+                        }
+                        if keep_estimates {
+                            estimates.push(c.estimate());
+                        }
+                    },
+                )?;
+                let known_vc_curve = curve
+                    .iter()
+                    .zip(known)
+                    .map(|(p, error)| ErrorPoint { error, ..*p })
+                    .collect();
+                Ok(RunOutcome {
+                    curve,
+                    known_vc_curve,
+                    estimates,
+                    chain,
+                    uniform_samples: c.uniform_samples,
+                    uniform_visible: c.uniform_visible,
+                    paths_traced: c.paths_traced(),
+                    visible_traced: c.visible_traced(),
+                    recorded: c.recorded,
+                    share_light0: c.on_light0 as f64 / c.iterations.max(1) as f64,
+                    light_switches: c.light_switches,
+                    ess: c.ess(),
+                    final_estimate: c.estimate(),
+                })
+            }
         }
     }
 }

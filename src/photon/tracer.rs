@@ -90,7 +90,7 @@ impl PathInfo {
 
 /// Orthonormal frame around unit `n` (Duff et al. 2017, branchless).
 #[inline(always)]
-fn frame(n: Vec3) -> (Vec3, Vec3) {
+pub fn frame(n: Vec3) -> (Vec3, Vec3) {
     let sign = 1f64.copysign(n.z);
     let a = -1.0 / (sign + n.z);
     let b = n.x * n.y * a;
@@ -102,7 +102,7 @@ fn frame(n: Vec3) -> (Vec3, Vec3) {
 
 /// Cosine-weighted direction about unit `n` from two uniforms.
 #[inline(always)]
-fn cosine_direction(n: Vec3, u1: f64, u2: f64) -> Vec3 {
+pub fn cosine_direction(n: Vec3, u1: f64, u2: f64) -> Vec3 {
     let (t, b) = frame(n);
     let r = u1.sqrt();
     let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
@@ -117,9 +117,8 @@ pub fn trace<C: Coords>(
     scene: &PhotonScene,
     grid: &MeasurementGrid,
     coords: &mut C,
-    mut sink: impl FnMut(u32, Vec3),
+    sink: impl FnMut(u32, Vec3),
 ) -> PathInfo {
-    let mut info = PathInfo::default();
     let n_lights = scene.lights.len();
     let mut dims = 0;
     let light = if n_lights > 1 {
@@ -128,15 +127,35 @@ pub fn trace<C: Coords>(
     } else {
         0
     };
-    info.light = light;
     let l = &scene.lights[light];
     let (a, b) = (coords.next(), coords.next());
     let (d1, d2) = (coords.next(), coords.next());
     dims += 4;
     let n = l.quad.normal();
-    let mut ray = Ray::new(l.quad.point(a, b), cosine_direction(n, d1, d2));
+    let ray = Ray::new(l.quad.point(a, b), cosine_direction(n, d1, d2));
     // Φ of the chosen light over its choice probability 1/n.
-    let mut flux = l.power() * n_lights as f64;
+    let flux = l.power() * n_lights as f64;
+    let mut info = propagate(scene, grid, ray, flux, coords, sink);
+    info.light = light;
+    info.dims += dims;
+    info
+}
+
+/// Follow a photon of flux `flux` leaving along `ray` through its diffuse
+/// bounces (three coordinates of `coords` per bounce), depositing at every
+/// diffuse hit. `info.dims` counts only the coordinates used here, and
+/// `info.light` is left 0 for the caller to set.
+#[inline]
+pub fn propagate<C: Coords>(
+    scene: &PhotonScene,
+    grid: &MeasurementGrid,
+    mut ray: Ray,
+    mut flux: Vec3,
+    coords: &mut C,
+    mut sink: impl FnMut(u32, Vec3),
+) -> PathInfo {
+    let mut info = PathInfo::default();
+    let mut dims = 0;
     for _ in 0..MAX_BOUNCES {
         let Some((q, t)) = closest_hit(&scene.quads, &ray, EPS, f64::INFINITY) else {
             break;

@@ -24,7 +24,7 @@ use image::{ImageBuffer, ImageResult, Rgb as PixRgb, Rgb32FImage, RgbImage};
 use std::path::Path;
 
 /// Pixel reconstruction filter `h_j`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Filter {
     Box,
     /// Separable triangle of radius `radius` pixels (> 0).
@@ -127,7 +127,7 @@ pub(crate) fn splat_band(
 
 /// `W × H` pixels of linear RGB, row-major from the top-left, with the
 /// filter its splats use.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Film {
     width: usize,
     height: usize,

@@ -8,11 +8,12 @@
 //! - [`scene`]: pinhole camera, materials, moving primitives, one light;
 //!   `Scene::radiance(u, v, t)` is deterministic in the state.
 //! - [`film`]: `Film`, `Filter`, PNG / false-colour / EXR output, errors.
-//! - [`stratified`]: `render_stratified`, the reference cache, a timing helper.
+//! - [`stratified`]: `render_stratified`, the cached reference, a timing helper.
 
 pub mod film;
 pub mod geometry;
 pub mod scene;
+pub mod splatting;
 pub mod stratified;
 
 pub use film::{Film, Filter};
@@ -20,4 +21,4 @@ pub use geometry::{Quad, Ray, Shape, Sphere, Vec3};
 pub use scene::{
     Camera, Light, Material, Motion, MovingObject, Object, Rgb, Rotation, Scene, luminance,
 };
-pub use stratified::{bench_samples, for_each_row_sample, reference_or_render, render_stratified};
+pub use stratified::{bench_samples, for_each_row_sample, reference, render_stratified};

@@ -108,6 +108,33 @@ impl Camera {
     pub fn ray(&self, u: f64, v: f64) -> Ray {
         Ray::new(self.origin, self.dir00 + self.du * u + self.dv * v)
     }
+
+    /// The inverse of [`Camera::ray`], linear in the world point: `p − eye =
+    /// s·(dir00 + u·du + v·dv)` solved for `(s, s·u, s·v)` (`s` is the depth
+    /// along the viewing axis). Rows of the inverse matrix, so a point moving
+    /// linearly maps to a linear function of time.
+    pub fn film_rows(&self) -> [Vec3; 3] {
+        let (a, b, c) = (self.dir00, self.du, self.dv);
+        let det = a.dot(b.cross(c));
+        [
+            b.cross(c) * (1.0 / det),
+            c.cross(a) * (1.0 / det),
+            a.cross(b) * (1.0 / det),
+        ]
+    }
+
+    /// Film point `(u, v)` and depth `s` of world point `p`; None behind the eye.
+    pub fn project(&self, p: Vec3) -> Option<(f64, f64, f64)> {
+        let d = p - self.origin;
+        let [r0, r1, r2] = self.film_rows();
+        let s = r0.dot(d);
+        (s > 0.0).then(|| (r1.dot(d) / s, r2.dot(d) / s, s))
+    }
+
+    /// Width of one pixel on the plane at depth 1.
+    pub fn pixel_size(&self) -> f64 {
+        self.du.length()
+    }
 }
 
 /// Surface material.
@@ -438,20 +465,21 @@ impl Scene {
 
 /// The built-in scenes.
 impl Scene {
-    /// The motion-blur scene of slides 38–45: a mostly black frame with three
-    /// small, very bright emissive spheres flying fast across it during the
-    /// shutter (long motion-blur streaks: where Metropolis concentrates its
-    /// samples), above a dim diffuse floor lit weakly by one point light, with
-    /// a static grey sphere standing on it (a dim region with a hard shadow:
-    /// where Metropolis should not win). Default size 192×128.
+    /// The motion-blur scene of slides 38–45: a mostly black frame with five
+    /// small, very bright emissive balls moving during the shutter at
+    /// different speeds and in different directions — a fast one across the
+    /// top, a diagonal one, one rising, one coming towards the camera, a slow
+    /// one — leaving streaks from about twice a ball's width to most of the
+    /// frame (where Metropolis concentrates its samples), above a dim diffuse
+    /// floor lit weakly by one point light, with the balls' blurred shadows on
+    /// it (the dim region, where Metropolis should not win). Nothing else:
+    /// one quad, five spheres, one light.
     ///
     /// Camera: eye (0, 1.2, −6) looking at (0, 0.6, 0) (+z), y up, vertical
-    /// FOV 30°, so world +x appears on the film's left. Floor: y = 0,
-    /// x ∈ [−4, 4], z ∈ [−3, 6], albedo 0.5, radiance ≈ 0.01–0.05; grey
-    /// sphere r = 0.4 on it. Point light (1, 4, −1), intensity 5. Balls
-    /// (radius 0.09–0.12, luminance ≈ 17–23) sweep 2.8–4 units (≈ 60–80 % of
-    /// the frame width), giving streaks of luminance ≈ 1–1.3 (white at
-    /// exposure 1) over ≈ 12 % of the pixels; median pixel luminance ≈ 0.03.
+    /// FOV 30°, so world +x appears on the film's left; 3:2 films show the
+    /// framing it was made for. Floor: y = 0, x ∈ [−4, 4], z ∈ [−3, 6],
+    /// albedo 0.5, radiance ≈ 0.01–0.05. Point light (1, 4, −1), intensity 5.
+    /// Balls: radius 0.09–0.12 (≈ 10 px at 576×384), luminance ≈ 16–23.
     pub fn default_motion_blur(width: usize, height: usize) -> Scene {
         let camera = Camera::look_at(
             Vec3::new(0.0, 1.2, -6.0),
@@ -466,31 +494,44 @@ impl Scene {
             Quad::rect_xz(-4.0, 4.0, -3.0, 6.0, 0.0),
             Material::diffuse([0.5, 0.5, 0.5]),
         ));
-        scene.objects.push(Object::new(
-            Sphere::new(Vec3::new(1.3, 0.4, 1.5), 0.4),
-            Material::diffuse([0.6, 0.55, 0.5]),
-        ));
         let ball = |c: Vec3, r: f64, rad: Rgb, disp: Vec3| MovingObject {
             object: Object::new(Sphere::new(c, r), Material::emissive(rad)),
             motion: Motion::linear(disp),
         };
+        // Fast, across the top, right to left on the film.
         scene.moving.push(ball(
-            Vec3::new(-2.2, 1.55, 0.5),
+            Vec3::new(-2.3, 1.65, 0.5),
             0.1,
             [40.0, 20.0, 6.0],
-            Vec3::new(4.0, 0.0, 0.0),
+            Vec3::new(4.4, 0.0, 0.0),
         ));
+        // Diagonal, falling from the top left.
         scene.moving.push(ball(
-            Vec3::new(1.8, 0.95, 0.0),
+            Vec3::new(1.9, 1.9, 0.0),
             0.12,
             [6.0, 18.0, 36.0],
-            Vec3::new(-3.6, 0.0, 0.0),
+            Vec3::new(-2.6, -1.1, 0.0),
         ));
+        // Rising from the lower middle.
         scene.moving.push(ball(
-            Vec3::new(-1.6, 0.3, -1.0),
+            Vec3::new(-0.2, 0.2, -1.5),
             0.09,
+            [45.0, 8.0, 6.0],
+            Vec3::new(-1.5, 0.8, 0.0),
+        ));
+        // Coming towards the camera.
+        scene.moving.push(ball(
+            Vec3::new(0.8, 0.8, 3.5),
+            0.11,
+            [6.0, 24.0, 8.0],
+            Vec3::new(0.5, 0.15, -3.5),
+        ));
+        // Slow: a ball smeared over about twice its width.
+        scene.moving.push(ball(
+            Vec3::new(-1.3, 0.45, -2.0),
+            0.1,
             [20.0, 20.0, 19.0],
-            Vec3::new(2.8, 0.25, 0.0),
+            Vec3::new(0.25, 0.0, 0.0),
         ));
         scene.light = Light::Point {
             position: Vec3::new(1.0, 4.0, -1.0),
@@ -568,6 +609,18 @@ mod tests {
     }
 
     #[test]
+    fn project_inverts_the_camera_ray() {
+        let s = Scene::default_motion_blur(96, 64);
+        for (u, v, depth) in [(10.5, 20.25, 3.0), (90.0, 1.0, 7.5), (48.0, 32.0, 1.0)] {
+            let r = s.camera.ray(u, v);
+            let (pu, pv, ps) = s.camera.project(r.o + r.d * depth).unwrap();
+            assert!((pu - u).abs() < 1e-9 && (pv - v).abs() < 1e-9 && (ps - depth).abs() < 1e-9);
+        }
+        let behind = s.camera.origin() - Vec3::new(0.0, 0.0, 1.0);
+        assert!(s.camera.project(behind).is_none());
+    }
+
+    #[test]
     fn static_scene_radiance_ignores_time() {
         let mut s = Scene::tiny();
         s.moving.clear();
@@ -611,7 +664,7 @@ mod tests {
         let mean_u = |v: &[usize]| v.iter().map(|k| (k % 192) as f64).sum::<f64>() / v.len() as f64;
         assert!((mean_u(&at0) - mean_u(&at1)).abs() > 60.0);
         assert!(
-            (m.position_at(1.0) - m.position_at(0.0) - Vec3::new(4.0, 0.0, 0.0)).length() < 1e-12
+            (m.position_at(1.0) - m.position_at(0.0) - Vec3::new(4.4, 0.0, 0.0)).length() < 1e-12
         );
     }
 
@@ -717,18 +770,20 @@ mod tests {
             }
         }
         // The floor right under the light is lit; a point on the floor
-        // behind the static sphere (as seen from the light) is in shadow.
+        // behind a moving ball (as seen from the light) is in shadow while
+        // the ball is there, and lit once it has moved on.
         let s = Scene::default_motion_blur(192, 128);
         let Light::Point { position, .. } = s.light else {
             panic!()
         };
-        let Shape::Sphere(ball) = s.objects[1].shape else {
+        let Shape::Sphere(ball) = s.moving[0].object.shape else {
             panic!()
         };
         let dir = ball.center - position;
         let shadow_pt = position + dir * (position.y / (position.y - ball.center.y));
         assert!(shadow_pt.y.abs() < 1e-12);
         assert!(!s.visible(shadow_pt, position - shadow_pt, 0.0));
+        assert!(s.visible(shadow_pt, position - shadow_pt, 1.0));
         assert!(s.visible(
             Vec3::new(-1.0, 0.0, 0.0),
             position - Vec3::new(-1.0, 0.0, 0.0),

@@ -28,12 +28,10 @@
 use super::film::{Film, Filter, splat_band};
 use super::scene::{Rgb, Scene, luminance};
 use crate::rng::{Rng, stream, uniform};
-use image::ImageResult;
 use rayon::prelude::*;
-use std::path::Path;
 
 /// Grid `(nx, ny)` with `nx · ny = spp`, `nx ≥ ny`, as square as possible.
-fn grid(spp: usize) -> (usize, usize) {
+pub fn grid(spp: usize) -> (usize, usize) {
     let mut ny = (spp as f64).sqrt() as usize;
     while ny > 1 && !spp.is_multiple_of(ny) {
         ny -= 1;
@@ -111,58 +109,23 @@ pub fn render_stratified(scene: &Scene, spp: usize, filter: Filter, seed: u64) -
     film
 }
 
-/// 64-bit FNV-1a.
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
-    })
-}
-
-/// The cache key of a reference render: scene fingerprint (hash of its
-/// `Debug` form, which prints every float exactly) and all parameters.
-fn cache_key(scene: &Scene, spp: usize, filter: Filter, seed: u64) -> String {
-    format!(
-        "metro stratified reference v1; scene {:016x}; {}x{}; spp {spp}; filter {filter:?}; seed {seed}\n",
-        fnv1a(format!("{scene:?}").as_bytes()),
-        scene.width(),
-        scene.height()
-    )
-}
-
-/// A reference image from the cache at `path_exr`, or a fresh
-/// `render_stratified(scene, spp, filter, seed)` saved there.
-///
-/// The cache is used when the EXR loads, has the scene's size and its sidecar
-/// `<path_exr>.key` matches the scene fingerprint and parameters; otherwise
-/// the image is rendered and both files are (re)written (parent folders are
-/// created).
-pub fn reference_or_render(
-    path_exr: impl AsRef<Path>,
+/// A long stratified render of `scene`, from the cache when the very same
+/// render (scene fingerprint, size, spp, filter, seed) was made before.
+pub fn reference(
     scene: &Scene,
     spp: usize,
     filter: Filter,
     seed: u64,
-) -> ImageResult<Film> {
-    let path = path_exr.as_ref();
-    let key_path = {
-        let mut p = path.as_os_str().to_owned();
-        p.push(".key");
-        std::path::PathBuf::from(p)
-    };
-    let key = cache_key(scene, spp, filter, seed);
-    if std::fs::read_to_string(&key_path).is_ok_and(|k| k == key)
-        && let Ok(film) = Film::load_exr(path, filter)
-        && (film.width(), film.height()) == (scene.width(), scene.height())
-    {
-        return Ok(film);
-    }
-    let film = render_stratified(scene, spp, filter, seed);
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
-    }
-    film.save_exr(path)?;
-    std::fs::write(&key_path, key)?;
-    Ok(film)
+) -> crate::error::Result<Film> {
+    let key = format!(
+        "metro stratified reference v2; scene {:016x}; {}x{}; spp {spp}; filter {filter:?}; seed {seed}",
+        crate::rng::fnv1a(format!("{scene:?}").as_bytes()),
+        scene.width(),
+        scene.height()
+    );
+    crate::cache::get_or_compute("stratified-reference", &key, || {
+        Ok(render_stratified(scene, spp, filter, seed))
+    })
 }
 
 /// Single-thread camera samples per second on `scene`: `n` evaluations of
@@ -268,23 +231,5 @@ mod tests {
         let lit: Vec<usize> = (0..16 * 12).filter(|&j| f.pixels()[j][0] > 0.0).collect();
         assert_eq!(lit, vec![6 * 16 + 8]);
         assert!(f.pixels().iter().all(|p| p.iter().all(|c| c.is_finite())));
-    }
-
-    #[test]
-    fn reference_cache_round_trip() {
-        let dir = std::env::temp_dir().join(format!("metro-ref-test-{}", std::process::id()));
-        let path = dir.join("sub/ref.exr");
-        let s = Scene::tiny();
-        let a = reference_or_render(&path, &s, 4, Filter::Box, 2).unwrap();
-        assert!(path.exists());
-        // Second call loads (f32-rounded values).
-        let b = reference_or_render(&path, &s, 4, Filter::Box, 2).unwrap();
-        for (x, y) in a.pixels().iter().zip(b.pixels()) {
-            assert_eq!(x.map(|c| c as f32 as f64), *y);
-        }
-        // Other parameters: re-render (bitwise equal to a fresh render).
-        let c = reference_or_render(&path, &s, 9, Filter::Box, 2).unwrap();
-        assert_eq!(c, render_stratified(&s, 9, Filter::Box, 2));
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

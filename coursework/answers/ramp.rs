@@ -1,0 +1,32 @@
+//! Assignment 02's reference solution.
+
+use metro::engine::{Mutation, Proposal};
+use metro::rng::{Rng, uniform};
+
+/// Proposes x′ ~ 2x′ on [0, 1], whatever x.
+#[derive(Debug, Clone, Copy)]
+pub struct Ramp;
+
+impl Mutation<f64> for Ramp {
+    const SYMMETRIC: bool = false;
+
+    /// The inverse of the CDF x′²: x′ = √ξ.
+    fn propose(&self, _x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        Proposal {
+            state: uniform(rng).sqrt(),
+            kind: 0,
+        }
+    }
+
+    fn ln_density(&self, _x: &f64, y: &f64) -> f64 {
+        if (0.0..=1.0).contains(y) {
+            (2.0 * y).ln()
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
+
+    fn kind_names(&self) -> Vec<String> {
+        vec!["ramp".into()]
+    }
+}

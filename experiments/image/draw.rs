@@ -1,0 +1,136 @@
+//! Images and table cells of the image reports: tone-mapped PNGs and error
+//! maps at the film's native size, magnified crops (nearest neighbour,
+//! labelled as zooms), and "mean ± 95%" cells.
+
+use std::path::Path;
+
+use metro::artefact::Image;
+use metro::error::{Error, Result};
+use metro::image_mlt::{MotionField, Mover};
+use metro::render::{Film, Filter, Scene};
+use metro::report::{num, pm};
+use metro::stats::interval;
+
+/// A rectangle of pixels: left, top, width, height.
+pub type Crop = (usize, usize, usize, usize);
+
+fn written<E: std::fmt::Display>(stem: &str, r: std::result::Result<(), E>) -> Result<String> {
+    let file = format!("{stem}.png");
+    r.map_err(|e| Error::failed(format!("writing {file}: {e}")))?;
+    Ok(file)
+}
+
+/// The measured image as a film (for the tone map and error maps).
+pub fn film(img: &Image, filter: Filter) -> Film {
+    img.to_film(filter)
+}
+
+/// Tone-mapped PNG at native size.
+pub fn png(dir: &Path, stem: &str, film: &Film, exposure: f64) -> Result<String> {
+    written(
+        stem,
+        film.save_png(dir.join(format!("{stem}.png")), exposure),
+    )
+}
+
+/// False-colour `|Y − Y_ref|`, black 0 → pale yellow ≥ `max`, native size.
+pub fn error_png(
+    dir: &Path,
+    stem: &str,
+    film: &Film,
+    reference: &Film,
+    max: f64,
+) -> Result<String> {
+    let map = film.error_map(reference);
+    written(
+        stem,
+        map.save_png_false_colour(dir.join(format!("{stem}.png")), max),
+    )
+}
+
+/// `crop` of the tone-mapped image, enlarged `scale`× with square pixels.
+pub fn zoom_png(
+    dir: &Path,
+    stem: &str,
+    film: &Film,
+    exposure: f64,
+    crop: Crop,
+    scale: u32,
+) -> Result<String> {
+    let (x0, y0, w, h) = crop;
+    let mut part = Film::new(w, h, film.filter());
+    for k in 0..h {
+        for i in 0..w {
+            part.set(i, k, film.get(x0 + i, y0 + k));
+        }
+    }
+    written(
+        stem,
+        part.save_png_scaled(dir.join(format!("{stem}.png")), exposure, scale),
+    )
+}
+
+/// A crop of about a sixth of the film's width around where the two longest
+/// streaks cross (else around the longest one's middle), inside the film.
+pub fn streak_crop(scene: &Scene) -> Crop {
+    let (fw, fh) = (scene.width(), scene.height());
+    let (w, h) = ((fw / 6).clamp(8, fw), (fw / 9).clamp(6, fh));
+    let mut movers = MotionField::of(scene).movers;
+    let length = |m: &Mover| m.streak().0.hypot(m.streak().1);
+    movers.sort_by(|a, b| length(b).total_cmp(&length(a)));
+    let ends = |m: &Mover| {
+        let (a, b) = (m.at(0.0), m.at(1.0));
+        ((a.0, a.1), (b.0, b.1))
+    };
+    let centre = match movers.as_slice() {
+        [a, b, ..] => {
+            // Segments p + s·(q − p) and r + t·(z − r), s and t in [0, 1].
+            let ((p0, p1), (r0, r1)) = (ends(a), ends(b));
+            let (d, e) = ((p1.0 - p0.0, p1.1 - p0.1), (r1.0 - r0.0, r1.1 - r0.1));
+            let det = d.0 * e.1 - d.1 * e.0;
+            let (s, t) = if det.abs() > 1e-12 {
+                let (fx, fy) = (r0.0 - p0.0, r0.1 - p0.1);
+                ((fx * e.1 - fy * e.0) / det, (fx * d.1 - fy * d.0) / det)
+            } else {
+                (0.5, -1.0)
+            };
+            if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t) {
+                (p0.0 + s * d.0, p0.1 + s * d.1)
+            } else {
+                let (u, v, _, _) = a.at(0.5);
+                (u, v)
+            }
+        }
+        [a] => {
+            let (u, v, _, _) = a.at(0.5);
+            (u, v)
+        }
+        [] => (fw as f64 / 2.0, fh as f64 / 2.0),
+    };
+    let clamp = |c: f64, size: usize, full: usize| {
+        (c - size as f64 / 2.0)
+            .round()
+            .clamp(0.0, (full - size) as f64) as usize
+    };
+    (clamp(centre.0, w, fw), clamp(centre.1, h, fh), w, h)
+}
+
+/// `mean ± half-width` of the Student-t interval over replicates.
+pub fn mean_cell(values: &[f64]) -> String {
+    if values.is_empty() {
+        return "—".into();
+    }
+    let e = interval::mean(values);
+    pm(e.value, e.half_width())
+}
+
+/// The same, for values shown ×`k` (percentages).
+pub fn scaled_cell(values: &[f64], k: f64) -> String {
+    let v: Vec<f64> = values.iter().map(|x| x * k).collect();
+    mean_cell(&v)
+}
+
+/// A number or "—".
+pub fn opt(x: Option<f64>) -> String {
+    x.map_or("—".into(), num)
+}

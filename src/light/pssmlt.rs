@@ -1,0 +1,377 @@
+//! Primary sample space Metropolis light transport (Kelemen et al. 2002,
+//! slides 55–57) on the engine's one loop.
+//!
+//! The state is a point u of primary sample space with its traced path
+//! ([`PathSample`]: u, film point and contribution `F(u)`, traced once
+//! when proposed). The chain samples `u ∝ I(u) = Y(F(u))`, the luminance of
+//! the path's contribution, and every pixel is estimated from the same
+//! chains (slide 40 with slide 56's integrand):
+//!
+//! `I_j ≈ (b / N) Σ_i h_j(film(u_i)) · F(u_i) / I(u_i)`, `b = W·H·∫ I(u) du`,
+//!
+//! the sum over the expected-values pairs of slide 15 (x with `1 − a`, x'
+//! with `a`) of all `N` mutations. `b` (in film-pixel units, as in
+//! [`crate::image_mlt`]) is estimated by a bootstrap of uniform paths (pbrt's
+//! 100 000), and the same paths are slide 37's start-up candidates: each
+//! chain starts at a bootstrap path drawn ∝ `w_i = I(u_i)` (the density of
+//! uniform u is 1) and its contributions are weighted by `w̄ = b̂ / (W·H)`,
+//! unbiased for any chain length, so there are no dummy iterations.
+
+use rayon::prelude::*;
+use serde::Serialize;
+use std::time::Instant;
+
+use crate::curve::{ErrorPoint, since};
+use crate::engine::{Acceptance, Chain, Mutation, Proposal, Recorder, Target};
+use crate::error::{Error, Result, ensure};
+use crate::photon::tracer::{Fresh, Lazy};
+use crate::render::geometry::Vec3;
+use crate::render::splatting::{Splatter, run_to_marks};
+use crate::render::{Film, Filter};
+use crate::rng::{Rng, derive_seed, stream, uniform};
+
+use super::mutation::Kelemen;
+use super::path::{Lighting, trace};
+use super::scene::LightScene;
+
+/// Kelemen's smallest small-step size `s1` (unit-cube units).
+pub const S1: f64 = 1.0 / 1024.0;
+/// Kelemen's largest small-step size `s2`.
+pub const S2: f64 = 1.0 / 64.0;
+/// Probability of a large step (Kelemen's and pbrt's 0.3).
+pub const P_LARGE: f64 = 0.3;
+/// Bootstrap paths estimating `b` and proposing the start states (pbrt's
+/// `bootstrapsamples`).
+pub const BOOTSTRAP: usize = 100_000;
+/// Independent chains, each with its own film (`W·H·24` bytes each).
+pub const CHAINS: usize = 32;
+
+/// Everything [`render_pssmlt`] takes besides the scene, the checkpoints and
+/// the seed; [`Default`] is Kelemen's / pbrt's settings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PssmltParams {
+    /// Smallest small-step size `s1` (unit-cube units). Default 1/1024.
+    pub s1: f64,
+    /// Largest small-step size `s2`. Default 1/64.
+    pub s2: f64,
+    /// Probability of a large step. Default 0.3.
+    pub p_large: f64,
+    /// Uniform paths of the bootstrap (b̂ and start candidates). Default 100 000.
+    pub bootstrap: usize,
+    /// Chains, each with its own film, summed in index order (so the image
+    /// does not depend on the thread count). Default 32.
+    pub chains: usize,
+    /// How paths count direct light. Default next-event estimation.
+    #[serde(skip)]
+    pub lighting: Lighting,
+    /// Pixel filter `h_j`. Default tent of radius 1 pixel.
+    #[serde(skip)]
+    pub filter: Filter,
+}
+
+impl Default for PssmltParams {
+    fn default() -> PssmltParams {
+        PssmltParams {
+            s1: S1,
+            s2: S2,
+            p_large: P_LARGE,
+            bootstrap: BOOTSTRAP,
+            chains: CHAINS,
+            lighting: Lighting::NextEvent,
+            filter: Filter::Tent { radius: 1.0 },
+        }
+    }
+}
+
+impl PssmltParams {
+    /// The mutation these parameters describe (checks `s1`, `s2`, `p_large`).
+    pub fn mutation(&self) -> Result<Kelemen> {
+        Kelemen::new(self.s1, self.s2, self.p_large)
+    }
+}
+
+/// The chain's state: the prefix u, and its path's film point and
+/// contribution (deterministic functions of u, cached so each state is
+/// traced once).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PathSample {
+    pub u: Vec<f64>,
+    pub film: (f64, f64),
+    pub l: Vec3,
+    /// `I(u) = Y(F(u))`.
+    pub y: f64,
+}
+
+impl PathSample {
+    /// Trace u, creating the coordinates the path reads beyond `u.len()`
+    /// from `rng`, and keep only those the path read: the rest are
+    /// independent uniforms under the target whatever the chain did before,
+    /// so dropping them is an exact Gibbs refresh of the unread tail.
+    #[inline]
+    pub fn trace(scene: &LightScene, lighting: Lighting, mut u: Vec<f64>, rng: &mut Rng) -> Self {
+        let mut c = Lazy {
+            u: &mut u,
+            rng,
+            k: 0,
+        };
+        let p = trace(scene, lighting, &mut c);
+        u.truncate(p.dims);
+        PathSample {
+            u,
+            film: p.film,
+            l: p.l,
+            y: p.luminance(),
+        }
+    }
+}
+
+/// The target `I(u)`, the luminance of the cached contribution.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PathLuminance;
+
+impl Target<PathSample> for PathLuminance {
+    #[inline(always)]
+    fn f(&self, s: &PathSample) -> f64 {
+        s.y
+    }
+}
+
+/// Lifts a mutation of u to the traced state: the proposal is traced once,
+/// here, its new coordinates drawn from the chain's generator.
+#[derive(Clone, Copy, Debug)]
+pub struct Traced<'s, M> {
+    pub scene: &'s LightScene,
+    pub lighting: Lighting,
+    pub m: M,
+}
+
+impl<M: Mutation<Vec<f64>>> Mutation<PathSample> for Traced<'_, M> {
+    const SYMMETRIC: bool = M::SYMMETRIC;
+
+    #[inline]
+    fn propose(&self, s: &PathSample, rng: &mut Rng) -> Proposal<PathSample> {
+        let p = self.m.propose(&s.u, rng);
+        Proposal {
+            state: PathSample::trace(self.scene, self.lighting, p.state, rng),
+            kind: p.kind,
+        }
+    }
+    fn ln_density(&self, a: &PathSample, b: &PathSample) -> f64 {
+        self.m.ln_density(&a.u, &b.u)
+    }
+    fn is_symmetric(&self) -> bool {
+        self.m.is_symmetric()
+    }
+    #[inline(always)]
+    fn observe(&mut self, kind: usize, accepted: bool) {
+        self.m.observe(kind, accepted);
+    }
+    fn kind_names(&self) -> Vec<String> {
+        self.m.kind_names()
+    }
+}
+
+/// Expected values splatted with the pixel filter: `w · h_j · F / I` (the
+/// film is scaled by `b̂ / N` at the end).
+#[derive(Clone, Debug)]
+pub struct Splat {
+    pub film: Film,
+}
+
+impl Splatter for Splat {
+    fn film(&self) -> &Film {
+        &self.film
+    }
+}
+
+impl Recorder<PathSample> for Splat {
+    #[inline(always)]
+    fn record(&mut self, s: &PathSample, w: f64) {
+        // w = 0 for rejected proposals; I = 0 only for a start where every
+        // bootstrap path was black (then b̂ = 0 anyway).
+        if w > 0.0 && s.y > 0.0 {
+            self.film.splat(s.film.0, s.film.1, s.l.to_array(), w / s.y);
+        }
+    }
+}
+
+/// The bootstrap: `n` uniform paths, path `i` traced from
+/// `stream(seed, i)`, giving `b̂ = W·H·(1/n) Σ I(u_i)` and slide 37's start
+/// candidates. Only the cumulative weights are kept; a chosen candidate is
+/// traced again from its stream (the very same path, as pbrt does).
+#[derive(Clone, Debug)]
+pub struct Bootstrap {
+    pub b: f64,
+    /// Camera samples spent.
+    pub paths: u64,
+    /// Bootstrap paths with `I > 0`.
+    pub nonzero: u64,
+    seed: u64,
+    lighting: Lighting,
+    cdf: Vec<f64>,
+}
+
+impl Bootstrap {
+    /// Trace `n ≥ 1` uniform paths in parallel (deterministic for any
+    /// thread count: each path has its own stream, sums are in index order).
+    pub fn new(scene: &LightScene, lighting: Lighting, n: usize, seed: u64) -> Bootstrap {
+        assert!(n > 0, "the bootstrap needs at least one path");
+        let y: Vec<f64> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let mut rng = stream(seed, i as u64);
+                trace(scene, lighting, &mut Fresh(&mut rng)).luminance()
+            })
+            .collect();
+        let mut cdf = Vec::with_capacity(n);
+        let mut acc = 0.0;
+        for &yi in &y {
+            acc += yi;
+            cdf.push(acc);
+        }
+        let px = (scene.width() * scene.height()) as f64;
+        Bootstrap {
+            b: px * acc / n as f64,
+            paths: n as u64,
+            nonzero: y.iter().filter(|&&yi| yi > 0.0).count() as u64,
+            seed,
+            lighting,
+            cdf,
+        }
+    }
+
+    /// Bootstrap path `i` traced again.
+    pub fn path(&self, scene: &LightScene, i: usize) -> PathSample {
+        PathSample::trace(
+            scene,
+            self.lighting,
+            Vec::new(),
+            &mut stream(self.seed, i as u64),
+        )
+    }
+
+    /// A start state drawn ∝ `I(u_i)`; path 0 when every path was black
+    /// (b̂ = 0: the image is black whatever the chain does).
+    pub fn draw(&self, scene: &LightScene, rng: &mut Rng) -> PathSample {
+        let total = *self.cdf.last().expect("non-empty bootstrap");
+        if total <= 0.0 {
+            return self.path(scene, 0);
+        }
+        let target = uniform(rng) * total;
+        let i = self.cdf.partition_point(|&c| c <= target);
+        self.path(scene, i.min(self.cdf.len() - 1))
+    }
+}
+
+/// What a PSSMLT render produced.
+#[derive(Clone, Debug)]
+pub struct PssmltRun<R> {
+    /// The image at the last checkpoint.
+    pub film: Film,
+    pub b: f64,
+    pub bootstrap_paths: u64,
+    /// Mutations of all chains (one camera sample each).
+    pub steps: u64,
+    pub acceptance: Acceptance,
+    pub kinds: Vec<String>,
+    /// At each checkpoint: `steps` = total camera samples (bootstrap +
+    /// mutations), `seconds` = wall-clock time of the sampling so far
+    /// (bootstrap included, image assembly and `measure` excluded), `error`
+    /// unused (0); and what `measure` returned.
+    pub points: Vec<(ErrorPoint, R)>,
+}
+
+/// Render `scene` by PSSMLT, stopping at each entry of `samples` (total
+/// camera samples, bootstrap included, ascending; each rounded down to a
+/// whole number of mutations per chain) to `measure` the image so far.
+pub fn render_pssmlt<R, E: FnMut(&Film) -> R>(
+    scene: &LightScene,
+    params: &PssmltParams,
+    samples: &[u64],
+    seed: u64,
+    measure: E,
+) -> Result<PssmltRun<R>> {
+    let mutation = params.mutation()?;
+    let k = params.chains;
+    ensure(k >= 1, || "chains must be >= 1".into())?;
+    ensure(params.bootstrap >= 1, || "bootstrap must be >= 1".into())?;
+    if samples.is_empty() || samples.windows(2).any(|w| w[0] > w[1]) {
+        return Err(Error::bad("checkpoints must be a non-empty ascending list"));
+    }
+    let (w, h) = (scene.width(), scene.height());
+    let clock = Instant::now();
+    let start = Bootstrap::new(
+        scene,
+        params.lighting,
+        params.bootstrap,
+        derive_seed(seed, 0),
+    );
+    let chain_seed = derive_seed(seed, 1);
+    let traced = Traced {
+        scene,
+        lighting: params.lighting,
+        m: mutation,
+    };
+    let mut chains = (0..k)
+        .into_par_iter()
+        .map(|c| {
+            let mut rng = stream(chain_seed, c as u64);
+            let x0 = start.draw(scene, &mut rng);
+            let chain = Chain::new(&PathLuminance, traced, x0, rng)?;
+            Ok((
+                chain,
+                Splat {
+                    film: Film::new(w, h, params.filter),
+                },
+            ))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let seconds = since(clock);
+    let kinds = mutation.kind_names();
+    let done = run_to_marks(
+        &mut chains,
+        (start.paths, start.b),
+        &Film::new(w, h, params.filter),
+        samples,
+        seconds,
+        measure,
+    )?;
+    Ok(PssmltRun {
+        film: done.film,
+        b: start.b,
+        bootstrap_paths: start.paths,
+        steps: done.steps,
+        acceptance: done.acceptance,
+        kinds,
+        points: done.points,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_drawn_start_is_a_bootstrap_path_traced_again() {
+        let scene = LightScene::tiny();
+        let b = Bootstrap::new(&scene, Lighting::NextEvent, 500, 9);
+        let mut rng = stream(1, 0);
+        for _ in 0..20 {
+            let s = b.draw(&scene, &mut rng);
+            assert!(s.y > 0.0);
+            // Its coordinates are the first ones of some path's stream.
+            let i = (0..500)
+                .find(|&i| b.path(&scene, i) == s)
+                .expect("a bootstrap path");
+            let mut r = stream(9, i as u64);
+            let fresh = trace(&scene, Lighting::NextEvent, &mut Fresh(&mut r));
+            assert_eq!((fresh.film, fresh.l, fresh.dims), (s.film, s.l, s.u.len()));
+        }
+        assert!(PssmltParams::default().mutation().is_ok());
+        let bad = PssmltParams {
+            p_large: 1.5,
+            ..PssmltParams::default()
+        };
+        assert!(bad.mutation().is_err());
+    }
+}

@@ -1,0 +1,294 @@
+//! The light-transport scenes of slides 58–61: diffuse quads from
+//! [`crate::render::geometry`], one one-sided area light, and the pinhole
+//! [`crate::render::Camera`].
+//!
+//! `door` and `open` share their geometry: a camera room `A = [0,1] × [0,1] ×
+//! [−1.3, 1]` (the camera near its front wall, looking at the far part) and
+//! beside it, behind the wall `x = 1`, a second room `B = [1,2] × [0,1] ×
+//! [0,1]`. The rooms are joined by a doorway in that wall whose door leaf is
+//! swung into `A` just far enough to leave a gap of width `gap` between its
+//! free edge and the jamb. What differs is where the light is:
+//! - `door` (Veach's slides 60–61): on `B`'s ceiling. Everything the camera
+//!   sees in `A` is lit by light that came through the gap (a streak on the
+//!   floor directly, the rest after bounces); a shadow ray from almost any
+//!   point the camera sees is blocked by the wall or the leaf, and a camera
+//!   path reaches `B` only through the gap.
+//! - `open`: on `A`'s ceiling, behind the camera's field of view, so direct
+//!   light dominates and every shadow ray from the visible walls succeeds.
+//!
+//! `tiny` is a small closed box with a ceiling light and a panel that shades
+//! part of the floor, for tests.
+
+use crate::error::{Result, ensure};
+use crate::render::geometry::{Quad, Vec3};
+use crate::render::scene::Camera;
+
+/// Albedo of the white walls.
+const WHITE: Vec3 = Vec3::new(0.65, 0.65, 0.65);
+/// A wooden door leaf.
+const WOOD: Vec3 = Vec3::new(0.45, 0.3, 0.18);
+/// The red wall of `tiny`.
+const RED: Vec3 = Vec3::new(0.63, 0.065, 0.05);
+/// Emitted radiance of the light (all channels).
+const LIGHT_RADIANCE: f64 = 10.0;
+/// Side of the square light.
+const LIGHT_SIZE: f64 = 0.3;
+/// Gap between a ceiling light and the ceiling, so the two never coincide.
+const LIGHT_GAP: f64 = 1e-4;
+/// The camera room spans `z ∈ [FRONT, 1]`.
+const FRONT: f64 = -1.3;
+/// The doorway in the wall `x = 1`: `z ∈ [DOOR_Z0, DOOR_Z0 + DOOR_WIDTH]`,
+/// `y ∈ [0, DOOR_HEIGHT]`.
+const DOOR_Z0: f64 = 0.2;
+/// Width of the doorway and of its leaf: the largest allowed gap.
+pub const DOOR_WIDTH: f64 = 0.4;
+const DOOR_HEIGHT: f64 = 0.8;
+/// Default gap between the door's free edge and the jamb: 5% of the door's
+/// width, a door barely open.
+pub const DEFAULT_GAP: f64 = 0.02;
+
+/// A one-sided Lambertian area light: radiance `radiance` leaves the side of
+/// `quad.normal()`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AreaLight {
+    pub quad: Quad,
+    pub radiance: Vec3,
+}
+
+/// What a surface does with a path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Surface {
+    /// Lambertian reflector, BRDF ρ/π, both sides.
+    Diffuse { albedo: Vec3 },
+    /// The face of the light: emits from its front side, reflects nothing.
+    Emitter,
+}
+
+/// Geometry, materials, the light and the camera of one scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LightScene {
+    pub name: String,
+    pub camera: Camera,
+    /// Parallel lists, so [`crate::render::geometry::closest_hit`] scans bare quads.
+    pub quads: Vec<Quad>,
+    pub surfaces: Vec<Surface>,
+    pub light: AreaLight,
+}
+
+/// Which room holds the light of the two-room scenes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum LightIn {
+    CameraRoom,
+    NextRoom,
+}
+
+impl LightScene {
+    pub fn width(&self) -> usize {
+        self.camera.width()
+    }
+    pub fn height(&self) -> usize {
+        self.camera.height()
+    }
+
+    fn with_camera(name: &str, camera: Camera, light: AreaLight) -> LightScene {
+        LightScene {
+            name: name.to_string(),
+            camera,
+            quads: Vec::new(),
+            surfaces: Vec::new(),
+            light,
+        }
+    }
+
+    fn wall(&mut self, q: Quad, albedo: Vec3) {
+        self.quads.push(q);
+        self.surfaces.push(Surface::Diffuse { albedo });
+    }
+
+    /// The light's face is hit like any quad: camera rays see it, and paths
+    /// that reach it end there.
+    fn light_face(&mut self) {
+        self.quads.push(self.light.quad);
+        self.surfaces.push(Surface::Emitter);
+    }
+
+    /// A square light just below the ceiling `y = 1`, centred at `(x, z)`,
+    /// facing down.
+    fn ceiling_light(x: f64, z: f64) -> AreaLight {
+        let h = LIGHT_SIZE / 2.0;
+        // edge_u × edge_v = (s,0,0) × (0,0,s) points along −y.
+        AreaLight {
+            quad: Quad::new(
+                Vec3::new(x - h, 1.0 - LIGHT_GAP, z - h),
+                Vec3::new(LIGHT_SIZE, 0.0, 0.0),
+                Vec3::new(0.0, 0.0, LIGHT_SIZE),
+            ),
+            radiance: Vec3::splat(LIGHT_RADIANCE),
+        }
+    }
+
+    /// The two rooms, the doorway and the leaf (see the module docs).
+    fn two_rooms(name: &str, width: usize, height: usize, gap: f64, at: LightIn) -> Result<Self> {
+        ensure(gap.is_finite() && (0.0..=DOOR_WIDTH).contains(&gap), || {
+            format!("door gap must be in 0..={DOOR_WIDTH}, got {gap}")
+        })?;
+        ensure(width > 0 && height > 0, || {
+            format!("film must have pixels, got {width}×{height}")
+        })?;
+        let camera = Camera::look_at(
+            // Slightly off the room's axis of symmetry, so that no pixel
+            // centre lands exactly on a corner edge of the room.
+            Vec3::new(0.5, 0.47, -1.2),
+            Vec3::new(0.5, 0.5, 0.5),
+            Vec3::new(0.0, 1.0, 0.0),
+            45.0,
+            width,
+            height,
+        );
+        let light = match at {
+            // Behind the camera's view of the ceiling (it sees z ≳ 0).
+            LightIn::CameraRoom => LightScene::ceiling_light(0.5, -0.3),
+            LightIn::NextRoom => LightScene::ceiling_light(1.5, 0.5),
+        };
+        let mut s = LightScene::with_camera(name, camera, light);
+        // Camera room: floor, ceiling, far and front walls, the wall x = 0.
+        s.wall(Quad::rect_xz(0.0, 1.0, FRONT, 1.0, 0.0), WHITE);
+        s.wall(Quad::rect_xz(0.0, 1.0, FRONT, 1.0, 1.0), WHITE);
+        s.wall(Quad::rect_xy(0.0, 1.0, 0.0, 1.0, 1.0), WHITE);
+        s.wall(Quad::rect_xy(0.0, 1.0, 0.0, 1.0, FRONT), WHITE);
+        s.wall(Quad::rect_yz(0.0, 1.0, FRONT, 1.0, 0.0), WHITE);
+        // The wall x = 1 around the doorway: before it, after it, the lintel.
+        let (z0, z1) = (DOOR_Z0, DOOR_Z0 + DOOR_WIDTH);
+        s.wall(Quad::rect_yz(0.0, 1.0, FRONT, z0, 1.0), WHITE);
+        s.wall(Quad::rect_yz(0.0, 1.0, z1, 1.0, 1.0), WHITE);
+        s.wall(Quad::rect_yz(DOOR_HEIGHT, 1.0, z0, z1, 1.0), WHITE);
+        // The next room: floor, ceiling, its two walls along x, the far wall.
+        s.wall(Quad::rect_xz(1.0, 2.0, 0.0, 1.0, 0.0), WHITE);
+        s.wall(Quad::rect_xz(1.0, 2.0, 0.0, 1.0, 1.0), WHITE);
+        s.wall(Quad::rect_xy(1.0, 2.0, 0.0, 1.0, 0.0), WHITE);
+        s.wall(Quad::rect_xy(1.0, 2.0, 0.0, 1.0, 1.0), WHITE);
+        s.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, 2.0), WHITE);
+        // The leaf, hinged at the far jamb (x = 1, z = z1) and swung into the
+        // camera room by θ; its free edge is 2·D·sin(θ/2) = gap from the
+        // near jamb (x = 1, z = z0).
+        let theta = 2.0 * (gap / (2.0 * DOOR_WIDTH)).asin();
+        s.wall(
+            Quad::new(
+                Vec3::new(1.0, 0.0, z1),
+                Vec3::new(0.0, DOOR_HEIGHT, 0.0),
+                Vec3::new(-theta.sin(), 0.0, -theta.cos()) * DOOR_WIDTH,
+            ),
+            WOOD,
+        );
+        s.light_face();
+        Ok(s)
+    }
+
+    /// Veach's door scene: the light in the next room, reaching the camera
+    /// room only through a gap of width `gap` (0 ..= [`DOOR_WIDTH`]; 0 shuts
+    /// the door and leaves the camera room black).
+    pub fn door(width: usize, height: usize, gap: f64) -> Result<LightScene> {
+        LightScene::two_rooms("door", width, height, gap, LightIn::NextRoom)
+    }
+
+    /// The same rooms with the light on the camera room's ceiling.
+    pub fn open(width: usize, height: usize, gap: f64) -> Result<LightScene> {
+        LightScene::two_rooms("open", width, height, gap, LightIn::CameraRoom)
+    }
+
+    /// A closed box `[0,1] × [0,1] × [−0.2, 1]` at 16 × 12 pixels: a red wall,
+    /// a ceiling light and a horizontal panel under part of it, so direct
+    /// light has a shadow and indirect light a colour.
+    pub fn tiny() -> LightScene {
+        let camera = Camera::look_at(
+            Vec3::new(0.5, 0.48, -0.15),
+            Vec3::new(0.5, 0.45, 1.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            70.0,
+            16,
+            12,
+        );
+        let mut s = LightScene::with_camera("tiny", camera, LightScene::ceiling_light(0.5, 0.5));
+        s.wall(Quad::rect_xz(0.0, 1.0, -0.2, 1.0, 0.0), WHITE);
+        s.wall(Quad::rect_xz(0.0, 1.0, -0.2, 1.0, 1.0), WHITE);
+        s.wall(Quad::rect_xy(0.0, 1.0, 0.0, 1.0, 1.0), WHITE);
+        s.wall(Quad::rect_xy(0.0, 1.0, 0.0, 1.0, -0.2), WHITE);
+        s.wall(Quad::rect_yz(0.0, 1.0, -0.2, 1.0, 0.0), WHITE);
+        s.wall(Quad::rect_yz(0.0, 1.0, -0.2, 1.0, 1.0), RED);
+        s.wall(Quad::rect_xz(0.2, 0.55, 0.35, 0.75, 0.55), WHITE);
+        s.light_face();
+        s
+    }
+
+    /// A scene by name: `door`, `open` (with the door's `gap`) or `tiny`.
+    pub fn by_name(name: &str, width: usize, height: usize, gap: f64) -> Result<LightScene> {
+        match name {
+            "door" => LightScene::door(width, height, gap),
+            "open" => LightScene::open(width, height, gap),
+            "tiny" => Ok(LightScene::tiny()),
+            _ => Err(crate::error::Error::bad(format!(
+                "unknown light-transport scene {name:?} (door, open, tiny)"
+            ))),
+        }
+    }
+
+    /// A stable fingerprint of the scene (its `Debug` form prints every float
+    /// exactly), for reference caches.
+    pub fn fingerprint(&self) -> u64 {
+        format!("{self:?}")
+            .bytes()
+            .fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+                (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::light::path::{Lighting, trace};
+    use crate::photon::tracer::Fresh;
+    use crate::rng::stream;
+
+    #[test]
+    fn gap_is_checked_and_changes_the_fingerprint() {
+        assert!(LightScene::door(8, 6, -0.01).is_err());
+        assert!(LightScene::door(8, 6, DOOR_WIDTH + 0.01).is_err());
+        assert!(LightScene::door(8, 6, f64::NAN).is_err());
+        assert!(LightScene::by_name("attic", 8, 6, 0.1).is_err());
+        let a = LightScene::door(8, 6, 0.02).unwrap();
+        assert_eq!(
+            a.fingerprint(),
+            LightScene::door(8, 6, 0.02).unwrap().fingerprint()
+        );
+        assert_ne!(
+            a.fingerprint(),
+            LightScene::door(8, 6, 0.03).unwrap().fingerprint()
+        );
+        assert_ne!(
+            a.fingerprint(),
+            LightScene::open(8, 6, 0.02).unwrap().fingerprint()
+        );
+        assert_ne!(
+            a.fingerprint(),
+            LightScene::door(9, 6, 0.02).unwrap().fingerprint()
+        );
+    }
+
+    /// No light leaks through the seams: with the door shut, no camera
+    /// path of `door` carries light, while `open` is lit nearly everywhere.
+    #[test]
+    fn a_shut_door_leaves_the_camera_room_black() {
+        let shut = LightScene::door(32, 24, 0.0).unwrap();
+        let open = LightScene::open(32, 24, 0.0).unwrap();
+        let mut rng = stream(4, 0);
+        let (mut dark, mut lit) = (0.0, 0);
+        for _ in 0..20_000 {
+            dark += trace(&shut, Lighting::NextEvent, &mut Fresh(&mut rng)).luminance();
+            lit +=
+                (trace(&open, Lighting::NextEvent, &mut Fresh(&mut rng)).luminance() > 0.0) as u32;
+        }
+        assert_eq!(dark, 0.0);
+        assert!(lit > 19_000, "{lit}");
+    }
+}

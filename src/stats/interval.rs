@@ -1,0 +1,363 @@
+//! 95% intervals of measured quantities, each the one that is right for its
+//! sample: Student's t for the mean of a few runs, Welch's t for the
+//! difference of two means, Clopper–Pearson for a proportion, and a seeded
+//! percentile bootstrap over runs for everything else (ratios, efficiencies,
+//! the largest of several means).
+//!
+//! Every interval is an [`Estimate`]: the value, its bounds and the number of
+//! independent replicates it rests on. A claim compares it with a threshold
+//! ([`crate::verdict`]).
+
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
+
+use crate::rng::{stream, uniform};
+
+/// Confidence level of every interval a verdict rests on.
+pub const LEVEL: f64 = 0.95;
+
+/// Resamples of a bootstrap interval: enough that the 2.5% and 97.5%
+/// quantiles move by well under their own width from one seed to the next.
+pub const BOOTSTRAP_RESAMPLES: usize = 2000;
+
+/// A measured value with its interval.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Estimate {
+    pub value: f64,
+    pub lo: f64,
+    pub hi: f64,
+    /// Independent replicates behind it (the smallest group's, for a
+    /// comparison of groups).
+    pub n: usize,
+}
+
+impl Estimate {
+    /// A value known exactly (a count, a logical fact), with no width.
+    pub fn exact(value: f64, n: usize) -> Estimate {
+        Estimate {
+            value,
+            lo: value,
+            hi: value,
+            n,
+        }
+    }
+
+    pub fn half_width(&self) -> f64 {
+        0.5 * (self.hi - self.lo)
+    }
+
+    /// The estimate of `f(x)` for an increasing `f`.
+    pub fn map(self, f: impl Fn(f64) -> f64) -> Estimate {
+        Estimate {
+            value: f(self.value),
+            lo: f(self.lo),
+            hi: f(self.hi),
+            n: self.n,
+        }
+    }
+
+    /// `value [lo, hi]` in the report's number format.
+    pub fn show(&self) -> String {
+        use crate::report::num;
+        if self.lo == self.hi {
+            num(self.value)
+        } else {
+            format!("{} [{}, {}]", num(self.value), num(self.lo), num(self.hi))
+        }
+    }
+}
+
+/// The p-quantile of Student's t with `dof` degrees of freedom (the normal's
+/// for infinite `dof`).
+pub fn t_quantile(p: f64, dof: f64) -> f64 {
+    if !dof.is_finite() || dof > 1e7 {
+        return z_quantile(p);
+    }
+    StudentsT::new(0.0, 1.0, dof.max(1e-3))
+        .map(|t| t.inverse_cdf(p))
+        .unwrap_or(f64::NAN)
+}
+
+/// The p-quantile of the standard normal.
+pub fn z_quantile(p: f64) -> f64 {
+    Normal::standard().inverse_cdf(p)
+}
+
+/// Two-sided level for `m` simultaneous intervals that are all right at
+/// least `LEVEL` of the time (Bonferroni).
+pub fn bonferroni(m: usize) -> f64 {
+    1.0 - (1.0 - LEVEL) / m.max(1) as f64
+}
+
+/// Mean of independent values with its Student-t interval.
+pub fn mean(values: &[f64]) -> Estimate {
+    mean_at(values, LEVEL)
+}
+
+/// [`mean`] at another two-sided confidence level.
+pub fn mean_at(values: &[f64], level: f64) -> Estimate {
+    let n = values.len();
+    let m = super::mean(values);
+    if n < 2 {
+        return Estimate {
+            value: m,
+            lo: f64::NEG_INFINITY,
+            hi: f64::INFINITY,
+            n,
+        };
+    }
+    let se = (super::variance(values) / n as f64).sqrt();
+    let h = t_quantile(0.5 + 0.5 * level, (n - 1) as f64) * se;
+    Estimate {
+        value: m,
+        lo: m - h,
+        hi: m + h,
+        n,
+    }
+}
+
+/// mean(a) − mean(b) for independent samples, with Welch's interval.
+pub fn difference(a: &[f64], b: &[f64]) -> Estimate {
+    difference_at(a, b, LEVEL)
+}
+
+/// [`difference`] at another two-sided confidence level.
+pub fn difference_at(a: &[f64], b: &[f64], level: f64) -> Estimate {
+    let (na, nb) = (a.len() as f64, b.len() as f64);
+    let d = super::mean(a) - super::mean(b);
+    let n = a.len().min(b.len());
+    if n < 2 {
+        return Estimate {
+            value: d,
+            lo: f64::NEG_INFINITY,
+            hi: f64::INFINITY,
+            n,
+        };
+    }
+    let (va, vb) = (super::variance(a) / na, super::variance(b) / nb);
+    let se2 = va + vb;
+    // Welch–Satterthwaite degrees of freedom.
+    let dof = if se2 > 0.0 {
+        se2 * se2 / (va * va / (na - 1.0) + vb * vb / (nb - 1.0))
+    } else {
+        f64::INFINITY
+    };
+    let h = t_quantile(0.5 + 0.5 * level, dof) * se2.sqrt();
+    Estimate {
+        value: d,
+        lo: d - h,
+        hi: d + h,
+        n,
+    }
+}
+
+/// A normal interval from a mean and its standard error, for samples so
+/// large (thousands of runs) that t and the normal agree.
+pub fn normal(value: f64, se: f64, n: usize) -> Estimate {
+    normal_at(value, se, n, LEVEL)
+}
+
+/// [`normal`] at another two-sided confidence level.
+pub fn normal_at(value: f64, se: f64, n: usize, level: f64) -> Estimate {
+    let h = z_quantile(0.5 + 0.5 * level) * se;
+    Estimate {
+        value,
+        lo: value - h,
+        hi: value + h,
+        n,
+    }
+}
+
+/// The proportion k/n with its exact (Clopper–Pearson) interval.
+pub fn proportion(k: u64, n: u64) -> Estimate {
+    let alpha = 1.0 - LEVEL;
+    let (kf, nf) = (k as f64, n as f64);
+    if n == 0 {
+        return Estimate {
+            value: f64::NAN,
+            lo: 0.0,
+            hi: 1.0,
+            n: 0,
+        };
+    }
+    let lo = if k == 0 {
+        0.0
+    } else {
+        beta_quantile(kf, nf - kf + 1.0, alpha / 2.0)
+    };
+    let hi = if k == n {
+        1.0
+    } else {
+        beta_quantile(kf + 1.0, nf - kf, 1.0 - alpha / 2.0)
+    };
+    Estimate {
+        value: kf / nf,
+        lo,
+        hi,
+        n: n as usize,
+    }
+}
+
+/// The q-quantile of Beta(a, b), by bisection on its CDF: statrs's own
+/// inverse does not finish when b is in the millions (a proportion of
+/// millions of samples), while its CDF takes microseconds. Bisection on
+/// [0, 1] runs to the resolution of an f64, so tiny quantiles keep their
+/// relative precision.
+fn beta_quantile(a: f64, b: f64, q: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for _ in 0..1100 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if statrs::function::beta::beta_reg(a, b, mid) < q {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Percentile bootstrap over independent runs. `sizes` are the numbers of
+/// runs of each group; `stat` gets, per group, the indices of one resample
+/// (the identity for the estimate itself) and returns the statistic. Each
+/// group is resampled on its own, with replacement; the generator is seeded
+/// by `seed`, so the interval is the same on every machine. Resamples whose
+/// statistic is not finite are left out.
+pub fn bootstrap(sizes: &[usize], seed: u64, stat: impl Fn(&[&[usize]]) -> f64) -> Estimate {
+    bootstrap_at(sizes, seed, LEVEL, stat)
+}
+
+/// [`bootstrap`] at another two-sided confidence level.
+pub fn bootstrap_at(
+    sizes: &[usize],
+    seed: u64,
+    level: f64,
+    stat: impl Fn(&[&[usize]]) -> f64,
+) -> Estimate {
+    let identity: Vec<Vec<usize>> = sizes.iter().map(|&n| (0..n).collect()).collect();
+    let refs: Vec<&[usize]> = identity.iter().map(|v| v.as_slice()).collect();
+    let value = stat(&refs);
+    let n = sizes.iter().copied().min().unwrap_or(0);
+    let mut rng = stream(seed, 0xb007);
+    let mut picks: Vec<Vec<usize>> = sizes.iter().map(|&n| vec![0; n]).collect();
+    let mut values = Vec::with_capacity(BOOTSTRAP_RESAMPLES);
+    for _ in 0..BOOTSTRAP_RESAMPLES {
+        for (p, &m) in picks.iter_mut().zip(sizes) {
+            for slot in p.iter_mut() {
+                *slot = ((uniform(&mut rng) * m as f64) as usize).min(m.saturating_sub(1));
+            }
+        }
+        let refs: Vec<&[usize]> = picks.iter().map(|v| v.as_slice()).collect();
+        let v = stat(&refs);
+        if v.is_finite() {
+            values.push(v);
+        }
+    }
+    if values.len() < BOOTSTRAP_RESAMPLES / 2 || n < 2 {
+        return Estimate {
+            value,
+            lo: f64::NEG_INFINITY,
+            hi: f64::INFINITY,
+            n,
+        };
+    }
+    values.sort_by(f64::total_cmp);
+    let q = |p: f64| {
+        let i = (p * (values.len() - 1) as f64).round() as usize;
+        values[i.min(values.len() - 1)]
+    };
+    let alpha = 1.0 - level;
+    Estimate {
+        value,
+        lo: q(alpha / 2.0),
+        hi: q(1.0 - alpha / 2.0),
+        n,
+    }
+}
+
+/// mean(a) / mean(b) with a bootstrap interval.
+pub fn ratio_of_means(a: &[f64], b: &[f64], seed: u64) -> Estimate {
+    bootstrap(&[a.len(), b.len()], seed, |ix| {
+        let ma = ix[0].iter().map(|&i| a[i]).sum::<f64>() / ix[0].len() as f64;
+        let mb = ix[1].iter().map(|&i| b[i]).sum::<f64>() / ix[1].len() as f64;
+        ma / mb
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn t_and_normal_quantiles_match_tables() {
+        assert!((t_quantile(0.975, 3.0) - 3.182_446).abs() < 1e-5);
+        assert!((t_quantile(0.975, 1e9) - 1.959_964).abs() < 1e-5);
+        assert!((z_quantile(0.995) - 2.575_829).abs() < 1e-5);
+        assert!((z_quantile(1.0 - 0.05 / 40.0) - 3.023_341).abs() < 1e-5);
+    }
+
+    #[test]
+    fn small_samples_get_wide_intervals() {
+        // Four runs: t with 3 dof is 3.18, not the normal's 1.96.
+        let e = mean(&[1.0, 2.0, 3.0, 4.0]);
+        let se = (super::super::variance(&[1.0, 2.0, 3.0, 4.0]) / 4.0f64).sqrt();
+        assert!((e.half_width() - 3.182_446 * se).abs() < 1e-5);
+        assert!(mean(&[1.0]).lo.is_infinite());
+    }
+
+    #[test]
+    fn clopper_pearson_covers_and_is_exact_at_the_ends() {
+        let e = proportion(0, 10);
+        assert_eq!(e.lo, 0.0);
+        assert!((e.hi - 0.308_5).abs() < 1e-3, "{}", e.hi);
+        let e = proportion(5, 10);
+        assert!((e.lo - 0.187_1).abs() < 1e-3 && (e.hi - 0.812_9).abs() < 1e-3);
+        assert_eq!(proportion(10, 10).hi, 1.0);
+        // Millions of samples (a V_c of 1e-5 from 24 million paths; statrs's
+        // inverse beta did not return from this in minutes): next to the
+        // normal interval there.
+        let e = proportion(240, 24_000_000);
+        let se = (1e-5 * (1.0 - 1e-5) / 24e6f64).sqrt();
+        assert!((e.lo - (1e-5 - 1.96 * se)).abs() < 0.1 * se, "{e:?}");
+        assert!((e.hi - (1e-5 + 1.96 * se)).abs() < 0.3 * se, "{e:?}");
+        let e = proportion(16_500_000, 20_000_000);
+        let se = (0.825f64 * 0.175 / 20e6).sqrt();
+        assert!((e.hi - e.lo - 2.0 * 1.96 * se).abs() < 0.01 * se, "{e:?}");
+    }
+
+    #[test]
+    fn intervals_cover_at_their_level() {
+        // 1000 experiments of 8 normal-ish runs each: the t interval of the
+        // mean covers the truth about 95% of the time, the normal one (1.96)
+        // less often; the bootstrap of the mean is close to the t one.
+        let (mut t_cover, mut z_cover) = (0, 0);
+        let mut rng = crate::rng::stream(5, 0);
+        for _ in 0..1000 {
+            let v: Vec<f64> = (0..8)
+                .map(|_| (0..12).map(|_| uniform(&mut rng)).sum::<f64>() - 6.0)
+                .collect();
+            let e = mean(&v);
+            t_cover += (e.lo <= 0.0 && 0.0 <= e.hi) as u32;
+            let se = e.half_width() / t_quantile(0.975, 7.0);
+            z_cover += (super::super::mean(&v).abs() <= 1.96 * se) as u32;
+        }
+        assert!((930..=970).contains(&t_cover), "t covers {t_cover}/1000");
+        assert!(z_cover < t_cover - 10, "normal covers {z_cover}/1000");
+    }
+
+    #[test]
+    fn bootstrap_is_seeded_and_sensible() {
+        let a: Vec<f64> = (0..50).map(|i| 1.0 + (i % 7) as f64).collect();
+        let b: Vec<f64> = (0..50).map(|i| 2.0 + (i % 5) as f64).collect();
+        let r1 = ratio_of_means(&a, &b, 1);
+        assert_eq!(r1, ratio_of_means(&a, &b, 1));
+        assert!(r1.lo < r1.value && r1.value < r1.hi);
+        let m = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        assert_eq!(r1.value, m(&a) / m(&b));
+        let d = difference(&a, &b);
+        // 3.94 against 4.0 is within noise: the interval straddles 0.
+        assert!(d.lo < d.value && d.value < d.hi && d.lo < 0.0 && d.hi > 0.0);
+    }
+}
