@@ -353,7 +353,7 @@ impl Experiment for StartupBias {
             .fold(0.0f64, f64::max);
         claims.push(Claim::all(
             format!(
-                "Strategies 3 and 4 are unbiased at every chain length (slides 36–37): every interval of the relative bias covers 0 and lies within ±{delta}"
+                "Strategies 3 and 4 are unbiased at every chain length (slides 36–37): every interval of the relative bias lies within ±{delta}"
             ),
             cells.iter().map(|c| rel_bias(c, truth, level).equals(0.0, delta)).collect(),
             format!(

@@ -178,22 +178,21 @@ impl Estimate {
     }
 
     /// The claim "this is `target`" (an unbiased estimator, a known
-    /// probability): it fails when the interval excludes `target`, holds when
-    /// the interval covers it and lies within `target ± tolerance` (so the
-    /// claim is decided to that precision), and is unresolved otherwise.
+    /// probability), decided to `tolerance`: it holds when the interval lies
+    /// within `target ± tolerance`, fails when it lies wholly outside, and is
+    /// unresolved otherwise (an equivalence test).
     ///
+    /// Failing as soon as the interval misses `target` exactly would fail a
+    /// true claim in one seed of twenty, and flip with the seed; a bias
+    /// smaller than the tolerance is below what the claim states anyway.
     /// An unresolved equality is settled once the interval is narrower than
     /// the tolerance: the estimate of an unbiased quantity drifts towards its
     /// target as replicates grow, so "if the estimate stays" would mislead.
     pub fn equals(self, target: f64, tolerance: f64) -> Test {
-        let covers = self.lo <= target && target <= self.hi;
         let mut t = Test::of(
             self,
             Threshold::Within(target - tolerance, target + tolerance),
         );
-        if !covers {
-            t.status = Status::Fails;
-        }
         t.decisive = Some(tolerance);
         t
     }
@@ -365,7 +364,9 @@ mod tests {
     #[test]
     fn equality_and_difference_with_a_tolerance() {
         assert_eq!(e(0.01, -0.02, 0.04).equals(0.0, 0.05).status, Status::Holds);
-        assert_eq!(e(0.1, 0.05, 0.15).equals(0.0, 0.05).status, Status::Fails);
+        assert_eq!(e(0.1, 0.06, 0.15).equals(0.0, 0.05).status, Status::Fails);
+        // Missing the target by less than the tolerance is not a failure.
+        assert_eq!(e(0.03, 0.01, 0.04).equals(0.0, 0.05).status, Status::Holds);
         assert_eq!(
             e(0.01, -0.2, 0.2).equals(0.0, 0.05).status,
             Status::Unresolved

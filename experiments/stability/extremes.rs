@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use metro::engine::Mutation;
+use metro::engine::{Mutation, acceptance_general};
 use metro::error::Result;
 use metro::experiment::Ctx;
 use metro::mutations::{Step1D, WrapWalk, wrap01};
@@ -27,7 +27,10 @@ pub struct Draws {
     pub off_fixed: u64,
     /// χ² p-value of log r against uniform (None for a fixed size).
     pub p_log_uniform: Option<f64>,
-    pub density_finite: bool,
+    /// ln T at both ends of the range gives a usable acceptance: finite
+    /// densities for a range, the same point mass (+∞) both ways for a
+    /// fixed size, and a = 1 between equal f either way.
+    pub density_sane: bool,
 }
 
 /// How wrap-around fared on inputs built to hit 1.0.
@@ -66,14 +69,22 @@ fn draws(m: &Step1D, rmin: f64, rmax: f64, n: u64, seed: u64) -> Draws {
     }
     let p_log_uniform =
         (rmin < rmax).then(|| chi_square(&counts, &vec![1.0 / decades as f64; decades]).p_value);
-    // ln T at both ends of the range, and the extreme ξ of both ends.
+    // ln T at both ends of the range, and the extreme ξ of both ends. A
+    // fixed size is a point mass: +∞ both ways, which the acceptance must
+    // read as a ratio of 1, not as ∞ − ∞.
     let xi_max = ((1u64 << 53) - 1) as f64 / (1u64 << 53) as f64;
-    let mut density_finite = true;
+    let mut density_sane = true;
     if let Step1D::Exp(e) = *m {
         for r in [e.radius(0.0), e.radius(xi_max)] {
             r_min = r_min.min(r);
             r_max = r_max.max(r);
-            density_finite &= m.ln_density(&0.0, &r).is_finite();
+            let (forward, reverse) = (m.ln_density(&0.0, &r), m.ln_density(&r, &0.0));
+            let kind_ok = if rmin < rmax {
+                forward.is_finite() && reverse.is_finite()
+            } else {
+                forward == f64::INFINITY && reverse == f64::INFINITY
+            };
+            density_sane &= kind_ok && acceptance_general(1.0, 1.0, forward, reverse) == 1.0;
         }
     }
     Draws {
@@ -84,7 +95,7 @@ fn draws(m: &Step1D, rmin: f64, rmax: f64, n: u64, seed: u64) -> Draws {
         nan,
         off_fixed,
         p_log_uniform,
-        density_finite,
+        density_sane,
     }
 }
 
@@ -203,19 +214,19 @@ pub fn rows(p: &Params, m: &Measured) -> Vec<Row> {
         let sane = d.nan == 0
             && d.r_min >= d.rmin * (1.0 - 1e-12)
             && d.r_max <= d.rmax
-            && d.density_finite
+            && d.density_sane
             && mix.nonfinite == 0;
         rows.push(Row {
             group: "mutation extremes",
             case: label(d, p),
-            expected: format!("{expected}; no NaN; ln T finite; f1 histogram of the mix with it: L1 below {}", num(p.l1_limit)),
+            expected: format!("{expected}; no NaN; ln T usable (finite over a range, the same point mass both ways for a fixed size: a = 1 between equal f); f1 histogram of the mix with it: L1 below {}", num(p.l1_limit)),
             measured: format!(
-                "r in [{}, {}] over {} proposals from x = 0; {shape}; NaN {}; ln T finite: {}; f1 mix L1 {}",
+                "r in [{}, {}] over {} proposals from x = 0; {shape}; NaN {}; ln T usable: {}; f1 mix L1 {}",
                 sci(d.r_min),
                 sci(d.r_max),
                 p.extreme_proposals,
                 d.nan,
-                d.density_finite,
+                d.density_sane,
                 l1.show()
             ),
             tests: vec![Test::fact(shape_ok && sane, 1), l1.below(p.l1_limit)],
