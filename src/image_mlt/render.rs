@@ -6,40 +6,17 @@ use serde::Serialize;
 use std::time::Instant;
 
 use crate::curve::{ErrorPoint, since};
-use crate::engine::{Acceptance, Chain, Mutation, Recorder};
+use crate::engine::{Acceptance, Chain, Mutation};
 use crate::error::{Error, Result};
-use crate::render::splatting::{Splatter, run_to_marks};
-use crate::render::{Film, Filter, Scene, luminance, render_stratified};
+use crate::render::splatting::run_to_marks;
+use crate::render::{Film, Filter, Scene, render_stratified};
 use crate::rng::{derive_seed, stream};
 
 use super::mutation::Traced;
 use super::startup::StartUp;
-use super::state::{Luminance, Shaded, Uvt};
+use super::state::{Luminance, Uvt};
 
-/// Expected values splatted with the pixel filter: `w · h_j(u, v) · L / Y`
-/// (the film is scaled by `b / N` at the end).
-#[derive(Clone, Debug)]
-pub struct Splat {
-    pub film: Film,
-}
-
-impl Splatter for Splat {
-    fn film(&self) -> &Film {
-        &self.film
-    }
-}
-
-impl Recorder<Shaded> for Splat {
-    #[inline(always)]
-    fn record(&mut self, s: &Shaded, w: f64) {
-        let y = luminance(s.l);
-        // w = 0 for rejected proposals (outside Ω among them); Y = 0 only for
-        // a start where every candidate was black (then b̂ = 0 anyway).
-        if w > 0.0 && y > 0.0 {
-            self.film.splat(s.x.u, s.x.v, s.l, w / y);
-        }
-    }
-}
+pub use crate::render::splatting::Splat;
 
 /// How [`render_metropolis`] runs.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

@@ -3,6 +3,7 @@
 
 use crate::engine::Target;
 use crate::render::scene::Rgb;
+use crate::render::splatting::Splattable;
 use crate::render::{Scene, luminance};
 
 /// A film sample: `u ∈ [0, W]`, `v ∈ [0, H]` in pixels, shutter time `t ∈ [0, 1]`.
@@ -19,6 +20,22 @@ pub struct Uvt {
 pub struct Shaded {
     pub x: Uvt,
     pub l: Rgb,
+}
+
+/// Image-space MLT targets the luminance of the radiance at (u, v, t).
+impl Splattable for Shaded {
+    #[inline(always)]
+    fn film_point(&self) -> (f64, f64) {
+        (self.x.u, self.x.v)
+    }
+    #[inline(always)]
+    fn radiance(&self) -> Rgb {
+        self.l
+    }
+    #[inline(always)]
+    fn target_value(&self) -> f64 {
+        luminance(self.l)
+    }
 }
 
 impl Shaded {

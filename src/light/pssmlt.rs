@@ -22,11 +22,13 @@ use serde::Serialize;
 use std::time::Instant;
 
 use crate::curve::{ErrorPoint, since};
-use crate::engine::{Acceptance, Chain, Mutation, Proposal, Recorder, Target};
+use crate::engine::{Acceptance, Chain, Mutation, Proposal, Target};
 use crate::error::{Error, Result, ensure};
 use crate::photon::tracer::{Fresh, Lazy};
 use crate::render::geometry::Vec3;
-use crate::render::splatting::{Splatter, run_to_marks};
+use crate::render::scene::Rgb;
+pub use crate::render::splatting::Splat;
+use crate::render::splatting::{Splattable, run_to_marks};
 use crate::render::{Film, Filter};
 use crate::rng::{Rng, derive_seed, stream, uniform};
 
@@ -171,27 +173,19 @@ impl<M: Mutation<Vec<f64>>> Mutation<PathSample> for Traced<'_, M> {
     }
 }
 
-/// Expected values splatted with the pixel filter: `w · h_j · F / I` (the
-/// film is scaled by `b̂ / N` at the end).
-#[derive(Clone, Debug)]
-pub struct Splat {
-    pub film: Film,
-}
-
-impl Splatter for Splat {
-    fn film(&self) -> &Film {
-        &self.film
-    }
-}
-
-impl Recorder<PathSample> for Splat {
+/// PSSMLT targets `I(u) = Y(F(u))`, splatted where the path's film point lands.
+impl Splattable for PathSample {
     #[inline(always)]
-    fn record(&mut self, s: &PathSample, w: f64) {
-        // w = 0 for rejected proposals; I = 0 only for a start where every
-        // bootstrap path was black (then b̂ = 0 anyway).
-        if w > 0.0 && s.y > 0.0 {
-            self.film.splat(s.film.0, s.film.1, s.l.to_array(), w / s.y);
-        }
+    fn film_point(&self) -> (f64, f64) {
+        self.film
+    }
+    #[inline(always)]
+    fn radiance(&self) -> Rgb {
+        self.l.to_array()
+    }
+    #[inline(always)]
+    fn target_value(&self) -> f64 {
+        self.y
     }
 }
 

@@ -11,10 +11,36 @@ use crate::curve::{ErrorPoint, Seconds, since};
 use crate::engine::{Acceptance, Chain, InvalidTarget, Mutation, Recorder, Target};
 
 use super::Film;
+use super::scene::Rgb;
 
-/// A recorder that splats into a film.
-pub trait Splatter {
-    fn film(&self) -> &Film;
+/// A state the chains splat: where it lands on the film, what it carries,
+/// and the value `I` of the target the chain samples it from.
+pub trait Splattable {
+    /// The film point, in pixels.
+    fn film_point(&self) -> (f64, f64);
+    fn radiance(&self) -> Rgb;
+    /// `I(x)`, the luminance the chain targets.
+    fn target_value(&self) -> f64;
+}
+
+/// Expected values splatted with the pixel filter: `w · h_j · L / I` (the
+/// film is scaled by `b̂ / N` at the end, by [`run_to_marks`]).
+#[derive(Clone, Debug)]
+pub struct Splat {
+    pub film: Film,
+}
+
+impl<S: Splattable> Recorder<S> for Splat {
+    #[inline(always)]
+    fn record(&mut self, s: &S, w: f64) {
+        let i = s.target_value();
+        // w = 0 for rejected proposals (outside Ω among them); I = 0 only for
+        // a start where every candidate was black (then b̂ = 0 anyway).
+        if w > 0.0 && i > 0.0 {
+            let (u, v) = s.film_point();
+            self.film.splat(u, v, s.radiance(), w / i);
+        }
+    }
 }
 
 /// What the chains made.
@@ -36,8 +62,8 @@ pub struct Splatted<R> {
 /// down to a whole number of steps per chain), the `start_samples` drawn
 /// before them included; at each, sums the films, scales them by
 /// `b / steps` (the Metropolis estimate's normalisation) and `measure`s it.
-pub fn run_to_marks<S, T, M, P, R>(
-    chains: &mut [(Chain<'_, S, T, M>, P)],
+pub fn run_to_marks<S, T, M, R>(
+    chains: &mut [(Chain<'_, S, T, M>, Splat)],
     (start_samples, b): (u64, f64),
     shape: &Film,
     marks: &[u64],
@@ -45,10 +71,9 @@ pub fn run_to_marks<S, T, M, P, R>(
     mut measure: impl FnMut(&Film) -> R,
 ) -> Result<Splatted<R>, InvalidTarget>
 where
-    S: Clone + Debug + Send,
+    S: Splattable + Clone + Debug + Send,
     T: Target<S> + Sync + ?Sized,
     M: Mutation<S> + Send,
-    P: Recorder<S> + Splatter + Send,
 {
     let k = chains.len().max(1) as u64;
     let blank = || Film::new(shape.width(), shape.height(), shape.filter());
@@ -64,7 +89,7 @@ where
         let steps = per_chain * k;
         film = blank();
         for (_, splat) in chains.iter() {
-            film.add_film(splat.film());
+            film.add_film(&splat.film);
         }
         if steps > 0 {
             film.scale(b / steps as f64);
