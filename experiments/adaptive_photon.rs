@@ -1369,8 +1369,8 @@ fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report) -> 
          θ ← θ + (A − target)/i from θ = 1. \n\n\
          **Error** is the relative RMSE of the luminance at the measurement points (RMSE / mean radiance) \
          against the reference; curves are its root mean square over {runs} independent runs per method, \
-         with 95% bands. **Run time** is the wall-clock time of one run (single thread, two runs at a time on \
-         the 2-core machine, the chain's start search included; all methods' runs are interleaved so that \
+         with 95% bands. **Run time** is the wall-clock time of one run (single thread, as many runs at a time as \
+         the run has threads, the chain's start search included; all methods' runs are interleaved so that \
          they share the machine's load). **Efficiency** is 1/(MSE·t) fitted over the last decade of each \
          curve; the **speed-up** of A over B is their efficiency ratio, with a bootstrap interval over runs — \
          \"k× sooner\" and \"better at equal time\" mean only this. \n\n\

@@ -564,7 +564,7 @@ impl Experiment for ExponentialMutation {
              Exponential mutation: (du, dv) = r(sin θ, cos θ), r = rmax·e^(−ln(rmax/rmin)ξ), θ = 2πξ', \
              dt = ±tmax·e^(−ln(tmax/tmin)ξ''), all symmetric; proposals leaving Ω are rejected (L = 0 there). \
              Images at the film's native size, exposure {ex}; error maps |Y − Y_ref| from 0 (black) to ≥ {emax} \
-             (pale yellow). Run times on this shared 2-core machine vary from run to run.",
+             (pale yellow). Run times on a shared machine vary from run to run.",
             w = s.width,
             h = s.height,
             rs = s.reference_spp,

@@ -1034,8 +1034,8 @@ impl Experiment for MotionBlur {
              independent seeds; tables show mean ± 95% (Student's t over seeds), MSE ratios are ratios of \
              geometric means with Welch's t interval on ln MSE, equal-time verdicts use the efficiency \
              1/(MSE·t) fitted over the last decade of each curve (bootstrap over seeds). Run time is \
-             wall-clock on {threads} threads per render (the reference excluded); timings on this shared \
-             2-core machine vary from run to run. Images: exposure {ex} (radiance × {ex}, clamped, sRGB), \
+             wall-clock on {threads} threads per render (the reference excluded); timings on a shared \
+             machine vary from run to run. Images: exposure {ex} (radiance × {ex}, clamped, sRGB), \
              {ex2} for the dim views; error maps show |Y − Y_ref| from 0 (black) to ≥ {emax} (pale yellow); \
              all at the film's native size, zooms marked as such. The measured images are beside this page \
              as lossless EXR.",

@@ -297,29 +297,6 @@ pub fn slope(points: &[(f64, f64)]) -> f64 {
     sxy / sxx
 }
 
-/// The value of a positive curve `(x, y)` at `x` by linear interpolation in
-/// log-log between its points; None outside the measured range.
-pub fn at_loglog(curve: &[(f64, f64)], x: f64) -> Option<f64> {
-    let first = curve.first()?;
-    if x < first.0 || !x.is_finite() {
-        return None;
-    }
-    if x == first.0 {
-        return Some(first.1);
-    }
-    for w in curve.windows(2) {
-        let ((x0, y0), (x1, y1)) = (w[0], w[1]);
-        if x >= x0 && x <= x1 {
-            if x1 <= x0 || y0 <= 0.0 || y1 <= 0.0 || x0 <= 0.0 {
-                return Some(y1);
-            }
-            let s = (x.ln() - x0.ln()) / (x1.ln() - x0.ln());
-            return Some((y0.ln() + s * (y1.ln() - y0.ln())).exp());
-        }
-    }
-    None
-}
-
 /// `(seconds, mean error)` of a mean curve, for plots and series.
 pub fn vs_time(curve: &[CurvePoint]) -> Vec<(f64, f64)> {
     curve.iter().map(|p| (p.seconds.0, p.error.value)).collect()
@@ -343,14 +320,6 @@ mod tests {
         assert_eq!(c.first(), Some(&100));
         assert_eq!(c.last(), Some(&100_000));
         assert_eq!(c.len(), 10);
-    }
-
-    #[test]
-    fn at_loglog_interpolates() {
-        let c = [(1.0, 1.0), (100.0, 0.01)];
-        assert!((at_loglog(&c, 10.0).unwrap() - 0.1).abs() < 1e-12);
-        assert_eq!(at_loglog(&c, 0.5), None);
-        assert_eq!(at_loglog(&c, 200.0), None);
     }
 
     /// Runs whose squared error is c/t exactly (t = steps · cost), times a

@@ -640,14 +640,13 @@ fn summary(args: &SampleArgs, r: &SampleResult, labels: &[String], elapsed: f64)
             let _ = writeln!(s, "  ESS: {}", q.ess.show());
             let _ = writeln!(s, "  R̂: {}{}", q.rhat.show(), rhat_flag(q.rhat.value));
             let _ = writeln!(s, "  acceptance: {}", q.acceptance_rate.show());
-            for (k, l) in labels.iter().enumerate() {
+            for l in labels {
                 let e = interval::mean(
                     &r.repeats
                         .iter()
                         .map(|o| o.acceptance_by_mutation.get(l).copied().unwrap_or(f64::NAN))
                         .collect::<Vec<_>>(),
                 );
-                let _ = k;
                 let _ = writeln!(s, "  acceptance of {l}: {}", e.show());
             }
             if r.modes.len() > 1 {

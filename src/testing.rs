@@ -12,8 +12,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::{Chain, InvalidTarget, Mutation, run_parallel};
+use crate::engine::{Chain, InvalidTarget, Mutation, Recorder, run_parallel};
 use crate::oned::Interval;
+use crate::render::splatting::{Splat, Splattable};
 use crate::rng::uniform;
 use crate::stats::{ChiSquare, Histogram, chi_square, l1_error, reference_masses};
 
@@ -78,10 +79,11 @@ where
     }
     let edges = h.edges();
     let reference = reference_masses(f, &edges);
+    let masses = h.masses();
     Ok(Gof {
         chi_square: chi_square(&h.weights(), &reference),
-        l1: l1_error(&h.masses(), &reference),
-        masses: h.masses(),
+        l1: l1_error(&masses, &reference),
+        masses,
         reference,
         edges,
         acceptance: acc.rate(),
@@ -181,6 +183,34 @@ pub fn proposals_fit_density(
     let inside: f64 = p.iter().sum();
     p.push((1.0 - inside).max(0.0));
     chi_square(&counts, &p)
+}
+
+/// A deliberately broken recorder, for tests that show an image estimator
+/// rejects it: slide 15's expected values with the current state's `1 − a`
+/// record dropped, so only proposals are splatted.
+pub struct ProposalsOnly {
+    pub inner: Splat,
+    first: bool,
+}
+
+impl ProposalsOnly {
+    pub fn new(inner: Splat) -> ProposalsOnly {
+        ProposalsOnly { inner, first: true }
+    }
+}
+
+impl<S: Splattable> Recorder<S> for ProposalsOnly {
+    fn record(&mut self, s: &S, w: f64) {
+        // The engine records the current state first, then the proposal.
+        if self.first {
+            self.first = false;
+        } else {
+            self.inner.record(s, w);
+        }
+    }
+    fn end_step(&mut self, _: &S) {
+        self.first = true;
+    }
 }
 
 #[cfg(test)]

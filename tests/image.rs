@@ -15,28 +15,9 @@ use metro::render::{Film, Filter, Scene, render_stratified};
 use metro::rng::stream;
 use metro::rng::{Rng, uniform};
 use metro::stats::chi_square;
+use metro::testing::ProposalsOnly;
 
 const FILTER: Filter = Filter::Tent { radius: 1.0 };
-
-/// The expected-values splat with the current state's `1 − a` record
-/// dropped: only proposals are splatted (a broken recorder).
-struct ProposalsOnly {
-    inner: Splat,
-    first: bool,
-}
-
-impl Recorder<Shaded> for ProposalsOnly {
-    fn record(&mut self, s: &Shaded, w: f64) {
-        if self.first {
-            self.first = false;
-        } else {
-            self.inner.record(s, w);
-        }
-    }
-    fn end_step(&mut self, _: &Shaded) {
-        self.first = true;
-    }
-}
 
 /// Metropolis image of `scene` from the public pieces: `chains` chains of
 /// `steps` each, start-up with `startup_spp`, film scaled by `b_factor · b̂ / N`.
@@ -60,10 +41,7 @@ fn mlt_image(
             film: Film::new(scene.width(), scene.height(), FILTER),
         };
         let film = if proposals_only {
-            let mut r = ProposalsOnly {
-                inner: splat,
-                first: true,
-            };
+            let mut r = ProposalsOnly::new(splat);
             chain.run(steps, &mut r).unwrap();
             r.inner.film
         } else {

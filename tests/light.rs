@@ -9,12 +9,13 @@
 use std::sync::OnceLock;
 use std::time::Instant;
 
-use metro::engine::{Chain, Mutation, Recorder, Target};
+use metro::engine::{Chain, Mutation, Target};
 use metro::light::pssmlt::{S1, S2};
 use metro::light::*;
 use metro::render::{Film, Filter};
 use metro::rng::{stream, uniform};
 use metro::stats::chi_square;
+use metro::testing::ProposalsOnly;
 
 const FILTER: Filter = Filter::Tent { radius: 1.0 };
 /// Relative MSE a correct estimate of the tiny scene stays under (they
@@ -28,26 +29,6 @@ const BROKEN: f64 = 3.0 * BOUND;
 fn reference() -> &'static Film {
     static REF: OnceLock<Film> = OnceLock::new();
     REF.get_or_init(|| render_pt(&LightScene::tiny(), Lighting::NextEvent, 4096, FILTER, 5))
-}
-
-/// The expected-values splat with the current state's `1 − a` record
-/// dropped: only proposals are splatted (a broken recorder).
-struct ProposalsOnly {
-    inner: Splat,
-    first: bool,
-}
-
-impl Recorder<PathSample> for ProposalsOnly {
-    fn record(&mut self, s: &PathSample, w: f64) {
-        if self.first {
-            self.first = false;
-        } else {
-            self.inner.record(s, w);
-        }
-    }
-    fn end_step(&mut self, _: &PathSample) {
-        self.first = true;
-    }
 }
 
 /// A target that accepts every proposal: large steps treated as if they
@@ -85,10 +66,7 @@ fn pssmlt_films<T: Target<PathSample> + Sync>(
         let mut chain = Chain::new(target, traced, x0, rng).unwrap();
         let mut rec = (
             Splat { film: blank() },
-            ProposalsOnly {
-                inner: Splat { film: blank() },
-                first: true,
-            },
+            ProposalsOnly::new(Splat { film: blank() }),
         );
         chain.run(steps, &mut rec).unwrap();
         good.add_film(&rec.0.film);
@@ -129,14 +107,9 @@ fn large_steps_alone_are_independent_path_tracing_and_accepting_all_is_not() {
     let large = Kelemen::new(S1, S2, 1.0).unwrap();
     let (_, film, _) = pssmlt_films(&scene, &PathLuminance, large, 16, 40_000);
     let good = film.relative_mse(reference);
-    // The same number of independent camera paths, path traced.
-    let pt = render_pt(&scene, Lighting::NextEvent, 16 * 40_000 / 192, FILTER, 8);
-    let pt = pt.relative_mse(reference);
     let (_, all, _) = pssmlt_films(&scene, &AcceptAll, large, 4, 40_000);
     let all = all.relative_mse(reference);
-    // Path tracing of as many paths is far better: it is stratified and
-    // has no b̂ (whose error from 20 000 bootstrap paths dominates here).
-    println!("relative MSE: large steps {good}, path tracing {pt}, accept all {all}");
+    println!("relative MSE: large steps {good}, accept all {all}");
     assert!(good < BOUND, "large steps alone: relative MSE {good}");
     assert!(all > BROKEN, "accepting every large step: {all}");
 }

@@ -4,11 +4,10 @@
 
 use std::path::Path;
 
-use metro::artefact::Image;
 use metro::error::{Error, Result};
 use metro::image_mlt::{MotionField, Mover};
-use metro::render::{Film, Filter, Scene};
-use metro::report::{num, pm};
+use metro::render::{Film, Scene};
+use metro::report::pm;
 use metro::stats::interval;
 
 /// A rectangle of pixels: left, top, width, height.
@@ -18,11 +17,6 @@ fn written<E: std::fmt::Display>(stem: &str, r: std::result::Result<(), E>) -> R
     let file = format!("{stem}.png");
     r.map_err(|e| Error::failed(format!("writing {file}: {e}")))?;
     Ok(file)
-}
-
-/// The measured image as a film (for the tone map and error maps).
-pub fn film(img: &Image, filter: Filter) -> Film {
-    img.to_film(filter)
 }
 
 /// Tone-mapped PNG at native size.
@@ -122,15 +116,4 @@ pub fn mean_cell(values: &[f64]) -> String {
     }
     let e = interval::mean(values);
     pm(e.value, e.half_width())
-}
-
-/// The same, for values shown ×`k` (percentages).
-pub fn scaled_cell(values: &[f64], k: f64) -> String {
-    let v: Vec<f64> = values.iter().map(|x| x * k).collect();
-    mean_cell(&v)
-}
-
-/// A number or "—".
-pub fn opt(x: Option<f64>) -> String {
-    x.map_or("—".into(), num)
 }

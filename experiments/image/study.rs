@@ -320,11 +320,6 @@ impl ImageStudy {
             image: image.map(|n| Image::from_film(n, &film)),
         }
     }
-
-    /// Mean luminance of the reference (for the image total's check).
-    pub fn reference_mean(&self) -> f64 {
-        self.reference.mean_luminance()
-    }
 }
 
 /// Mean luminance of an image.

@@ -106,7 +106,7 @@ pub fn page(run: &RunOf<LightTransport>, _claims: &[Claim], report: &mut Report)
          each run is measured at {cp} checkpoints, each half the work of the next; {reps} replicates \
          per method at the slide's setting, {sreps} in the sweeps, replicates of the methods \
          interleaved. Run times are the sampling's wall-clock time on {threads} threads of a shared \
-         2-core machine (medians over replicates); timing is noisy while other jobs run, which the \
+         machine (medians over replicates); timing is noisy while other jobs run, which the \
          intervals over replicates include. \"Better at equal time\" is the ratio of efficiencies \
          1/(MSE·t), each fitted over the last decade of its curve (`metro::curve::efficiency_ratio`, \
          bootstrap over replicates).\n\n\

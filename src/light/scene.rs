@@ -235,11 +235,7 @@ impl LightScene {
     /// A stable fingerprint of the scene (its `Debug` form prints every float
     /// exactly), for reference caches.
     pub fn fingerprint(&self) -> u64 {
-        format!("{self:?}")
-            .bytes()
-            .fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-                (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
-            })
+        crate::rng::fnv1a(format!("{self:?}").as_bytes())
     }
 }
 

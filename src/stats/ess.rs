@@ -42,8 +42,7 @@ impl Trace {
 
     /// Effective sample size of the whole chain the trace was thinned from.
     pub fn ess(&self) -> f64 {
-        let (_, tau) = integrated_autocorrelation(&self.values);
-        self.values.len() as f64 / tau
+        ess(&self.values)
     }
 }
 
