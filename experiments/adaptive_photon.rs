@@ -24,7 +24,9 @@
 use serde::{Deserialize, Serialize};
 
 use metro::artefact::Image;
-use metro::curve::{Runs, Seconds, checkpoints, efficiency_ratio, slope, vs_time};
+use metro::curve::{
+    Runs, Seconds, checkpoints, efficiency_ratio, efficiency_ratio_at, off_regime, slope, vs_time,
+};
 use metro::engine::run_parallel;
 use metro::error::{Error, Result};
 use metro::experiment::{Ctx, Experiment, RunOf};
@@ -38,7 +40,7 @@ use metro::render::Filter;
 use metro::render::geometry::Vec3;
 use metro::report::{Report, num};
 use metro::rng::stream;
-use metro::stats::interval::{self, Estimate, bonferroni, difference_at, ratio_of_means};
+use metro::stats::interval::{self, Estimate, Scale, bonferroni, difference_at, ratio_of_means};
 use metro::verdict::{Claim, Status, Test};
 
 metro::params! {
@@ -729,32 +731,29 @@ struct Point {
 }
 
 fn sweep_points(run: &RunOf<AdaptivePhoton>) -> Vec<Point> {
+    sweep_points_at(run, interval::LEVEL)
+}
+
+/// [`sweep_points`] with the speed-ups' intervals at another level.
+fn sweep_points_at(run: &RunOf<AdaptivePhoton>, level: f64) -> Vec<Point> {
     run.measurements
         .sweep
         .iter()
         .map(|s| {
             let (a, u) = (s.get(ADAPTIVE), s.get(UNIFORM));
-            let tag = format!("{:?}", s.side);
             Point {
                 vc: s.vc_pooled(false),
-                speedup: efficiency_ratio(
-                    &a.runs,
-                    &u.runs,
-                    run.seed_for(&format!("speedup {tag}")),
-                ),
-                known: efficiency_ratio(
-                    a.known_vc.as_ref().expect("chain"),
-                    &u.runs,
-                    run.seed_for(&format!("speedup known {tag}")),
-                ),
+                speedup: efficiency_ratio_at(&a.runs, &u.runs, level),
+                known: efficiency_ratio_at(a.known_vc.as_ref().expect("chain"), &u.runs, level),
             }
         })
         .collect()
 }
 
 /// The slope of ln(speed-up) against ln V_c over the sweep, with a
-/// bootstrap interval that resamples every method's runs at every point.
-fn speedup_slope(run: &RunOf<AdaptivePhoton>, known: bool, seed: u64) -> Estimate {
+/// jackknife-t interval that leaves out each run of every method at every
+/// point in turn.
+fn speedup_slope(run: &RunOf<AdaptivePhoton>, known: bool) -> Estimate {
     let sweep = &run.measurements.sweep;
     let pairs: Vec<(&Runs, &Runs, f64)> = sweep
         .iter()
@@ -772,7 +771,7 @@ fn speedup_slope(run: &RunOf<AdaptivePhoton>, known: bool, seed: u64) -> Estimat
         .iter()
         .flat_map(|(a, u, _)| [a.len(), u.len()])
         .collect();
-    interval::bootstrap(&sizes, seed, |ix| {
+    interval::jackknife(&sizes, Scale::Linear, |ix| {
         let pts: Vec<(f64, f64)> = pairs
             .iter()
             .enumerate()
@@ -785,20 +784,6 @@ fn speedup_slope(run: &RunOf<AdaptivePhoton>, known: bool, seed: u64) -> Estimat
             .collect();
         slope(&pts)
     })
-}
-
-/// "Some point of the sweep is above the target": holds at the largest V_c
-/// whose whole interval is above; fails when every interval is below;
-/// otherwise unresolved at the most promising point.
-fn any_above(points: &[(f64, Estimate)], target: f64) -> (Test, Option<usize>) {
-    let tests: Vec<Test> = points.iter().map(|(_, e)| e.above(target)).collect();
-    if let Some(i) = tests.iter().position(|t| t.status == Status::Holds) {
-        return (tests[i].clone(), Some(i));
-    }
-    let best = (0..points.len())
-        .max_by(|&a, &b| points[a].1.value.total_cmp(&points[b].1.value))
-        .expect("points");
-    (tests[best].clone(), None)
 }
 
 /// Where the speed-up curve (log-log, points in sweep order) first reaches
@@ -829,59 +814,26 @@ fn crossing(
     Some((mid, early, late))
 }
 
-/// ESS/s speed-up over efficiency speed-up at one sweep point, bootstrap.
-fn ess_vs_efficiency(a: &MethodRuns, u: &MethodRuns, known: bool, seed: u64) -> Estimate {
+/// ESS/s speed-up over efficiency speed-up at one sweep point, jackknife-t
+/// (log scale) at `level`.
+fn ess_vs_efficiency(a: &MethodRuns, u: &MethodRuns, known: bool, level: f64) -> Estimate {
     let (ra, ru) = (a.ess_rate(known), u.ess_rate(false));
     let runs_a = if known {
         a.known_vc.as_ref().expect("chain")
     } else {
         &a.runs
     };
-    interval::bootstrap(&[a.runs.len(), u.runs.len()], seed, |ix| {
-        let m = |v: &[f64], ix: &[usize]| ix.iter().map(|&i| v[i]).sum::<f64>() / ix.len() as f64;
-        let ess = m(&ra, ix[0]) / m(&ru, ix[1]);
+    interval::jackknife_at(&[a.runs.len(), u.runs.len()], Scale::Log, level, |ix| {
+        let ess = interval::mean_of(&ra, ix[0]) / interval::mean_of(&ru, ix[1]);
         let eff = (runs_a.ln_efficiency(ix[0]) - u.runs.ln_efficiency(ix[1])).exp();
         ess / eff
     })
 }
 
-/// max_i eff_i / min_i eff_i over `methods`, resampling each one's runs.
-fn efficiency_spread(methods: &[&Runs], seed: u64) -> Estimate {
-    let sizes: Vec<usize> = methods.iter().map(|r| r.len()).collect();
-    interval::bootstrap(&sizes, seed, |ix| {
-        let e: Vec<f64> = methods
-            .iter()
-            .zip(ix)
-            .map(|(r, ix)| r.ln_efficiency(ix))
-            .collect();
-        let (lo, hi) = e
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-                (a.min(x), b.max(x))
-            });
-        (hi - lo).exp()
-    })
-}
-
-/// eff(`a`) / max_i eff(`others`_i), resampling every method's runs.
-fn versus_best(a: &Runs, others: &[&Runs], seed: u64) -> Estimate {
-    let mut sizes = vec![a.len()];
-    sizes.extend(others.iter().map(|r| r.len()));
-    interval::bootstrap(&sizes, seed, |ix| {
-        let best = others
-            .iter()
-            .zip(&ix[1..])
-            .map(|(r, ix)| r.ln_efficiency(ix))
-            .fold(f64::NEG_INFINITY, f64::max);
-        (a.ln_efficiency(ix[0]) - best).exp()
-    })
-}
-
 /// The run's relative difference (chain − uniform)/reference of each
-/// region's mean luminance, Welch at the Bonferroni level over regions.
-fn region_tests(s: &SceneRuns, chain_key: &str, tol: f64) -> (Vec<Test>, String) {
+/// region's mean luminance, Welch at `level`.
+fn region_tests(s: &SceneRuns, chain_key: &str, tol: f64, level: f64) -> (Vec<Test>, String) {
     let (c, u) = (s.get(chain_key), s.get(UNIFORM));
-    let level = bonferroni(s.regions.len());
     let mut tests = Vec::new();
     let mut parts = Vec::new();
     for (k, name) in s.regions.iter().enumerate() {
@@ -958,7 +910,7 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
 
     // --- Speed-up against visibility.
     for (known, what) in [(false, ""), (true, " with V_c known")] {
-        let slope_e = speedup_slope(run, known, run.seed_for(&format!("slope {known}")));
+        let slope_e = speedup_slope(run, known);
         let f: &dyn Fn(&Point) -> Estimate = if known {
             &|pt| pt.known
         } else {
@@ -986,15 +938,26 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
             )
             .timed(),
         );
-        let (test, at) = any_above(&vcs(f), target);
+        let above = |level: f64| -> Vec<Test> {
+            sweep_points_at(run, level)
+                .iter()
+                .map(|pt| f(pt).above(target))
+                .collect()
+        };
+        let strict = above(bonferroni(points.len()));
+        let at = strict.iter().position(|t| t.status == Status::Holds);
+        let largest = vcs(f)
+            .into_iter()
+            .map(|(_, e)| e)
+            .max_by(|a, b| a.value.total_cmp(&b.value));
         let cross = crossing(&points, target, f);
         let where_ = match (at, cross) {
             (Some(i), _) => format!(
-                "first wholly above {target}× at V_c = {} (Clopper–Pearson)",
+                "first wholly above {target}× at the Bonferroni level at V_c = {} (Clopper–Pearson)",
                 points[i].vc.show()
             ),
             (None, Some((mid, early, late))) => format!(
-                "the curve reaches {target}× at V_c ≈ {} (its interval's edges reach it between V_c {} and {}) but no point's interval is wholly above",
+                "the curve reaches {target}× at V_c ≈ {} (its interval's edges reach it between V_c {} and {}) but no point's Bonferroni interval is wholly above",
                 num(mid),
                 num(early),
                 if late.is_nan() {
@@ -1005,16 +968,16 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
             ),
             (None, None) => format!(
                 "not within the sweep (largest speed-up {})",
-                test.estimate.map_or(String::new(), |e| e.show())
+                largest.map_or(String::new(), |e| e.show())
             ),
         };
         claims.push(
-            Claim::new(
+            Claim::any(
                 format!(
                     "{lead}the speed-up{what} reaches {target}× somewhere in the slit family (V_c from ≈1e-2 to ≈1e-5)"
                 ),
-                test,
-                format!("{where_}; decided at the largest V_c whose interval is wholly above, else at the largest speed-up"),
+                above,
+                format!("{where_}; some point above at the Bonferroni level over the {} points holds it, every point below fails it", points.len()),
             )
             .timed(),
         );
@@ -1025,19 +988,16 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
         (false, "the method's estimate (V̂_c)"),
         (true, "the chain's average with V_c known"),
     ] {
-        let tests: Vec<Test> = m
-            .sweep
-            .iter()
-            .map(|s| {
-                ess_vs_efficiency(
-                    s.get(ADAPTIVE),
-                    s.get(UNIFORM),
-                    known,
-                    run.seed_for(&format!("ess {known} {:?}", s.side)),
-                )
-                .within(0.5, 2.0)
-            })
-            .collect();
+        let tests_at = |level: f64| -> Vec<Test> {
+            m.sweep
+                .iter()
+                .map(|s| {
+                    ess_vs_efficiency(s.get(ADAPTIVE), s.get(UNIFORM), known, level)
+                        .within(0.5, 2.0)
+                })
+                .collect()
+        };
+        let tests = tests_at(interval::LEVEL);
         let shown: Vec<String> = tests
             .iter()
             .zip(&points)
@@ -1050,11 +1010,11 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
             })
             .collect();
         claims.push(
-            Claim::all(
+            Claim::every(
                 format!(
                     "The per-point batch-means ESS per second and the measured efficiency tell the same story for {what}: at every V_c the ESS/s speed-up is within 2× of the efficiency speed-up"
                 ),
-                tests,
+                tests_at,
                 format!("(ESS/s speed-up) / (efficiency speed-up): {}", shown.join("; ")),
             )
             .timed(),
@@ -1102,12 +1062,19 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
         (ALT_TARGET, p.alt_target_acceptance),
     ] {
         let o = slit.get(key);
-        let a = interval::mean(&o.last_chain(|c| Some(c.acceptance)));
-        let recent = interval::mean(&o.last_chain(|c| c.recent_acceptance));
+        let cumulative = o.last_chain(|c| Some(c.acceptance));
+        let last = o.last_chain(|c| c.recent_acceptance);
+        let a = interval::mean(&cumulative);
+        let recent = interval::mean(&last);
         let theta = interval::mean(&o.last_chain(|c| Some(c.theta)));
-        claims.push(Claim::all(
+        claims.push(Claim::every(
             format!("On `slit` the adaptation drives the acceptance rate to its target {target}"),
-            vec![a.within(target - 0.03, target + 0.03), recent.within(target - 0.05, target + 0.05)],
+            |level| {
+                vec![
+                    interval::mean_at(&cumulative, level).equals(target, 0.03),
+                    interval::mean_at(&last, level).equals(target, 0.05),
+                ]
+            },
             format!(
                 "cumulative acceptance {}, over the last checkpoint interval {} (final θ {}); Student t over runs (one chain's accept decisions are not independent, so not Clopper–Pearson); claims ±0.03 and ±0.05",
                 a.show(),
@@ -1123,16 +1090,14 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
         .collect();
     let ada = slit.get(ADAPTIVE);
     let alt = slit.get(ALT_TARGET);
-    let effs = |pick: &dyn Fn(&MethodRuns) -> &Runs, seedl: &str| -> String {
+    let effs = |pick: &dyn Fn(&MethodRuns) -> &Runs| -> String {
         fixed
             .iter()
             .map(|r| {
                 format!(
                     "θ = {}: {}",
                     r.label.trim_start_matches("fixed θ = "),
-                    pick(r)
-                        .efficiency(run.seed_for(&format!("{seedl} {}", r.key)))
-                        .show()
+                    pick(r).efficiency().show()
                 )
             })
             .collect::<Vec<_>>()
@@ -1142,40 +1107,59 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
         let pick: &dyn Fn(&MethodRuns) -> &Runs = if kn { &known_runs } else { &own_runs };
         let lead = if kn { "Diagnostic: " } else { "" };
         let runs: Vec<&Runs> = fixed.iter().map(|r| pick(r)).collect();
-        let spread = efficiency_spread(&runs, run.seed_for(&format!("spread {kn}")));
+        // "Varies by more than 2×" is "some pair differs by more than 2×";
+        // "within 1.25× of the best" is "within 1.25× of some fixed θ".
+        let pairs: Vec<(usize, usize)> = (0..runs.len())
+            .flat_map(|i| (i + 1..runs.len()).map(move |j| (i, j)))
+            .collect();
+        let effs_now: Vec<f64> = runs.iter().map(|r| r.efficiency().value).collect();
+        let spread = effs_now.iter().copied().fold(0.0, f64::max)
+            / effs_now.iter().copied().fold(f64::INFINITY, f64::min);
         claims.push(
-            Claim::new(
+            Claim::any(
                 format!(
                     "{lead}on `slit` the choice of a fixed θ matters{what}: from θ = {} to {} the efficiency varies by more than 2×",
                     p.fixed_thetas.iter().cloned().fold(f64::INFINITY, f64::min),
                     p.fixed_thetas.iter().cloned().fold(0.0, f64::max)
                 ),
-                spread.above(2.0),
-                format!("largest / smallest efficiency {}; efficiencies 1/(rRMSE²·s): {}", spread.show(), effs(pick, &format!("eff {kn}"))),
-            )
-            .timed(),
-        );
-        let vb = versus_best(pick(ada), &runs, run.seed_for(&format!("best {kn}")));
-        claims.push(
-            Claim::new(
-                format!("{lead}on `slit` the adaptive θ needs no tuning{what}: its efficiency is within 1.25× of the best fixed θ's"),
-                vb.above(0.8),
+                |level| {
+                    pairs
+                        .iter()
+                        .map(|&(i, j)| efficiency_ratio_at(runs[i], runs[j], level).outside(0.5, 2.0))
+                        .collect()
+                },
                 format!(
-                    "adaptive / best fixed θ {}; adaptive {}",
-                    vb.show(),
-                    pick(ada).efficiency(run.seed_for(&format!("eff ada {kn}"))).show()
+                    "largest / smallest efficiency {}; the estimate is the pair of fixed θ that decides; efficiencies 1/(rRMSE²·s): {}",
+                    num(spread),
+                    effs(pick)
                 ),
             )
             .timed(),
         );
-        let r = efficiency_ratio(pick(ada), pick(alt), run.seed_for(&format!("alt {kn}")));
+        claims.push(
+            Claim::any(
+                format!("{lead}on `slit` the adaptive θ needs no tuning{what}: its efficiency is within 1.25× of the best fixed θ's"),
+                |level| {
+                    runs.iter()
+                        .map(|r| efficiency_ratio_at(pick(ada), r, level).above(0.8))
+                        .collect()
+                },
+                format!(
+                    "adaptive / the fixed θ that decides; adaptive {}",
+                    pick(ada).efficiency().show()
+                ),
+            )
+            .timed(),
+        );
+        let r = efficiency_ratio(pick(ada), pick(alt));
+        let regime = off_regime(("target", pick(ada)), ("alternative target", pick(alt)));
         claims.push(
             Claim::new(
                 format!(
                     "{lead}on `slit` target acceptance {} is more efficient than {}{what}",
                     p.target_acceptance, p.alt_target_acceptance
                 ),
-                r.above(1.0),
+                r.above(1.0).unless(regime),
                 format!(
                     "efficiency ratio target {} / target {}: {}",
                     p.target_acceptance,
@@ -1192,7 +1176,7 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
             .map(RunStats::fraction_contributing)
             .collect::<Vec<_>>()
     };
-    let frac = ratio_of_means(&fc(ada), &fc(slit.get(UNIFORM)), run.seed_for("fraction"));
+    let frac = ratio_of_means(&fc(ada), &fc(slit.get(UNIFORM)));
     claims.push(Claim::new(
         "On `slit` most of uniform tracing's paths are wasted, the chain's are not: its fraction of contributing traced paths is ≥ 10× higher",
         frac.above(10.0),
@@ -1210,15 +1194,15 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
         (&m.two_slits, ADAPTIVE),
         (&m.open, ADAPTIVE),
     ] {
-        let (tests, text) = region_tests(s, key, 0.05);
-        claims.push(Claim::all(
+        let (_, text) = region_tests(s, key, 0.05, interval::LEVEL);
+        claims.push(Claim::every(
             format!(
                 "On `{}` adaptive MCMC and uniform photon tracing agree within 5% on every surface (mean radiance per region, V̂_c included)",
                 s.name
             ),
-            tests,
+            |level| region_tests(s, key, 0.05, level).0,
             format!(
-                "(chain − uniform) / reference, Welch at the Bonferroni level over {} regions: {text}",
+                "(chain − uniform) / reference, Welch over {} regions: {text}",
                 s.regions.len()
             ),
         ));
@@ -1235,9 +1219,14 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
     };
     let (re, nore) = (two.get(ADAPTIVE), two.get(NO_RE));
     let (d_re, d_no) = (interval::mean(&dev(re)), interval::mean(&dev(nore)));
-    claims.push(Claim::all(
+    claims.push(Claim::every(
         "Without replica exchange the `two-slits` estimate is biased: each chain stays with the light it started from",
-        vec![d_no.above(0.2), d_re.below(0.1)],
+        |level| {
+            vec![
+                interval::mean_at(&dev(nore), level).above(0.2),
+                interval::mean_at(&dev(re), level).below(0.1),
+            ]
+        },
         format!(
             "share of iterations on light 0: reference {}; mean |deviation| without replica exchange {}, with {} (light switches per run without: {})",
             num(share),
@@ -1410,8 +1399,8 @@ fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report) -> 
     let line_of = |f: &dyn Fn(&Point) -> Estimate| -> Vec<(f64, f64)> {
         points.iter().map(|pt| (pt.vc.value, f(pt).value)).collect()
     };
-    let slope_a = speedup_slope(run, false, run.seed_for("slope false"));
-    let slope_k = speedup_slope(run, true, run.seed_for("slope true"));
+    let slope_a = speedup_slope(run, false);
+    let slope_k = speedup_slope(run, true);
     let fit = |f: &dyn Fn(&Point) -> Estimate, s: f64| -> Vec<(f64, f64)> {
         let xs: Vec<f64> = points.iter().map(|pt| pt.vc.value.ln()).collect();
         let ys: Vec<f64> = points.iter().map(|pt| f(pt).value.ln()).collect();
@@ -1465,22 +1454,17 @@ fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report) -> 
     let mut model = Vec::new();
     for (s, pt) in m.sweep.iter().zip(&points) {
         let (a, u) = (s.get(ADAPTIVE), s.get(UNIFORM));
-        let tag = format!("{:?}", s.side);
-        let e_u = u.runs.efficiency(run.seed_for(&format!("eff u {tag}")));
-        let e_a = a.runs.efficiency(run.seed_for(&format!("eff a {tag}")));
+        let e_u = u.runs.efficiency();
+        let e_a = a.runs.efficiency();
         let kn = a.known_vc.as_ref().expect("chain");
-        let e_k = kn.efficiency(run.seed_for(&format!("eff k {tag}")));
+        let e_k = kn.efficiency();
         eu.push((pt.vc.value, e_u.value));
         ea.push((pt.vc.value, e_a.value));
         ek.push((pt.vc.value, e_k.value));
         let ess_u = interval::mean(&u.ess_rate(false));
         let ess_a = interval::mean(&a.ess_rate(false));
         let ess_k = interval::mean(&a.ess_rate(true));
-        let ess_ratio = ratio_of_means(
-            &a.ess_rate(false),
-            &u.ess_rate(false),
-            run.seed_for(&format!("essr {tag}")),
-        );
+        let ess_ratio = ratio_of_means(&a.ess_rate(false), &u.ess_rate(false));
         // The share of the chain's MSE that is V̂_c's: 1 − MSE(V_c known)/MSE.
         let last = |r: &Runs| r.rms().last().expect("checkpoints").error.value;
         let vhat_share = 1.0 - (last(kn) / last(&a.runs)).powi(2);
@@ -1490,8 +1474,8 @@ fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report) -> 
             .filter_map(|x| x.ess_average.map(|e| p.chain_iterations as f64 / e))
             .collect();
         let tau = interval::mean(&tau);
-        let slope_u = u.runs.time_slope(run.seed_for(&format!("ts u {tag}")));
-        let slope_ch = a.runs.time_slope(run.seed_for(&format!("ts a {tag}")));
+        let slope_u = u.runs.time_slope();
+        let slope_ch = a.runs.time_slope();
         // Uniform tracing's rRMSE² · (visible paths) = k, the cost of a
         // path and of an iteration: the speed-up once V̂_c's error dominates
         // the chain's is k·c_u / (G·c_c).
@@ -1772,7 +1756,7 @@ fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report) -> 
             );
         }
     }
-    method_table(report, run, slit);
+    method_table(report, slit);
 
     // θ and acceptance traces.
     report.heading("Adaptation on `slit`: θ and acceptance over iterations");
@@ -1862,7 +1846,7 @@ fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report) -> 
         }
         let f = panel(s, title, lines, &dir, &format!("{}_rmse_vs_time", s.name))?;
         report.figure(&f, &format!("{}: error against time", s.name));
-        method_table(report, run, s);
+        method_table(report, s);
         if let Some(nore) = s.methods.iter().find(|mr| mr.key == NO_RE) {
             let (a, b) = (
                 interval::mean(&s.get(ADAPTIVE).ess_rate(false)),
@@ -1954,21 +1938,21 @@ fn scene_images(report: &mut Report, s: &SceneRuns, scale: usize, width: usize) 
 }
 
 /// The numbers of every method of a scene.
-fn method_table(report: &mut Report, run: &RunOf<AdaptivePhoton>, s: &SceneRuns) {
+fn method_table(report: &mut Report, s: &SceneRuns) {
     let u = s.get(UNIFORM);
     let mut rows = Vec::new();
     for mr in &s.methods {
-        let seed = |what: &str| run.seed_for(&format!("table {} {} {what}", s.name, mr.key));
         let last = mr.runs.rms().last().expect("checkpoints").error;
-        let eff = mr.runs.efficiency(seed("eff"));
+        let eff = mr.runs.efficiency();
         let speed = if mr.key == UNIFORM {
             "1".into()
         } else {
-            efficiency_ratio(&mr.runs, &u.runs, seed("speed")).show()
+            efficiency_ratio(&mr.runs, &u.runs).show()
         };
-        let known = mr.known_vc.as_ref().map_or("–".into(), |k| {
-            efficiency_ratio(k, &u.runs, seed("speed known")).show()
-        });
+        let known = mr
+            .known_vc
+            .as_ref()
+            .map_or("–".into(), |k| efficiency_ratio(k, &u.runs).show());
         let chain = |f: &dyn Fn(&ChainPoint) -> Option<f64>| {
             let v = mr.last_chain(f);
             if v.is_empty() {

@@ -21,7 +21,7 @@ use metro::oned::{Interval, L1Outcome, L1Study, Recording, Start};
 use metro::params::{in_range, left_open, list, open, probability};
 use metro::plot::{Corner, HistPanel, Line, LineChart, save_histograms};
 use metro::report::{Report, num, pm};
-use metro::stats::interval::{self, bonferroni, mean_at};
+use metro::stats::interval::{self, Scale, mean_at};
 use metro::stats::{Histogram, l1_error, mean};
 use metro::targets::{F1Gap, f1, f1_gap, f1_gap_integral, f1_mass};
 use metro::verdict::{Claim, Test};
@@ -316,11 +316,11 @@ impl Experiment for Ergodicity {
             ),
         ));
         // How much of the start-up excess is left at the end: a ratio of two
-        // means of the same runs, bootstrapped over runs.
+        // means of the same runs, so one group: each left-out run leaves both.
         let (early, late) = (a.masses(i_panel), a.masses(i_last));
-        let left = interval::bootstrap(&[early.len()], run.seed_for("excess left"), |ix| {
-            let mean_of = |v: &[f64]| ix[0].iter().map(|&i| v[i]).sum::<f64>() / ix[0].len() as f64;
-            (mean_of(&late) - 0.5).abs() / (mean_of(&early) - 0.5).abs()
+        let left = interval::jackknife(&[early.len()], Scale::Log, |ix| {
+            let m = |v: &[f64]| interval::mean_of(v, ix[0]);
+            (m(&late) - 0.5).abs() / (m(&early) - 0.5).abs()
         });
         claims.push(Claim::all(
             "…but ergodic, so \"still unbiased in the limit\" (slide 29): the start-side excess over 0.5 shrinks below half of what it was at the panel's length, and every run crosses",
@@ -361,22 +361,22 @@ impl Experiment for Ergodicity {
         }
         let fixed: Vec<&&Case> = gap_cases.iter().filter(|c| c.p_uniform > 0.0).collect();
         if !fixed.is_empty() {
-            let level = bonferroni(fixed.len());
             let t = p.mass_tolerance;
-            let tests = fixed
-                .iter()
-                .map(|c| mean_at(&c.masses(i_last), level).within(0.5 - t, 0.5 + t))
-                .collect();
-            claims.push(Claim::all(
+            claims.push(Claim::every(
                 format!(
                     "Slide 30's fix works for every swept P(mutate1) > 0: by {n_last} mutations the start-side mass is within {t} of 0.5"
                 ),
-                tests,
-                format!(
-                    "start-side mass per P(mutate1): {} (Bonferroni over {} intervals)",
+                |level| {
                     fixed
                         .iter()
-                        .map(|c| format!("{}: {}", c.p_uniform, mean_at(&c.masses(i_last), level).show()))
+                        .map(|c| mean_at(&c.masses(i_last), level).equals(0.5, t))
+                        .collect()
+                },
+                format!(
+                    "start-side mass per P(mutate1): {} ({} intervals)",
+                    fixed
+                        .iter()
+                        .map(|c| format!("{}: {}", c.p_uniform, interval::mean(&c.masses(i_last)).show()))
                         .collect::<Vec<_>>()
                         .join(", "),
                     fixed.len()
@@ -389,18 +389,17 @@ impl Experiment for Ergodicity {
             .filter(|c| c.p_uniform >= 0.01)
             .collect();
         if !big.is_empty() {
-            let level = bonferroni(big.len());
-            let l1 = |c: &Case| mean_at(&c.outcome.runs.errors_at(i_goal), level);
-            claims.push(Claim::all(
+            let l1 = |c: &Case, level: f64| mean_at(&c.outcome.runs.errors_at(i_goal), level);
+            claims.push(Claim::every(
                 format!(
                     "With P(mutate1) ≥ 0.01 the L1 error falls below {} by {} mutations",
                     p.l1_goal, p.goal_mutations
                 ),
-                big.iter().map(|c| l1(c).below(p.l1_goal)).collect(),
+                |level| big.iter().map(|c| l1(c, level).below(p.l1_goal)).collect(),
                 format!(
-                    "mean L1 per P(mutate1): {} (Bonferroni over {} intervals)",
+                    "mean L1 per P(mutate1): {} ({} intervals)",
                     big.iter()
-                        .map(|c| format!("{}: {}", c.p_uniform, l1(c).show()))
+                        .map(|c| format!("{}: {}", c.p_uniform, l1(c, interval::LEVEL).show()))
                         .collect::<Vec<_>>()
                         .join(", "),
                     big.len()

@@ -15,7 +15,9 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use metro::curve::{ErrorPoint, Runs, checkpoints, efficiency_ratio, since, vs_steps, vs_time};
+use metro::curve::{
+    ErrorPoint, Runs, checkpoints, off_regime, paired_efficiency_ratio, since, vs_steps, vs_time,
+};
 use metro::engine::{Chain, run_parallel};
 use metro::error::{Error, Result};
 use metro::estimators::{MeanOf, Running, monte_carlo, resampled_start, uniform_draw};
@@ -26,7 +28,7 @@ use metro::params::{in_range, left_open, probability};
 use metro::plot::{Corner, Line, LineChart};
 use metro::quadrature::integrate_with_hints;
 use metro::report::{Report, num};
-use metro::stats::interval::{self, bonferroni};
+use metro::stats::interval::{self, Estimate};
 use metro::targets::f1;
 use metro::verdict::Claim;
 
@@ -232,12 +234,13 @@ impl Experiment for Integration {
     fn judge(run: &RunOf<Self>) -> Vec<Claim> {
         let m = &run.measurements;
         let (a, b) = (&m.pairs[0], &m.pairs[1]);
+        // The three estimators of a pair share their runs (one seed each):
+        // resampled together.
         let ratio = |pr: &Pair, win: usize, lose: usize| {
-            efficiency_ratio(
-                &pr.errors(win),
-                &pr.errors(lose),
-                run.seed_for(&format!("{} {win}/{lose}", pr.name)),
-            )
+            let (a, b) = (pr.errors(win), pr.errors(lose));
+            paired_efficiency_ratio(&a, &b)
+                .above(1.0)
+                .unless(off_regime((ESTIMATORS[win], &a), (ESTIMATORS[lose], &b)))
         };
         let evidence = |pr: &Pair, win: usize, lose: usize| {
             format!(
@@ -248,42 +251,45 @@ impl Experiment for Integration {
         let mut claims = vec![
             Claim::new(
                 "With f concentrated and g smooth, the Metropolis estimator with known I(f) beats standard MC at equal time (slide 33)",
-                ratio(a, KNOWN, MC).above(1.0),
+                ratio(a, KNOWN, MC),
                 evidence(a, KNOWN, MC),
             )
             .timed(),
             Claim::new(
                 "With f smooth and g concentrated the opposite holds: standard MC beats the Metropolis estimator at equal time, even with I(f) known",
-                ratio(b, MC, KNOWN).above(1.0),
+                ratio(b, MC, KNOWN),
                 evidence(b, MC, KNOWN),
             )
             .timed(),
             Claim::new(
                 "The Metropolis estimator needs I(f): estimated by standard MC, it inherits MC's error and loses to plain MC on the concentrated f at equal time",
-                ratio(a, MC, EST).above(1.0),
+                ratio(a, MC, EST),
                 evidence(a, MC, EST),
             )
             .timed(),
         ];
         let from = run.params.samples / 100;
-        let level = bonferroni(2 * ESTIMATORS.len());
-        let mut tests = Vec::new();
-        let mut shown = Vec::new();
-        for pr in &m.pairs {
-            for (k, est) in ESTIMATORS.iter().enumerate() {
-                let s = pr.errors(k).steps_slope(
-                    from,
-                    run.seed_for(&format!("slope {} {k}", pr.name)),
-                    level,
-                );
-                shown.push(format!("{} / {est}: {}", pr.name, s.show()));
-                tests.push(s.within(-0.6, -0.4));
-            }
-        }
-        claims.push(Claim::all(
+        let slopes = |level: f64| -> Vec<(String, Estimate)> {
+            m.pairs
+                .iter()
+                .flat_map(|pr| {
+                    ESTIMATORS.iter().enumerate().map(move |(k, est)| {
+                        (
+                            format!("{} / {est}", pr.name),
+                            pr.errors(k).steps_slope(from, level),
+                        )
+                    })
+                })
+                .collect()
+        };
+        let shown: Vec<String> = slopes(interval::LEVEL)
+            .iter()
+            .map(|(name, s)| format!("{name}: {}", s.show()))
+            .collect();
+        claims.push(Claim::every(
             "Every estimator converges as N^(−1/2): fitted slopes of ln RMSE vs ln N over the last two decades are within −0.5 ± 0.1",
-            tests,
-            format!("{} (bootstrap over runs, Bonferroni over 6)", shown.join("; ")),
+            |level| slopes(level).into_iter().map(|(_, s)| s.within(-0.6, -0.4)).collect(),
+            format!("{} (jackknife over runs)", shown.join("; ")),
         ));
         claims
     }
@@ -299,7 +305,7 @@ impl Experiment for Integration {
              multiplies the chain's mean of g by (1/N) Σ f(y_j)/p(y_j) over N more uniform samples; its run \
              time includes them. The truth and I(f) come from adaptive quadrature. RMSE over {runs} \
              independent runs with its 95% band; run time is the median over runs. Efficiency is \
-             1/(MSE·t), fitted over the last decade of each curve, with a bootstrap interval over runs.",
+             1/(MSE·t), fitted over the last decade of each curve, with a jackknife-t interval over runs (the three estimators of a run left out together).",
             fc = p.f_center,
             gc = p.g_center,
             s = p.sigma,
@@ -343,19 +349,14 @@ impl Experiment for Integration {
                     &vs_steps(&rms),
                 );
                 let last = rms.last().expect("checkpoints");
-                let eff = runs.efficiency(run.seed_for(&format!("eff {} {e}", pr.name)));
-                let slope = runs.steps_slope(
-                    from,
-                    run.seed_for(&format!("slope {} {e}", pr.name)),
-                    interval::LEVEL,
-                );
+                let eff = runs.efficiency();
+                let slope = runs.steps_slope(from, interval::LEVEL);
                 rows.push(vec![
                     est.to_string(),
                     last.error.show(),
                     num(last.seconds.0),
                     eff.show(),
-                    runs.time_slope(run.seed_for(&format!("tslope {} {e}", pr.name)))
-                        .show(),
+                    runs.time_slope().show(),
                     slope.show(),
                 ]);
             }

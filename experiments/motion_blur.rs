@@ -28,9 +28,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::image::draw::{self, mean_cell};
 use crate::image::study::{ReferenceInfo, mean_luminance};
-use crate::image::{ImageSetup, ImageStudy, MethodRuns, Region, RunRecord, mse_ratio};
+use crate::image::{ImageSetup, ImageStudy, MethodRuns, Region, RunRecord};
 use metro::artefact::Image;
-use metro::curve::{efficiency_ratio, vs_time};
+use metro::curve::{efficiency_ratio, off_regime, vs_time};
 use metro::engine::Mutation;
 use metro::error::Result;
 use metro::experiment::{Ctx, Experiment, RunOf};
@@ -40,8 +40,8 @@ use metro::plot::{Corner, Line, LineChart, RatioMap, format_number as short};
 use metro::render::Scene;
 use metro::report::{Report, num};
 use metro::stats::Estimate;
-use metro::stats::interval;
-use metro::verdict::Claim;
+use metro::stats::interval::{self, ratio_of_means};
+use metro::verdict::{Claim, Test};
 
 metro::params! {
     /// Parameters of `motion-blur`.
@@ -171,11 +171,16 @@ impl Measurements {
     }
     /// Bright-region MSE ratio Metropolis / stratified of a regime cell.
     fn cell_ratio(&self, strategy: &str, width: usize, dt: f64) -> Option<Estimate> {
+        self.cell_ratio_at(strategy, width, dt, interval::LEVEL)
+    }
+    /// [`Measurements::cell_ratio`] at another two-sided level.
+    fn cell_ratio_at(&self, strategy: &str, width: usize, dt: f64, level: f64) -> Option<Estimate> {
         let c = self.cell(strategy, width, dt)?;
         let s = self.scale(width)?;
-        Some(mse_ratio(
+        Some(interval::ratio_of_means_at(
             &c.runs.mse(Region::Bright),
             &s.stratified.mse(Region::Bright),
+            level,
         ))
     }
 }
@@ -212,11 +217,6 @@ fn travel_frac(c: &[MechanismSummary]) -> Vec<f64> {
         .filter(|m| m.windows > 0)
         .map(|m| m.travel_frac2.sqrt())
         .collect()
-}
-
-/// mean(a)/mean(b) of positive per-replicate values, Welch's t on the logs.
-fn log_ratio(a: &[f64], b: &[f64]) -> Estimate {
-    mse_ratio(a, b)
 }
 
 impl Experiment for MotionBlur {
@@ -548,7 +548,7 @@ impl Experiment for MotionBlur {
         let n = s.spp;
 
         // Slide 42 at the same total number of samples.
-        let r_bright = mse_ratio(&mlt.mse(Region::Bright), &strat.mse(Region::Bright));
+        let r_bright = ratio_of_means(&mlt.mse(Region::Bright), &strat.mse(Region::Bright));
         claims.push(Claim::new(
             format!("Slide 42, same total number of samples ({n} per pixel): Metropolis has lower MSE than stratified on the bright moving objects"),
             r_bright.below(1.0),
@@ -559,7 +559,7 @@ impl Experiment for MotionBlur {
                 s.seeds
             ),
         ));
-        let r_dim = mse_ratio(&mlt.mse(Region::Dim), &strat.mse(Region::Dim));
+        let r_dim = ratio_of_means(&mlt.mse(Region::Dim), &strat.mse(Region::Dim));
         claims.push(Claim::new(
             "Same total number of samples: Metropolis has higher MSE than stratified on the dim background",
             r_dim.above(1.0),
@@ -587,15 +587,13 @@ impl Experiment for MotionBlur {
                 true,
             ),
         ] {
-            let e = efficiency_ratio(
-                &mlt.curve(region),
-                &strat.curve(region),
-                run.seed_for(&format!("efficiency {region:?}")),
-            );
+            let (a, b) = (mlt.curve(region), strat.curve(region));
+            let e = efficiency_ratio(&a, &b);
+            let test = if above { e.above(1.0) } else { e.below(1.0) };
             claims.push(
                 Claim::new(
                     text,
-                    if above { e.above(1.0) } else { e.below(1.0) },
+                    test.unless(off_regime(("Metropolis", &a), ("stratified", &b))),
                     format!(
                         "efficiency ratio Metropolis / stratified in the {} {}, each fitted over the last decade of its curve up to {n} samples per pixel",
                         region.name(),
@@ -610,16 +608,25 @@ impl Experiment for MotionBlur {
         // One claim per side of slide 43: acceptance against slide 41's
         // (below half for the big box, above for the small), image worse.
         let slide43 = |side: &str, label: String, what: &str, x: &MethodRuns, more: bool| {
-            let r_acc = log_ratio(&acc(x), &acc(mlt));
-            let r_whole = mse_ratio(&x.mse(Region::Whole), &mlt.mse(Region::Whole));
-            let acceptance = if more {
-                r_acc.above(1.0)
-            } else {
-                r_acc.below(0.5)
+            let r_acc = ratio_of_means(&acc(x), &acc(mlt));
+            let r_whole = ratio_of_means(&x.mse(Region::Whole), &mlt.mse(Region::Whole));
+            let parts = |level: f64| {
+                let r_acc = interval::ratio_of_means_at(&acc(x), &acc(mlt), level);
+                let r_whole = interval::ratio_of_means_at(
+                    &x.mse(Region::Whole),
+                    &mlt.mse(Region::Whole),
+                    level,
+                );
+                let acceptance = if more {
+                    r_acc.above(1.0)
+                } else {
+                    r_acc.below(0.5)
+                };
+                vec![acceptance, r_whole.above(1.0)]
             };
-            Claim::all(
+            Claim::every(
                 format!("Slide 43 {side} ({label}): {what}"),
-                vec![acceptance, r_whole.above(1.0)],
+                parts,
                 format!(
                     "perturbation acceptance {} vs {} (ratio {}); whole-image RMSE {} vs {} (MSE ratio {})",
                     mean_cell(&acc(x)),
@@ -654,7 +661,14 @@ impl Experiment for MotionBlur {
         ) {
             let r0 = m.scale(w0).map_or(f64::NAN, |x| x.ball_radius);
             let r1 = m.scale(s.width).map_or(f64::NAN, |x| x.ball_radius);
-            claims.push(Claim::all(
+            let parts = |level: f64| -> Vec<Test> {
+                let at = |w: usize| m.cell_ratio_at("perturb", w, p.dt, level);
+                match (at(w0), at(s.width)) {
+                    (Some(lo), Some(hi)) => vec![lo.above(1.0), hi.below(1.0)],
+                    _ => Vec::new(),
+                }
+            };
+            claims.push(Claim::every(
                 format!(
                     "Slide 42's bright-region win depends on the objects' size against the ±{} px step: at {} it fails at {w0} px wide (balls ≈ {} px in radius) and holds at the set-up's {} px (≈ {} px)",
                     short(p.du),
@@ -663,7 +677,7 @@ impl Experiment for MotionBlur {
                     s.width,
                     short(r1)
                 ),
-                vec![lo.above(1.0), hi.below(1.0)],
+                parts,
                 format!(
                     "bright MSE ratio Metropolis / stratified {} at {w0} px and {} at {} px, over {} and {} seeds (regime map below)",
                     lo.show(),
@@ -695,7 +709,7 @@ impl Experiment for MotionBlur {
             ),
         ));
         let cf = &m.case("follow").chains;
-        let r_travel = log_ratio(&travel_frac(cf), &travel_frac(c41));
+        let r_travel = ratio_of_means(&travel_frac(cf), &travel_frac(c41));
         claims.push(Claim::new(
             format!(
                 "Beyond the lecture: the perturbation that follows the motion travels farther along the streaks per {} steps than slide 41's",
@@ -712,7 +726,7 @@ impl Experiment for MotionBlur {
                 cf.len()
             ),
         ));
-        let r_follow = mse_ratio(&follow.mse(Region::Bright), &mlt.mse(Region::Bright));
+        let r_follow = ratio_of_means(&follow.mse(Region::Bright), &mlt.mse(Region::Bright));
         claims.push(Claim::new(
             "Beyond the lecture: at the same total number of samples, following the motion lowers the bright-region MSE below slide 41's perturbation's",
             r_follow.below(1.0),
@@ -722,15 +736,14 @@ impl Experiment for MotionBlur {
                 mean_cell(&mlt.rmse(Region::Bright))
             ),
         ));
-        let e_follow = efficiency_ratio(
-            &follow.curve(Region::Bright),
-            &mlt.curve(Region::Bright),
-            run.seed_for("efficiency follow"),
-        );
+        let (cf_curve, c41_curve) = (follow.curve(Region::Bright), mlt.curve(Region::Bright));
+        let e_follow = efficiency_ratio(&cf_curve, &c41_curve);
         claims.push(
             Claim::new(
                 "Beyond the lecture: at equal run time too, following the motion is more efficient on the bright moving objects than slide 41's perturbation",
-                e_follow.above(1.0),
+                e_follow
+                    .above(1.0)
+                    .unless(off_regime(("following", &cf_curve), ("slide 41", &c41_curve))),
                 format!(
                     "efficiency ratio following / slide 41 in the bright region {} (median render time {} s vs {} s: its velocity field and transition densities cost time)",
                     e_follow.show(),
@@ -744,7 +757,7 @@ impl Experiment for MotionBlur {
             m.cell("follow", s.width, p.follow_dt),
             m.cell("perturb", s.width, p.follow_dt),
         ) {
-            let r = mse_ratio(&f.runs.mse(Region::Bright), &b.runs.mse(Region::Bright));
+            let r = ratio_of_means(&f.runs.mse(Region::Bright), &b.runs.mse(Region::Bright));
             let best = p
                 .regime_dts
                 .iter()
@@ -1032,8 +1045,9 @@ impl Experiment for MotionBlur {
              streaks): {nb} pixels that a render of the balls alone lights above {th} or that a ball's image \
              sweeps over during the shutter, grown by the filter reach + 1 px; dim region: the other {nd} pixels with Y_ref > 0. Every method is run with {seeds} \
              independent seeds; tables show mean ± 95% (Student's t over seeds), MSE ratios are ratios of \
-             geometric means with Welch's t interval on ln MSE, equal-time verdicts use the efficiency \
-             1/(MSE·t) fitted over the last decade of each curve (bootstrap over seeds). Run time is \
+             arithmetic means with a jackknife-t interval on the log scale, equal-time verdicts use the efficiency \
+             1/(MSE·t) fitted over the last decade of each curve (jackknife over seeds), and only where that \
+             curve's slope is compatible with −1. Run time is \
              wall-clock on {threads} threads per render (the reference excluded); timings on a shared \
              machine vary from run to run. Images: exposure {ex} (radiance × {ex}, clamped, sRGB), \
              {ex2} for the dim views; error maps show |Y − Y_ref| from 0 (black) to ≥ {emax} (pale yellow); \
@@ -1144,8 +1158,8 @@ impl Experiment for MotionBlur {
         report.figure(&fig_samples, "bright-region RMSE vs camera samples");
         let mut rows = Vec::new();
         for x in &m.methods {
-            let b = mse_ratio(&x.mse(Region::Bright), &strat.mse(Region::Bright));
-            let d = mse_ratio(&x.mse(Region::Dim), &strat.mse(Region::Dim));
+            let b = ratio_of_means(&x.mse(Region::Bright), &strat.mse(Region::Bright));
+            let d = ratio_of_means(&x.mse(Region::Dim), &strat.mse(Region::Dim));
             rows.push(vec![
                 x.label.clone(),
                 mean_cell(&x.rmse(Region::Whole)),

@@ -17,7 +17,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use metro::curve::{checkpoints, efficiency_ratio, vs_steps, vs_time};
+use metro::curve::{checkpoints, efficiency_ratio, off_regime, vs_steps, vs_time};
 use metro::engine::Chain;
 use metro::error::Result;
 use metro::experiment::{Ctx, Experiment, RunOf};
@@ -26,10 +26,10 @@ use metro::oned::{Interval, L1Outcome, L1Study, Recording, Start, histogram_mixi
 use metro::params::{in_range, list, positive, probability};
 use metro::plot::{Corner, HistPanel, Line, LineChart, format_number, save_histograms};
 use metro::report::{Report, num, pm};
-use metro::stats::interval::{self, bonferroni, difference, difference_at};
+use metro::stats::interval::{self, difference, difference_at};
 use metro::stats::{Histogram, HistogramMixing, RHAT_LIMIT, l1_error, reference_masses};
 use metro::targets::{f1, f1_mass, f1_pdf};
-use metro::verdict::{Claim, Test};
+use metro::verdict::Claim;
 
 metro::params! {
     /// Parameters of `mutate-mix`.
@@ -372,29 +372,28 @@ impl Experiment for MutateMix {
             difference(&emix, &e2).below(0.0),
             format!("L1 {} vs {}; estimate is mix − mutate2", show(&emix), show(&e2)),
         ));
-        let level = bonferroni(2);
-        claims.push(Claim::all(
+        claims.push(Claim::every(
             format!("Slide 28: mutate2 alone explores worst, the largest L1 error of the three at {n} mutations"),
-            vec![
+            |level| vec![
                 difference_at(&e2, &emix, level).above(0.0),
                 difference_at(&e2, &e1, level).above(0.0),
             ],
             format!(
-                "L1 mutate2 {}, mix {}, mutate1 {}; estimates are mutate2 − each other (Bonferroni, 2 intervals)",
+                "L1 mutate2 {}, mix {}, mutate1 {}; estimates are mutate2 − each other",
                 show(&e2),
                 show(&emix),
                 show(&e1)
             ),
         ));
-        let eff = efficiency_ratio(
-            &mix.outcome.runs,
-            &m2.outcome.runs,
-            run.seed_for("eff mix/mutate2"),
+        let eff = efficiency_ratio(&mix.outcome.runs, &m2.outcome.runs);
+        let regime = off_regime(
+            ("the mix", &mix.outcome.runs),
+            ("mutate2", &m2.outcome.runs),
         );
         claims.push(
             Claim::new(
                 "In run time too, the mix beats mutate2 only: its efficiency 1/(L1²·t) is higher",
-                eff.above(1.0),
+                eff.above(1.0).unless(regime),
                 format!(
                     "efficiency ratio mix / mutate2 {}, each fitted over the last decade of its curve (up to {} mutations)",
                     eff.show(),
@@ -412,38 +411,48 @@ impl Experiment for MutateMix {
             .collect();
         if middle.len() >= 2 {
             let finals: Vec<Vec<f64>> = middle.iter().map(|(_, o)| o.runs.final_errors()).collect();
-            let sizes: Vec<usize> = finals.iter().map(Vec::len).collect();
-            let spread = interval::bootstrap(&sizes, run.seed_for("sweep spread"), |ix| {
-                let means: Vec<f64> = ix
-                    .iter()
-                    .zip(&finals)
-                    .map(|(ix, f)| ix.iter().map(|&i| f[i]).sum::<f64>() / ix.len() as f64)
-                    .collect();
-                let (lo, hi) = means
-                    .iter()
-                    .fold((f64::INFINITY, 0.0f64), |(a, b), &e| (a.min(e), b.max(e)));
-                hi / lo
-            });
-            claims.push(Claim::new(
+            let means: Vec<f64> = finals.iter().map(|f| metro::stats::mean(f)).collect();
+            let spread = means.iter().copied().fold(0.0, f64::max)
+                / means.iter().copied().fold(f64::INFINITY, f64::min);
+            // max/min < 2 is every pair's ratio inside [1/2, 2].
+            let pairs: Vec<(usize, usize)> = (0..finals.len())
+                .flat_map(|i| (i + 1..finals.len()).map(move |j| (i, j)))
+                .collect();
+            claims.push(Claim::every(
                 format!(
                     "Slide 22: the relative frequency of the mutations is \"not so important\": for P(mutate1) from 0.05 to 0.5 the mean L1 error after {} mutations varies by less than a factor of 2",
                     p.sweep_mutations
                 ),
-                spread.below(2.0),
-                format!("largest / smallest mean L1 over {} ratios: {}", middle.len(), spread.show()),
+                |level| {
+                    pairs
+                        .iter()
+                        .map(|&(i, j)| {
+                            interval::ratio_of_means_at(&finals[i], &finals[j], level)
+                                .within(0.5, 2.0)
+                        })
+                        .collect()
+                },
+                format!(
+                    "largest / smallest mean L1 over {} ratios: {}; estimate is the ratio of the pair that decides, every one of the {} pairs inside [1/2, 2]",
+                    middle.len(),
+                    num(spread),
+                    pairs.len()
+                ),
             ));
             if let Some((_, pure)) = m.sweep.iter().find(|(pu, _)| *pu == 0.0) {
                 let e0 = pure.runs.final_errors();
-                let level = bonferroni(middle.len());
-                let tests: Vec<Test> = middle
-                    .iter()
-                    .map(|(_, o)| difference_at(&e0, &o.runs.final_errors(), level).above(0.0))
-                    .collect();
-                claims.push(Claim::all(
+                claims.push(Claim::every(
                     "…but having both mutations matters: mutate2 alone (P(mutate1) = 0) is worse than every mix from 0.05 to 0.5",
-                    tests,
+                    |level| {
+                        middle
+                            .iter()
+                            .map(|(_, o)| {
+                                difference_at(&e0, &o.runs.final_errors(), level).above(0.0)
+                            })
+                            .collect()
+                    },
                     format!(
-                        "mean L1 at P = 0: {}; estimates are L1(P = 0) − L1(mix), Bonferroni over {} mixes",
+                        "mean L1 at P = 0: {}; estimates are L1(P = 0) − L1(mix) over {} mixes",
                         show(&e0),
                         middle.len()
                     ),
@@ -600,8 +609,8 @@ impl Experiment for MutateMix {
              the mix picks mutate1 with probability {pu}. Every run starts at a uniform random x0 and \
              records expected values (slide 15) unless marked otherwise. The L1 error is Σ_k |p̂_k − p_k| \
              over {b} bins against the exact bin probabilities of 12(x − 0.5)² (range 0 to 2). Intervals \
-             are 95%: Student's t over runs for means, Welch's for differences, a bootstrap over runs for \
-             ratios and efficiencies.",
+             are 95%: Student's t over runs for means, Welch's for differences, the jackknife-t over runs \
+             (log scale) for ratios and efficiencies.",
             w = p.walk_width,
             pu = p.mix_uniform,
             b = p.error_bins

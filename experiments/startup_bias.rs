@@ -34,7 +34,7 @@ use metro::quadrature::integrate_with_hints;
 use metro::report::{Report, num};
 use metro::rng::Rng;
 use metro::stats::Estimate;
-use metro::stats::interval::{self, LEVEL, bonferroni, normal_at, proportion};
+use metro::stats::interval::{self, LEVEL, normal_at, proportion};
 use metro::targets::{F1Gap, f1_gap, f1_gap_integral};
 use metro::verdict::Claim;
 
@@ -346,28 +346,26 @@ impl Experiment for StartupBias {
         // Unbiasedness of 3 and 4 at every length, family-wise 95%.
         let weighted = [Strategy::Weighted, Strategy::Resampled(p.candidates)];
         let cells: Vec<&Cell> = weighted.iter().flat_map(|&st| m.cells(st)).collect();
-        let level = bonferroni(cells.len());
         let worst = cells
             .iter()
             .map(|c| c.stats.z().abs())
             .fold(0.0f64, f64::max);
-        claims.push(Claim::all(
+        claims.push(Claim::every(
             format!(
                 "Strategies 3 and 4 are unbiased at every chain length (slides 36–37): every interval of the relative bias lies within ±{delta}"
             ),
-            cells.iter().map(|c| rel_bias(c, truth, level).equals(0.0, delta)).collect(),
+            |level| cells.iter().map(|c| rel_bias(c, truth, level).equals(0.0, delta)).collect(),
             format!(
-                "{} intervals (Bonferroni, family-wise 95%); largest |bias|/se = {worst:.2}",
+                "{} intervals; largest |bias|/se = {worst:.2}",
                 cells.len()
             ),
         ));
         let short: Vec<&Cell> = fixed.iter().filter(|c| c.length <= 100).collect();
-        let level = bonferroni(short.len());
-        claims.push(Claim::all(
-            "Strategy 1 (fixed start) is biased for short chains (slide 34): at every N ≤ 100 the interval of the bias excludes 0",
-            short.iter().map(|c| rel_bias(c, truth, level).differs(0.0, delta)).collect(),
+        claims.push(Claim::every(
+            format!("Strategy 1 (fixed start) is biased for short chains (slide 34): at every N ≤ 100 the interval of the relative bias lies outside ±{delta}"),
+            |level| short.iter().map(|c| rel_bias(c, truth, level).differs(0.0, delta)).collect(),
             format!(
-                "relative bias {} at N = 1, {} at N = {} (Bonferroni over {})",
+                "relative bias {} at N = 1, {} at N = {} ({} intervals)",
                 rel_bias(&fixed[0], truth, LEVEL).show(),
                 short.last().map_or(String::new(), |c| rel_bias(c, truth, LEVEL).show()),
                 short.last().map_or(0, |c| c.length),
@@ -402,12 +400,11 @@ impl Experiment for StartupBias {
             .collect();
         if let Some((b_short, cells)) = burn.iter().min_by_key(|(b, _)| *b) {
             let short: Vec<&Cell> = cells.iter().filter(|c| c.length <= 100).collect();
-            let level = bonferroni(short.len());
-            claims.push(Claim::all(
+            claims.push(Claim::every(
                 format!(
-                    "Dummy iterations are \"not a good solution\" (slide 35): {b_short} of them leave a detectable bias at every N ≤ 100"
+                    "Dummy iterations are \"not a good solution\" (slide 35): {b_short} of them leave a bias beyond ±{delta} at every N ≤ 100"
                 ),
-                short.iter().map(|c| rel_bias(c, truth, level).differs(0.0, delta)).collect(),
+                |level| short.iter().map(|c| rel_bias(c, truth, level).differs(0.0, delta)).collect(),
                 burn.iter()
                     .map(|(b, c)| format!("B = {b}: relative bias {} at N = 1", rel_bias(&c[0], truth, LEVEL).show()))
                     .collect::<Vec<_>>()
@@ -418,16 +415,16 @@ impl Experiment for StartupBias {
             let seq: Vec<&Cell> = std::iter::once(&fixed[0])
                 .chain(burn.iter().map(|(_, c)| &c[0]))
                 .collect();
-            let level = bonferroni(seq.len() - 1);
-            let tests = seq
-                .windows(2)
-                .map(|w| {
-                    let a = (w[0].stats.bias.abs() / truth, w[0].stats.se / truth);
-                    let b = (w[1].stats.bias.abs() / truth, w[1].stats.se / truth);
-                    diff(a, b, w[0].stats.runs, level).above(0.0)
-                })
-                .collect();
-            claims.push(Claim::all(
+            let tests = |level: f64| {
+                seq.windows(2)
+                    .map(|w| {
+                        let a = (w[0].stats.bias.abs() / truth, w[0].stats.se / truth);
+                        let b = (w[1].stats.bias.abs() / truth, w[1].stats.se / truth);
+                        diff(a, b, w[0].stats.runs, level).above(0.0)
+                    })
+                    .collect()
+            };
+            claims.push(Claim::every(
                 "More dummy iterations leave less bias: |bias| at N = 1 falls with each larger B",
                 tests,
                 format!(
@@ -479,17 +476,18 @@ impl Experiment for StartupBias {
             };
             let others: Vec<&(usize, Cell)> = m.sweep.iter().filter(|(k, _)| *k > 1).collect();
             if !others.is_empty() {
-                let level = bonferroni(others.len());
-                claims.push(Claim::all(
+                claims.push(Claim::every(
                     "Strategy 4's variance is below strategy 3's (n = 1) for every n ≥ 2",
-                    others
-                        .iter()
-                        .map(|(_, c)| {
-                            diff(ln_v(c), ln_v(c1), c.stats.runs, level)
-                                .map(f64::exp)
-                                .below(1.0)
-                        })
-                        .collect(),
+                    |level| {
+                        others
+                            .iter()
+                            .map(|(_, c)| {
+                                diff(ln_v(c), ln_v(c1), c.stats.runs, level)
+                                    .map(f64::exp)
+                                    .below(1.0)
+                            })
+                            .collect()
+                    },
                     format!(
                         "variance ratios Var(n)/Var(1) at N = {}: {}",
                         p.sweep_length,
@@ -508,7 +506,6 @@ impl Experiment for StartupBias {
 
         let fl = floor(p, m.i_f);
         let m3 = rel_mse(w_last, truth, LEVEL);
-        let level = bonferroni(2);
         let s1 = (
             last.stats.mse / truth.powi(2),
             last.stats.mse_se / truth.powi(2),
@@ -517,17 +514,19 @@ impl Experiment for StartupBias {
             w_last.stats.mse / truth.powi(2),
             w_last.stats.mse_se / truth.powi(2),
         );
-        claims.push(Claim::all(
+        claims.push(Claim::every(
             format!(
                 "Unbiased is not accurate (slide 36: \"not a good solution\"): strategy 3's relative MSE does not go to 0 with the chain's length: at N = {} it is still at least its floor Var_p(w)/I(f)² = {} (less {}%), and above the biased strategy 1's",
                 p.max_length,
                 num(fl),
                 format_number(100.0 * p.equal_tolerance)
             ),
-            vec![
-                rel_mse(w_last, truth, level).above(fl * (1.0 - p.equal_tolerance)),
-                diff(s3, s1, w_last.stats.runs, level).above(0.0),
-            ],
+            |level| {
+                vec![
+                    rel_mse(w_last, truth, level).above(fl * (1.0 - p.equal_tolerance)),
+                    diff(s3, s1, w_last.stats.runs, level).above(0.0),
+                ]
+            },
             format!(
                 "relative MSE at N = {}: strategy 3 {}, strategy 1 {}",
                 p.max_length,
@@ -535,20 +534,21 @@ impl Experiment for StartupBias {
                 rel_mse(last, truth, LEVEL).show()
             ),
         ));
-        let level = bonferroni(w.len());
-        claims.push(Claim::all(
+        claims.push(Claim::every(
             format!(
                 "Resampling divides that floor by n (slide 37): with n = {} strategy 4's MSE is below strategy 3's at every chain length",
                 p.candidates
             ),
-            w.iter()
-                .zip(f4)
-                .map(|(a, b)| {
-                    let t2 = truth * truth;
-                    diff((b.stats.mse / t2, b.stats.mse_se / t2), (a.stats.mse / t2, a.stats.mse_se / t2), n_of(w), level)
-                        .below(0.0)
-                })
-                .collect(),
+            |level| {
+                w.iter()
+                    .zip(f4)
+                    .map(|(a, b)| {
+                        let t2 = truth * truth;
+                        diff((b.stats.mse / t2, b.stats.mse_se / t2), (a.stats.mse / t2, a.stats.mse_se / t2), n_of(w), level)
+                            .below(0.0)
+                    })
+                    .collect()
+            },
             format!(
                 "relative MSE at N = {}: {} (floor {}) vs {}",
                 p.max_length,

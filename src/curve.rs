@@ -11,7 +11,7 @@ use std::cell::Cell;
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::stats::interval::{self, Estimate};
+use crate::stats::interval::{self, Estimate, Scale};
 
 /// Wall-clock seconds.
 #[derive(Debug, Clone, Copy, Default, PartialEq, PartialOrd)]
@@ -230,34 +230,66 @@ impl Runs {
     }
 
     /// Efficiency 1/(MSE·t) in 1/(error²·s), fitted over the last decade of
-    /// the curve, with a bootstrap interval over runs.
-    pub fn efficiency(&self, seed: u64) -> Estimate {
-        interval::bootstrap(&[self.len()], seed, |ix| self.ln_efficiency(ix[0]).exp())
+    /// the curve, with a jackknife-t interval over runs (log scale).
+    pub fn efficiency(&self) -> Estimate {
+        interval::jackknife(&[self.len()], Scale::Log, |ix| {
+            self.ln_efficiency(ix[0]).exp()
+        })
+    }
+
+    /// Slope of ln MSE against ln t over the runs `ix`, over the last decade.
+    pub fn time_slope_of(&self, ix: &[usize]) -> f64 {
+        let pts: Vec<(f64, f64)> = self
+            .last_decade()
+            .into_iter()
+            .map(|k| {
+                let (mse, t) = self.mse_time(k, ix);
+                (t.ln(), mse.ln())
+            })
+            .collect();
+        slope(&pts)
     }
 
     /// Slope of ln MSE against ln t over the last decade (−1 where the
-    /// efficiency is a constant), with a bootstrap interval over runs.
-    pub fn time_slope(&self, seed: u64) -> Estimate {
-        let ks = self.last_decade();
-        interval::bootstrap(&[self.len()], seed, |ix| {
-            let pts: Vec<(f64, f64)> = ks
-                .iter()
-                .map(|&k| {
-                    let (mse, t) = self.mse_time(k, ix[0]);
-                    (t.ln(), mse.ln())
-                })
-                .collect();
-            slope(&pts)
+    /// efficiency is a constant), with a jackknife-t interval over runs.
+    pub fn time_slope(&self) -> Estimate {
+        self.time_slope_at(interval::LEVEL)
+    }
+
+    /// [`Runs::time_slope`] at another two-sided confidence level.
+    pub fn time_slope_at(&self, level: f64) -> Estimate {
+        interval::jackknife_at(&[self.len()], Scale::Linear, level, |ix| {
+            self.time_slope_of(ix[0])
+        })
+    }
+
+    /// Why 1/(MSE·t) is not a constant over the last decade, if it is not:
+    /// the fitted slope of ln MSE against ln t differs from −1 by more than
+    /// [`SLOPE_TOLERANCE`] (its interval lies wholly outside −1 ± 0.25).
+    /// An efficiency, or a ratio of efficiencies, is only a statement about
+    /// equal time where the slope is compatible with −1: elsewhere the
+    /// ratio depends on the time at which it is read.
+    pub fn off_regime(&self, name: &str) -> Option<String> {
+        let s = self.time_slope();
+        let lo = -1.0 - SLOPE_TOLERANCE;
+        let hi = -1.0 + SLOPE_TOLERANCE;
+        (s.hi < lo || s.lo > hi).then(|| {
+            format!(
+                "{name}'s ln MSE against ln t has slope {} over its last decade, not −1 ± {}: \
+                 MSE ∝ 1/t does not hold there, so its efficiency depends on the time it is read at",
+                s.show(),
+                SLOPE_TOLERANCE
+            )
         })
     }
 
     /// Slope of ln RMS error against ln steps over the checkpoints with at
-    /// least `from` steps (−1/2 for Monte Carlo), bootstrap interval at
+    /// least `from` steps (−1/2 for Monte Carlo), jackknife-t interval at
     /// `level` (for several slopes judged together).
-    pub fn steps_slope(&self, from: u64, seed: u64, level: f64) -> Estimate {
+    pub fn steps_slope(&self, from: u64, level: f64) -> Estimate {
         let steps = self.steps();
         let ks: Vec<usize> = (0..steps.len()).filter(|&i| steps[i] >= from).collect();
-        interval::bootstrap_at(&[self.len()], seed, level, |ix| {
+        interval::jackknife_at(&[self.len()], Scale::Linear, level, |ix| {
             let pts: Vec<(f64, f64)> = ks
                 .iter()
                 .map(|&k| {
@@ -270,14 +302,43 @@ impl Runs {
     }
 }
 
+/// How far the fitted slope of ln MSE against ln t may be from −1 before an
+/// efficiency stops being a property of the method alone ([`Runs::off_regime`]).
+pub const SLOPE_TOLERANCE: f64 = 0.25;
+
 /// Efficiency of `a` over that of `b`, 1/(MSE·t) each fitted over the last
-/// decade of its own curve, with a bootstrap interval over both sets of runs:
-/// above 1, `a` reaches any error in the regime `1/efficiency_ratio` of
-/// `b`'s time.
-pub fn efficiency_ratio(a: &Runs, b: &Runs, seed: u64) -> Estimate {
-    interval::bootstrap(&[a.len(), b.len()], seed, |ix| {
+/// decade of its own curve, with a jackknife-t interval (log scale) over
+/// both sets of runs: above 1, `a` reaches any error in the regime
+/// `1/efficiency_ratio` of `b`'s time.
+pub fn efficiency_ratio(a: &Runs, b: &Runs) -> Estimate {
+    efficiency_ratio_at(a, b, interval::LEVEL)
+}
+
+/// [`efficiency_ratio`] at another two-sided confidence level.
+pub fn efficiency_ratio_at(a: &Runs, b: &Runs, level: f64) -> Estimate {
+    interval::jackknife_at(&[a.len(), b.len()], Scale::Log, level, |ix| {
         (a.ln_efficiency(ix[0]) - b.ln_efficiency(ix[1])).exp()
     })
+}
+
+/// [`efficiency_ratio`] of two estimators measured on the same runs (run i
+/// of `a` and run i of `b` share their samples): the jackknife leaves out
+/// run i of both at once, so what the runs share cancels in the ratio
+/// instead of widening it as two independent groups would.
+pub fn paired_efficiency_ratio(a: &Runs, b: &Runs) -> Estimate {
+    assert_eq!(a.len(), b.len(), "paired runs differ in number");
+    interval::jackknife(&[a.len()], Scale::Log, |ix| {
+        (a.ln_efficiency(ix[0]) - b.ln_efficiency(ix[0])).exp()
+    })
+}
+
+/// Why the efficiency ratio of `a` over `b` says nothing of equal time, if
+/// it does not: either curve off the MSE ∝ 1/t regime ([`Runs::off_regime`]).
+pub fn off_regime(a: (&str, &Runs), b: (&str, &Runs)) -> Option<String> {
+    match (a.1.off_regime(a.0), b.1.off_regime(b.0)) {
+        (Some(x), Some(y)) => Some(format!("{x}; {y}")),
+        (x, y) => x.or(y),
+    }
 }
 
 /// Least-squares slope of y against x.
@@ -349,16 +410,28 @@ mod tests {
     fn efficiency_is_one_over_mse_times_time() {
         // mean f over r % 4 = 0..3 is (0.5 + 0.75 + 1 + 1.25)/4 = 0.875.
         let a = synthetic(8, 1e-6, 2.0);
-        let e = a.efficiency(1);
+        let e = a.efficiency();
         assert!((e.value - 1.0 / (0.875 * 2.0)).abs() < 1e-9, "{e:?}");
-        let s = a.time_slope(1);
+        let s = a.time_slope();
         assert!((s.value + 1.0).abs() < 1e-9);
+        assert_eq!(a.off_regime("a"), None);
         // Twice as costly per step, same error per step: half as efficient.
         let b = synthetic(8, 2e-6, 4.0);
-        let r = efficiency_ratio(&a, &b, 3);
+        let r = efficiency_ratio(&a, &b);
         assert!((r.value - 2.0).abs() < 1e-9 && r.lo <= 2.0 && r.hi >= 2.0);
-        let slope = a.steps_slope(100, 1, interval::LEVEL);
+        let slope = a.steps_slope(100, interval::LEVEL);
         assert!((slope.value + 0.5).abs() < 1e-9);
+        // A curve whose error stops falling (MSE ∝ t^−0.3) is off the regime.
+        let mut flat = synthetic(8, 1e-6, 2.0);
+        for (r, run) in flat.runs.iter_mut().enumerate() {
+            for p in run.iter_mut() {
+                p.error = (1.0 + 0.01 * r as f64) * p.seconds.0.powf(-0.15);
+            }
+        }
+        assert!(
+            flat.off_regime("flat")
+                .is_some_and(|w| w.contains("not −1"))
+        );
     }
 
     #[test]

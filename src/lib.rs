@@ -30,6 +30,7 @@ pub mod cli;
 pub mod error;
 pub mod experiment;
 pub mod expr;
+pub mod format;
 pub mod grade;
 pub mod nonfinite;
 pub mod params;

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 use serde_json::{Map, Value, json};
 
+pub use crate::format::{num, pm};
 use crate::verdict::Claim;
 
 /// An experiment's report under construction, in its (temporary) folder.
@@ -146,25 +147,6 @@ fn escape_alt(text: &str) -> String {
         .replace(['[', ']'], "")
 }
 
-/// Format a number for tables: 4 significant digits, scientific when far from 1.
-pub fn num(x: f64) -> String {
-    if x == 0.0 {
-        "0".into()
-    } else if !x.is_finite() {
-        format!("{x}")
-    } else if (1e-3..1e5).contains(&x.abs()) {
-        let digits = (3 - x.abs().log10().floor() as i32).max(0) as usize;
-        format!("{x:.digits$}")
-    } else {
-        format!("{x:.3e}")
-    }
-}
-
-/// `a ± h` for a mean and the half-width of its interval.
-pub fn pm(value: f64, half_width: f64) -> String {
-    format!("{} ± {}", num(value), num(half_width))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -174,13 +156,5 @@ mod tests {
         let mut r = Report::new(Path::new("."));
         r.table(&["|dt|", "b"], &[vec!["|x|".into(), "1".into()]]);
         assert_eq!(r.body, "| \\|dt\\| | b |\n|---|---|\n| \\|x\\| | 1 |\n\n");
-    }
-
-    #[test]
-    fn numbers() {
-        assert_eq!(num(0.0), "0");
-        assert_eq!(num(0.012345), "0.01235");
-        assert_eq!(num(123456.0), "1.235e5");
-        assert_eq!(pm(0.5, 0.01), "0.5000 ± 0.01000");
     }
 }

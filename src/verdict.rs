@@ -4,15 +4,30 @@
 //! threshold. It **holds** when its whole 95% interval does, **fails** when the
 //! whole interval says the opposite, and is **unresolved** otherwise; an
 //! unresolved verdict says how many replicates would settle it if the
-//! estimate stayed where it is (intervals narrow as 1/√n). One seed decides
-//! nothing that a second seed could reverse.
+//! estimate stayed where it is. One seed decides nothing that a second seed
+//! could reverse.
+//!
+//! One rule per claim kind:
+//! - one quantity against a threshold ([`Claim::new`]): its 95% interval;
+//! - every part holds ([`Claim::every`]): each part's 95% interval, no
+//!   correction (all k must clear, which is already stricter than one); the
+//!   claim fails when some part fails at the Bonferroni level 1 − 0.05/k, so
+//!   that "fails" is as rare as 1 in 40 when the claim is true;
+//! - some part holds ([`Claim::any`]): holds when a part holds at the
+//!   Bonferroni level, fails only when every part fails at 95%, and stays
+//!   unresolved while any part is undecided;
+//! - "equals" ([`Estimate::equals`]) and "differs" ([`Estimate::differs`])
+//!   are the two sides of one equivalence band target ± tolerance: one holds
+//!   only where the other fails, and an interval across an edge of the band
+//!   decides neither.
 
 use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-use crate::report::num;
+use crate::format::num;
 use crate::stats::Estimate;
+use crate::stats::interval::{LEVEL, bonferroni};
 
 /// The three outcomes of a claim.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -80,9 +95,16 @@ impl Threshold {
 
     /// Distance from the estimate to the nearest edge that would decide it.
     fn margin(&self, v: f64) -> f64 {
+        (v - self.nearest_edge(v)).abs()
+    }
+
+    /// The edge nearest to the estimate.
+    fn nearest_edge(&self, v: f64) -> f64 {
         match *self {
-            Threshold::Above(t) | Threshold::Below(t) => (v - t).abs(),
-            Threshold::Within(a, b) | Threshold::Outside(a, b) => (v - a).abs().min((v - b).abs()),
+            Threshold::Above(t) | Threshold::Below(t) => t,
+            Threshold::Within(a, b) | Threshold::Outside(a, b) => {
+                if (v - a).abs() <= (v - b).abs() { a } else { b }
+            }
         }
     }
 
@@ -110,6 +132,10 @@ pub struct Test {
     /// decide, when it is not the distance to the threshold (see
     /// [`Estimate::equals`]).
     pub decisive: Option<f64>,
+    /// Why the comparison decides nothing, when a condition of the claim
+    /// is not met (an efficiency off the MSE ∝ 1/t regime): the test is
+    /// then unresolved whatever its interval says.
+    pub unmet: Option<String>,
 }
 
 impl Test {
@@ -121,7 +147,18 @@ impl Test {
             threshold: Some(threshold),
             replicates: e.n,
             decisive: None,
+            unmet: None,
         }
+    }
+
+    /// The test, unless `unmet` names a condition of the claim that does not
+    /// hold: then it is unresolved, and the claim says why.
+    pub fn unless(mut self, unmet: Option<String>) -> Test {
+        if unmet.is_some() {
+            self.status = Status::Unresolved;
+            self.unmet = unmet;
+        }
+        self
     }
 
     /// A fact checked exactly over `replicates` runs (every run stayed on its
@@ -133,21 +170,62 @@ impl Test {
             threshold: None,
             replicates,
             decisive: None,
+            unmet: None,
         }
     }
 
-    /// How many replicates would narrow the interval enough to decide, if the
-    /// estimate stayed: n·(half-width / margin)², or None when no number
-    /// would (the estimate sits on the threshold) or nothing is measured.
+    /// How many replicates would decide, if the estimate and the spread of
+    /// the runs stayed as they are: the smallest n′ at which the half-width
+    /// on the threshold's side, h·(t(n′−1)/t(n−1))·√(n/n′), is below the
+    /// distance from the estimate to the threshold. The side matters for an
+    /// interval that is not symmetric (a ratio on the log scale), and so
+    /// does the t quantile, which shrinks with n′. None when no number would
+    /// (the estimate sits on the threshold), nothing is measured, or the
+    /// interval is unbounded.
     pub fn replicates_to_settle(&self) -> Option<usize> {
         let (e, t) = (self.estimate?, self.threshold?);
-        let margin = self.decisive.unwrap_or_else(|| t.margin(e.value));
-        let h = e.half_width();
-        if margin.is_nan() || margin <= 0.0 || !h.is_finite() || e.n == 0 {
+        if self.unmet.is_some() || e.n < 2 {
             return None;
         }
-        let n = (e.n as f64 * (h / margin).powi(2) * 1.1).ceil();
-        (n.is_finite() && n < 1e12).then_some((n as usize).max(e.n + 1))
+        let (margin, side) = match self.decisive {
+            // An equality settles once its interval fits in the band.
+            Some(tol) => (tol, e.half_width()),
+            None => {
+                let edge = t.nearest_edge(e.value);
+                let side = if edge >= e.value {
+                    e.hi - e.value
+                } else {
+                    e.value - e.lo
+                };
+                ((e.value - edge).abs(), side)
+            }
+        };
+        if margin.is_nan() || margin <= 0.0 || !side.is_finite() || side <= 0.0 {
+            return None;
+        }
+        let n = e.n as f64;
+        let t_now = crate::stats::interval::t_quantile(0.975, n - 1.0);
+        // The width at n′ of an interval of the same spread.
+        let width = |m: f64| {
+            side * crate::stats::interval::t_quantile(0.975, m - 1.0) / t_now * (n / m).sqrt()
+        };
+        if width(1e12) >= margin {
+            return None;
+        }
+        let (mut lo, mut hi) = (n, n.max(2.0));
+        while width(hi) >= margin {
+            lo = hi;
+            hi *= 2.0;
+        }
+        while hi - lo > 1.0 {
+            let mid = (0.5 * (lo + hi)).floor();
+            if width(mid) >= margin {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some((hi as usize).max(e.n + 1))
     }
 
     /// How close to undecided a holding test is: margin over half-width.
@@ -197,26 +275,35 @@ impl Estimate {
         t
     }
 
-    /// The claim "this differs from `target`" (a bias): it holds when the
-    /// interval excludes `target`, fails when the interval covers it and lies
-    /// within `target ± tolerance` (no difference worth the name), and is
-    /// unresolved otherwise.
+    /// The claim "this differs from `target`" (a bias), the other side of
+    /// [`Estimate::equals`]'s band: it holds when the interval lies wholly
+    /// outside `target ± tolerance`, fails when it lies within it, and is
+    /// unresolved otherwise. An interval that merely excludes `target` but
+    /// reaches into the band is a difference smaller than the claim's
+    /// tolerance may be, so it decides nothing (and the same interval can
+    /// then never make "equals" and "differs" hold together).
     pub fn differs(self, target: f64, tolerance: f64) -> Test {
-        let covers = self.lo <= target && target <= self.hi;
-        let inside = target - tolerance <= self.lo && self.hi <= target + tolerance;
-        let status = match (covers, inside) {
-            (false, _) => Status::Holds,
-            (true, true) => Status::Fails,
-            (true, false) => Status::Unresolved,
-        };
-        Test {
-            status,
-            estimate: Some(self),
-            threshold: Some(Threshold::Outside(target, target)),
-            replicates: self.n,
-            decisive: None,
-        }
+        Test::of(
+            self,
+            Threshold::Outside(target - tolerance, target + tolerance),
+        )
     }
+}
+
+/// The unresolved test that needs the most replicates to settle.
+fn least_settled(tests: &[Test]) -> Option<&Test> {
+    tests
+        .iter()
+        .filter(|t| t.status == Status::Unresolved)
+        .max_by_key(|t| t.replicates_to_settle().unwrap_or(usize::MAX))
+}
+
+/// The holding test nearest to undecided.
+fn closest_call(tests: &[Test]) -> Option<&Test> {
+    tests
+        .iter()
+        .filter(|t| t.estimate.is_some())
+        .min_by(|a, b| a.slack().total_cmp(&b.slack()))
 }
 
 /// A statement of the lecture, checked against measured numbers.
@@ -250,23 +337,101 @@ impl Claim {
         Claim::all(claim, vec![test], evidence)
     }
 
-    /// A claim that holds when every part does; its estimate is that of the
-    /// part that decides it (the first failing one, else the least settled
-    /// unresolved one, else the closest call).
+    /// A claim that holds when every part does and fails when one fails, the
+    /// parts taken as given; its estimate is that of the part that decides
+    /// it (the first failing one, else the least settled unresolved one,
+    /// else the closest call). For parts that are intervals, prefer
+    /// [`Claim::every`], which also corrects the "fails" direction.
     pub fn all(claim: impl Into<String>, tests: Vec<Test>, evidence: impl Into<String>) -> Claim {
         let status = Status::all(tests.iter().map(|t| t.status));
-        let replicates = tests.iter().map(|t| t.replicates).min().unwrap_or(0);
         let key = match status {
             Status::Fails => tests.iter().find(|t| t.status == Status::Fails),
+            Status::Unresolved => least_settled(&tests),
+            Status::Holds => closest_call(&tests),
+        };
+        Claim::assemble(claim.into(), status, key, &tests, evidence.into())
+    }
+
+    /// "Every part holds", the parts built by `parts(level)` at a two-sided
+    /// level: it holds when every part holds at 95% (no correction: all k
+    /// must clear, which is stricter than one), and fails when some part
+    /// fails at the Bonferroni level 1 − 0.05/k, so that a true claim is
+    /// failed at most 1 time in 40.
+    pub fn every(
+        claim: impl Into<String>,
+        parts: impl Fn(f64) -> Vec<Test>,
+        evidence: impl Into<String>,
+    ) -> Claim {
+        let loose = parts(LEVEL);
+        let strict = parts(bonferroni(loose.len()));
+        let tests: Vec<Test> = loose
+            .into_iter()
+            .zip(strict)
+            .map(|(l, s)| match (l.status, s.status) {
+                (_, Status::Fails) => s,
+                (Status::Holds, _) => l,
+                _ => Test {
+                    status: Status::Unresolved,
+                    ..l
+                },
+            })
+            .collect();
+        Claim::all(claim, tests, evidence)
+    }
+
+    /// "Some part holds" (some point of a sweep is above a line), the parts
+    /// built by `parts(level)`: it holds when a part holds at the Bonferroni
+    /// level 1 − 0.05/k, so that k chances at a false "holds" add up to 1 in
+    /// 40; it fails only when every part fails at 95%, and stays unresolved
+    /// while any part is undecided.
+    pub fn any(
+        claim: impl Into<String>,
+        parts: impl Fn(f64) -> Vec<Test>,
+        evidence: impl Into<String>,
+    ) -> Claim {
+        let loose = parts(LEVEL);
+        let strict = parts(bonferroni(loose.len()));
+        let tests: Vec<Test> = loose
+            .into_iter()
+            .zip(strict)
+            .map(|(l, s)| match (s.status, l.status) {
+                (Status::Holds, _) => s,
+                (_, Status::Fails) => l,
+                _ => Test {
+                    status: Status::Unresolved,
+                    ..s
+                },
+            })
+            .collect();
+        let status = if tests.iter().any(|t| t.status == Status::Holds) {
+            Status::Holds
+        } else if !tests.is_empty() && tests.iter().all(|t| t.status == Status::Fails) {
+            Status::Fails
+        } else {
+            Status::Unresolved
+        };
+        let key = match status {
+            Status::Holds => tests
+                .iter()
+                .filter(|t| t.status == Status::Holds)
+                .max_by(|a, b| a.slack().total_cmp(&b.slack())),
+            Status::Fails => tests.iter().min_by(|a, b| a.slack().total_cmp(&b.slack())),
             Status::Unresolved => tests
                 .iter()
                 .filter(|t| t.status == Status::Unresolved)
-                .max_by_key(|t| t.replicates_to_settle().unwrap_or(usize::MAX)),
-            Status::Holds => tests
-                .iter()
-                .filter(|t| t.estimate.is_some())
-                .min_by(|a, b| a.slack().total_cmp(&b.slack())),
+                .min_by_key(|t| t.replicates_to_settle().unwrap_or(usize::MAX)),
         };
+        Claim::assemble(claim.into(), status, key, &tests, evidence.into())
+    }
+
+    fn assemble(
+        claim: String,
+        status: Status,
+        key: Option<&Test>,
+        tests: &[Test],
+        evidence: String,
+    ) -> Claim {
+        let replicates = tests.iter().map(|t| t.replicates).min().unwrap_or(0);
         let settle = (status == Status::Unresolved).then(|| {
             let unresolved = tests
                 .iter()
@@ -277,23 +442,33 @@ impl Claim {
             } else {
                 String::new()
             };
-            match key.and_then(Test::replicates_to_settle) {
-                Some(n) => format!(
-                    "{parts}about {n} replicates (now {}) would settle it if the estimate stays",
-                    key.map_or(0, |t| t.replicates)
+            let unmet: Vec<&str> = tests.iter().filter_map(|t| t.unmet.as_deref()).collect();
+            if !unmet.is_empty() {
+                return format!("{parts}{}", unmet.join("; "));
+            }
+            match key {
+                Some(t) if t.estimate.is_some_and(|e| !e.half_width().is_finite()) => format!(
+                    "{parts}the interval is unbounded (fewer than 2 replicates, or a replicate gave a non-finite value)"
                 ),
-                None => format!(
-                    "{parts}no number of replicates settles it: the estimate sits on the threshold"
-                ),
+                Some(t) => match t.replicates_to_settle() {
+                    Some(n) => format!(
+                        "{parts}about {n} replicates (now {}) would settle it if the estimate stays",
+                        t.replicates
+                    ),
+                    None => format!(
+                        "{parts}no number of replicates settles it: the estimate sits on the threshold"
+                    ),
+                },
+                None => format!("{parts}nothing measured decides it"),
             }
         });
         let e = key.and_then(|t| t.estimate);
         Claim {
-            claim: claim.into(),
+            claim,
             status,
             holds: status == Status::Holds,
             replicates,
-            evidence: evidence.into(),
+            evidence,
             estimate: e.map(|e| e.value),
             ci: e.map(|e| [e.lo, e.hi]),
             threshold: key.and_then(|t| t.threshold),
@@ -371,7 +546,28 @@ mod tests {
             e(0.01, -0.2, 0.2).equals(0.0, 0.05).status,
             Status::Unresolved
         );
-        assert_eq!(e(0.1, 0.05, 0.15).differs(0.0, 0.05).status, Status::Holds);
+        assert_eq!(e(0.1, 0.06, 0.15).differs(0.0, 0.05).status, Status::Holds);
+        // Excluding the target but reaching into the band decides nothing,
+        // and "equals" and "differs" never hold together.
+        for iv in [
+            (0.025, 0.01, 0.04),
+            (0.05, 0.03, 0.08),
+            (0.1, 0.06, 0.15),
+            (0.0, -0.3, 0.3),
+        ] {
+            let x = e(iv.0, iv.1, iv.2);
+            let (eq, df) = (x.equals(0.0, 0.05).status, x.differs(0.0, 0.05).status);
+            assert!(!(eq == Status::Holds && df == Status::Holds), "{iv:?}");
+            assert_eq!(eq == Status::Holds, df == Status::Fails, "{iv:?}");
+        }
+        assert_eq!(
+            e(0.025, 0.01, 0.04).differs(0.0, 0.05).status,
+            Status::Fails
+        );
+        assert_eq!(
+            e(0.05, 0.03, 0.08).differs(0.0, 0.05).status,
+            Status::Unresolved
+        );
         assert_eq!(
             e(0.01, -0.02, 0.04).differs(0.0, 0.05).status,
             Status::Fails
@@ -384,9 +580,19 @@ mod tests {
 
     #[test]
     fn unresolved_says_how_many_replicates_settle_it() {
-        // Half-width 0.3 at n = 10, margin 0.1: about 10·9·1.1 ≈ 100.
+        // Half-width 0.3 at n = 10, margin 0.1: (0.3/0.1)² · 10 = 90 with a
+        // fixed quantile, fewer as t(n′−1) falls from 2.26 towards 1.97:
+        // 10 · (1.97 · 3 / 2.26)² ≈ 69.
         let t = e(0.1, -0.2, 0.4).above(0.0);
-        assert_eq!(t.replicates_to_settle(), Some(100));
+        let n = t.replicates_to_settle().unwrap();
+        assert!((66..=72).contains(&n), "{n}");
+        // The side of the threshold counts: the same margin below a long
+        // upper tail settles sooner than above it.
+        let skew = e(0.1, 0.0, 0.9);
+        assert!(
+            skew.above(0.0).replicates_to_settle().unwrap()
+                < skew.below(0.2).replicates_to_settle().unwrap()
+        );
         let c = Claim::new("x > 0", t, "test");
         assert_eq!(c.status, Status::Unresolved);
         assert!(!c.holds);
@@ -394,7 +600,7 @@ mod tests {
             c.settle
                 .as_deref()
                 .unwrap()
-                .contains("about 100 replicates")
+                .contains(&format!("about {n} replicates"))
         );
         let on = Claim::new("x > 0", e(0.0, -0.1, 0.1).above(0.0), "test");
         assert!(on.settle.unwrap().contains("no number"));
@@ -422,6 +628,56 @@ mod tests {
             "",
         );
         assert_eq!((f.status, f.replicates), (Status::Holds, 10));
+    }
+
+    #[test]
+    fn every_corrects_its_fails_and_any_its_holds() {
+        // A part that misses at 95% but not at the Bonferroni level: "every"
+        // leaves the claim unresolved instead of failing it.
+        let part = |level: f64| {
+            let h = if level > 0.96 { 0.3 } else { 0.15 };
+            e(-0.2, -0.2 - h, -0.2 + h).above(0.0)
+        };
+        let c = Claim::every("all", |l| vec![part(l), e(1.0, 0.5, 1.5).above(0.0)], "");
+        assert_eq!(c.status, Status::Unresolved);
+        let c = Claim::all("raw", vec![part(0.95), e(1.0, 0.5, 1.5).above(0.0)], "");
+        assert_eq!(c.status, Status::Fails);
+        // One point clears at 95% but not at the Bonferroni level: "any"
+        // does not hold on it; nor does it fail while a point is undecided.
+        let point = |level: f64| {
+            let h = if level > 0.96 { 0.3 } else { 0.15 };
+            e(0.2, 0.2 - h, 0.2 + h).above(0.0)
+        };
+        let c = Claim::any(
+            "some",
+            |l| vec![point(l), e(-1.0, -1.5, -0.5).above(0.0)],
+            "",
+        );
+        assert_eq!(c.status, Status::Unresolved);
+        assert!(c.settle.unwrap().contains("1 of 2 parts undecided"));
+        let c = Claim::any("some", |_| vec![e(1.0, 0.5, 1.5).above(0.0)], "");
+        assert_eq!(c.status, Status::Holds);
+        let c = Claim::any(
+            "some",
+            |_| {
+                vec![
+                    e(-1.0, -1.5, -0.5).above(0.0),
+                    e(-2.0, -3.0, -1.0).above(0.0),
+                ]
+            },
+            "",
+        );
+        assert_eq!((c.status, c.estimate), (Status::Fails, Some(-1.0)));
+        // A condition not met leaves any interval undecided, and says why.
+        let c = Claim::new(
+            "ratio > 1",
+            e(2.0, 1.5, 2.5)
+                .above(1.0)
+                .unless(Some("slope −0.3".into())),
+            "",
+        );
+        assert_eq!(c.status, Status::Unresolved);
+        assert_eq!(c.settle.as_deref(), Some("slope −0.3"));
     }
 
     #[test]

@@ -8,4 +8,4 @@ pub mod setup;
 pub mod study;
 
 pub use setup::{ImageSetup, slide_time_step};
-pub use study::{ImageStudy, MethodRuns, Region, RunRecord, mse_ratio};
+pub use study::{ImageStudy, MethodRuns, Region, RunRecord};

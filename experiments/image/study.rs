@@ -13,8 +13,6 @@ use metro::image_mlt::{
 };
 use metro::render::{Film, Scene, luminance};
 use metro::rng::derive_seed;
-use metro::stats::Estimate;
-use metro::stats::interval;
 
 use super::setup::ImageSetup;
 
@@ -133,14 +131,6 @@ impl MethodRuns {
     pub fn image(&self) -> Option<&Image> {
         self.runs.first().and_then(|r| r.image.as_ref())
     }
-}
-
-/// mean(a)/mean(b) of MSEs in the log domain: the ratio of geometric means,
-/// with Welch's t interval on ln MSE (right for a few replicates, and the
-/// spread of an MSE is closer to log-normal than normal).
-pub fn mse_ratio(a: &[f64], b: &[f64]) -> Estimate {
-    let ln = |v: &[f64]| v.iter().map(|x| x.max(1e-300).ln()).collect::<Vec<f64>>();
-    interval::difference(&ln(a), &ln(b)).map(f64::exp)
 }
 
 /// The reference and what it costs, and its own noise.

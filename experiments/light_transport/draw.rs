@@ -109,7 +109,7 @@ pub fn page(run: &RunOf<LightTransport>, _claims: &[Claim], report: &mut Report)
          machine (medians over replicates); timing is noisy while other jobs run, which the \
          intervals over replicates include. \"Better at equal time\" is the ratio of efficiencies \
          1/(MSE·t), each fitted over the last decade of its curve (`metro::curve::efficiency_ratio`, \
-         bootstrap over replicates).\n\n\
+         jackknife-t over replicates).\n\n\
          **Errors** against a path-traced reference of {rspp} samples per pixel in two independent \
          halves; the halves measure the reference's own error (|h₁ − h₂|²/4), which is subtracted \
          from every squared error (at the slide's setting it is {own_door} of path tracing's final \
@@ -266,13 +266,7 @@ pub fn page(run: &RunOf<LightTransport>, _claims: &[Claim], report: &mut Report)
             let Some(r) = ratio(run, setting, metric) else {
                 continue;
             };
-            let slope = |s: &Study| {
-                corrected(m, s, metric).time_slope(run.seed_for(&format!(
-                    "slope {} {}",
-                    setting.label(),
-                    s.method.label()
-                )))
-            };
+            let slope = |s: &Study| corrected(m, s, metric).time_slope();
             let fin = |s: &Study| {
                 let e: Vec<f64> = corrected(m, s, metric)
                     .final_errors()
@@ -310,15 +304,12 @@ pub fn page(run: &RunOf<LightTransport>, _claims: &[Claim], report: &mut Report)
         &rows,
     );
     if let (Some(pt), Some(mlt)) = (m.study(door, Method::Pt), m.study(door, p.default_method())) {
-        let slope = |s: &Study| {
-            corrected(m, s, PRIMARY)
-                .time_slope(run.seed_for(&format!("slope note {}", s.method.label())))
-        };
+        let slope = |s: &Study| corrected(m, s, PRIMARY).time_slope();
         let (sp, sm) = (slope(pt), slope(mlt));
         report.text(&format!(
             "Efficiency 1/(MSE·t) is a constant only where MSE ∝ 1/t. Over the last decade of the \
              runs on `door` the per-pixel MSE of path tracing falls as t^{} [{}, {}], PSSMLT's as \
-             t^{} [{}, {}] (bootstrap over replicates): where PSSMLT's slope is steeper than −1 its \
+             t^{} [{}, {}] (jackknife over replicates): where PSSMLT's slope is steeper than −1 its \
              chains are still spreading over the image and its efficiency still rising when the runs \
              end, so these ratios describe runs of this length ({} spp); the slides' runs were longer \
              (210 samples per pixel), which this experiment does not reach.",
@@ -622,7 +613,6 @@ pub fn page(run: &RunOf<LightTransport>, _claims: &[Claim], report: &mut Report)
                 metro::curve::efficiency_ratio(
                     &corrected(m, s, PRIMARY),
                     &corrected(m, pt, PRIMARY),
-                    run.seed_for(&format!("{name} sweep ratio {v}")),
                 )
             });
             if let Some(r) = r {

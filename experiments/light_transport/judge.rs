@@ -2,11 +2,11 @@
 //! slide 57's ergodicity, the scales the door verdict depends on, and the
 //! optima of the two sweeps.
 
-use metro::curve::{ErrorPoint, Runs, efficiency_ratio};
+use metro::curve::{ErrorPoint, Runs, efficiency_ratio_at, off_regime};
 use metro::experiment::RunOf;
 use metro::report::num;
 use metro::stats::Estimate;
-use metro::stats::interval::{self, bootstrap};
+use metro::stats::interval::{self, Scale, jackknife, jackknife_at};
 use metro::verdict::Claim;
 
 use super::metrics::Metric;
@@ -62,14 +62,36 @@ pub fn clamped(m: &Measurements, s: &Study, metric: Metric) -> usize {
 
 /// PSSMLT's efficiency over path tracing's on `setting` in `metric`.
 pub fn ratio(run: &RunOf<LightTransport>, setting: Setting, metric: Metric) -> Option<Estimate> {
+    ratio_at(run, setting, metric, interval::LEVEL)
+}
+
+/// [`ratio`] at another two-sided level.
+pub fn ratio_at(
+    run: &RunOf<LightTransport>,
+    setting: Setting,
+    metric: Metric,
+    level: f64,
+) -> Option<Estimate> {
     let (p, m) = (&run.params, &run.measurements);
     let pt = m.study(setting, Method::Pt)?;
     let mlt = m.study(setting, p.default_method())?;
-    Some(efficiency_ratio(
+    Some(efficiency_ratio_at(
         &corrected(m, mlt, metric),
         &corrected(m, pt, metric),
-        run.seed_for(&format!("ratio {} {}", setting.label(), metric.key())),
+        level,
     ))
+}
+
+/// Why PSSMLT's efficiency ratio on `setting` in `metric` is no statement
+/// about equal time, if it is not ([`metro::curve::off_regime`]).
+pub fn regime(run: &RunOf<LightTransport>, setting: Setting, metric: Metric) -> Option<String> {
+    let (p, m) = (&run.params, &run.measurements);
+    let pt = m.study(setting, Method::Pt)?;
+    let mlt = m.study(setting, p.default_method())?;
+    off_regime(
+        ("PSSMLT", &corrected(m, mlt, metric)),
+        ("path tracing", &corrected(m, pt, metric)),
+    )
 }
 
 /// The door settings of the resolution sweep (at `gap`), by width.
@@ -157,35 +179,28 @@ pub fn final_mse(m: &Measurements, s: &Study, metric: Metric) -> Vec<f64> {
         .collect()
 }
 
-/// Bootstrap of `min(interior means) / min(end means)` of a sweep's final
-/// squared errors: below 1 when an interior value beats both ends.
-fn interior_optimum(finals: &[Vec<f64>], seed: u64) -> Estimate {
-    let sizes: Vec<usize> = finals.iter().map(Vec::len).collect();
-    bootstrap(&sizes, seed, |ix| {
-        let means: Vec<f64> = ix
-            .iter()
-            .zip(finals)
-            .map(|(ix, f)| ix.iter().map(|&i| f[i]).sum::<f64>() / ix.len() as f64)
-            .collect();
-        let n = means.len();
-        let inner = means[1..n - 1]
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
-        inner / means[0].min(means[n - 1])
+/// Interior value `i`'s mean final squared error over the smaller of the
+/// two ends' means, jackknife-t on the log scale at `level`: below 1 when
+/// `i` beats both ends.
+fn interior_vs_ends(finals: &[Vec<f64>], i: usize, level: f64) -> Estimate {
+    let n = finals.len();
+    let groups = [&finals[i], &finals[0], &finals[n - 1]];
+    let sizes: Vec<usize> = groups.iter().map(|g| g.len()).collect();
+    jackknife_at(&sizes, Scale::Log, level, |ix| {
+        let m = |k: usize| interval::mean_of(groups[k], ix[k]);
+        m(0) / m(1).min(m(2))
     })
 }
 
-/// Bootstrap of PSSMLT's efficiency ratio over path tracing's on `a`,
-/// divided by the same on `b`: above 1 when PSSMLT gains on path tracing
-/// going from `b` to `a`.
+/// PSSMLT's efficiency ratio over path tracing's on `a`, divided by the
+/// same on `b`, jackknife-t over the four groups of runs (log scale): above
+/// 1 when PSSMLT gains on path tracing going from `b` to `a`.
 fn ratio_of_ratios(
     m: &Measurements,
     p: &Params,
     a: Setting,
     b: Setting,
     metric: Metric,
-    seed: u64,
 ) -> Option<Estimate> {
     let runs = |s: Setting, method: Method| m.study(s, method).map(|st| corrected(m, st, metric));
     let g = [
@@ -195,7 +210,7 @@ fn ratio_of_ratios(
         runs(b, Method::Pt)?,
     ];
     let sizes: Vec<usize> = g.iter().map(Runs::len).collect();
-    Some(bootstrap(&sizes, seed, |ix| {
+    Some(jackknife(&sizes, Scale::Log, |ix| {
         let e: Vec<f64> = g
             .iter()
             .zip(ix)
@@ -217,29 +232,60 @@ pub fn claims(run: &RunOf<LightTransport>) -> Vec<Claim> {
         door.label()
     );
 
-    // Slides 60–61, in the metric the images show first.
-    for (k, metric) in Metric::ALL.iter().enumerate() {
-        let Some(r) = ratio(run, door, *metric) else {
-            continue;
-        };
-        let text = if k == 0 {
-            "Slides 60–61: on `door` PSSMLT beats path tracing at equal time, per pixel in the camera room (the noise the images show)".to_string()
-        } else {
-            format!(
-                "…and in the {} (the slides' claim read another way)",
-                metric.label()
-            )
-        };
+    // Slides 60–61, in the metric the images show first; the other two
+    // readings of the same claim are one claim together.
+    if let Some(r) = ratio(run, door, PRIMARY) {
         claims.push(
             Claim::new(
-                text,
-                r.above(1.0),
+                "Slides 60–61: on `door` PSSMLT beats path tracing at equal time, per pixel in the camera room (the noise the images show)",
+                r.above(1.0).unless(regime(run, door, PRIMARY)),
                 format!(
                     "PSSMLT / path tracing efficiency 1/(MSE·t) in the {}, {}: {}; {} replicates each, reference error subtracted",
-                    metric.label(),
+                    PRIMARY.label(),
                     budget,
                     r.show(),
                     p.replicates
+                ),
+            )
+            .timed(),
+        );
+    }
+    let others: Vec<Metric> = Metric::ALL
+        .iter()
+        .copied()
+        .filter(|&mt| mt != PRIMARY && ratio(run, door, mt).is_some())
+        .collect();
+    if !others.is_empty() {
+        claims.push(
+            Claim::every(
+                format!(
+                    "…and in the {} (the slides' claim read the other ways)",
+                    others
+                        .iter()
+                        .map(|mt| mt.label())
+                        .collect::<Vec<_>>()
+                        .join(" and ")
+                ),
+                |level| {
+                    others
+                        .iter()
+                        .filter_map(|&mt| {
+                            let r = ratio_at(run, door, mt, level)?;
+                            Some(r.above(1.0).unless(regime(run, door, mt)))
+                        })
+                        .collect()
+                },
+                format!(
+                    "PSSMLT / path tracing efficiency, {budget}: {}",
+                    others
+                        .iter()
+                        .filter_map(|&mt| Some(format!(
+                            "{} {}",
+                            mt.key(),
+                            ratio(run, door, mt)?.show()
+                        )))
+                        .collect::<Vec<_>>()
+                        .join("; ")
                 ),
             )
             .timed(),
@@ -253,15 +299,20 @@ pub fn claims(run: &RunOf<LightTransport>) -> Vec<Claim> {
         .collect();
     if !tests.is_empty() {
         claims.push(
-            Claim::all(
+            Claim::every(
                 format!(
                     "On `open` path tracing beats or matches PSSMLT at equal time in every metric (PSSMLT's efficiency at most {}× path tracing's): robustness is not \"always faster\"",
                     num(1.0 + p.match_tolerance)
                 ),
-                tests
-                    .iter()
-                    .map(|(_, r)| r.below(1.0 + p.match_tolerance))
-                    .collect(),
+                |level| {
+                    tests
+                        .iter()
+                        .filter_map(|&(mt, _)| {
+                            let r = ratio_at(run, open, mt, level)?;
+                            Some(r.below(1.0 + p.match_tolerance).unless(regime(run, open, mt)))
+                        })
+                        .collect()
+                },
                 format!(
                     "PSSMLT / path tracing efficiency, {}: {}",
                     open.label(),
@@ -288,7 +339,7 @@ pub fn claims(run: &RunOf<LightTransport>) -> Vec<Claim> {
             interval::mean(&pt.missed),
         );
         let lit = m.facts(door).map_or(0, |f| f.lit_tiles);
-        claims.push(Claim::all(
+        claims.push(Claim::every(
             format!(
                 "Slide 57: without large steps (p_large = 0) PSSMLT is not ergodic in practice on `door`: on average more than {}% of the regions the reference lights are left black or below {}% of the reference; with large steps (p_large = {}) fewer than {}% are",
                 num(100.0 * p.not_ergodic_above),
@@ -296,10 +347,12 @@ pub fn claims(run: &RunOf<LightTransport>) -> Vec<Claim> {
                 p.p_large,
                 num(100.0 * p.ergodic_below)
             ),
-            vec![
-                e0.above(p.not_ergodic_above),
-                ed.below(p.ergodic_below),
-            ],
+            |level| {
+                vec![
+                    interval::mean_at(&p0.missed, level).above(p.not_ergodic_above),
+                    interval::mean_at(&pd.missed, level).below(p.ergodic_below),
+                ]
+            },
             format!(
                 "fraction of the {lit} lit tiles missed ({} tiles across) after {} mutations per pixel, mean over {} replicates: p_large = 0 {}, p_large = {} {}, path tracing at {} spp {}",
                 p.tile_columns,
@@ -337,7 +390,7 @@ pub fn claims(run: &RunOf<LightTransport>) -> Vec<Claim> {
     let res = resolution_settings(p, m);
     if res.len() >= 2 {
         let (lo, hi) = (res[0], res[res.len() - 1]);
-        if let Some(e) = ratio_of_ratios(m, p, hi, lo, PRIMARY, run.seed_for("resolution trend")) {
+        if let Some(e) = ratio_of_ratios(m, p, hi, lo, PRIMARY) {
             claims.push(
                 Claim::new(
                     format!(
@@ -354,7 +407,7 @@ pub fn claims(run: &RunOf<LightTransport>) -> Vec<Claim> {
     let gaps = gap_settings(p, m);
     if gaps.len() >= 2 {
         let (narrow, wide) = (gaps[0], gaps[gaps.len() - 1]);
-        if let Some(e) = ratio_of_ratios(m, p, narrow, wide, PRIMARY, run.seed_for("gap trend")) {
+        if let Some(e) = ratio_of_ratios(m, p, narrow, wide, PRIMARY) {
             claims.push(
                 Claim::new(
                     format!(
@@ -380,14 +433,14 @@ pub fn claims(run: &RunOf<LightTransport>) -> Vec<Claim> {
             .iter()
             .map(|(_, s)| final_mse(m, s, PRIMARY))
             .collect();
-        let e = interior_optimum(&finals, run.seed_for(&format!("{name} optimum")));
         let means: Vec<String> = studies
             .iter()
             .zip(&finals)
             .map(|((v, _), f)| format!("{} {}", num(*v), num(metro::stats::mean(f))))
             .collect();
         let (first, last) = (studies[0].0, studies[studies.len() - 1].0);
-        claims.push(Claim::new(
+        let interior = 1..finals.len() - 1;
+        claims.push(Claim::any(
             format!(
                 "The {name} sweep has an optimum between its ends: some {name} strictly between {} and {} gives lower per-pixel error than both ({} at {} mutations per pixel)",
                 num(first),
@@ -395,10 +448,14 @@ pub fn claims(run: &RunOf<LightTransport>) -> Vec<Claim> {
                 p.sweep_setting().label(),
                 num(p.mutations_per_pixel)
             ),
-            e.below(1.0),
+            |level| {
+                interior
+                    .clone()
+                    .map(|i| interior_vs_ends(&finals, i, level).below(1.0))
+                    .collect()
+            },
             format!(
-                "smallest interior mean / smaller end mean of the per-pixel relative MSE: {}; means by {name}: {}; {} replicates each",
-                e.show(),
+                "interior mean / smaller end mean of the per-pixel relative MSE, for the interior value that decides; means by {name}: {}; {} replicates each",
                 means.join(", "),
                 p.sweep_replicates
             ),

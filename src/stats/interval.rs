@@ -1,8 +1,8 @@
 //! 95% intervals of measured quantities, each the one that is right for its
 //! sample: Student's t for the mean of a few runs, Welch's t for the
-//! difference of two means, Clopper–Pearson for a proportion, and a seeded
-//! percentile bootstrap over runs for everything else (ratios, efficiencies,
-//! the largest of several means).
+//! difference of two means, Clopper–Pearson for a proportion, and the
+//! jackknife-t over runs for everything else (ratios on the log scale,
+//! efficiencies, slopes across a sweep).
 //!
 //! Every interval is an [`Estimate`]: the value, its bounds and the number of
 //! independent replicates it rests on. A claim compares it with a threshold
@@ -11,14 +11,8 @@
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
 
-use crate::rng::{stream, uniform};
-
 /// Confidence level of every interval a verdict rests on.
 pub const LEVEL: f64 = 0.95;
-
-/// Resamples of a bootstrap interval: enough that the 2.5% and 97.5%
-/// quantiles move by well under their own width from one seed to the next.
-pub const BOOTSTRAP_RESAMPLES: usize = 2000;
 
 /// A measured value with its interval.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -58,7 +52,7 @@ impl Estimate {
 
     /// `value [lo, hi]` in the report's number format.
     pub fn show(&self) -> String {
-        use crate::report::num;
+        use crate::format::num;
         if self.lo == self.hi {
             num(self.value)
         } else {
@@ -219,71 +213,134 @@ fn beta_quantile(a: f64, b: f64, q: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// Percentile bootstrap over independent runs. `sizes` are the numbers of
-/// runs of each group; `stat` gets, per group, the indices of one resample
-/// (the identity for the estimate itself) and returns the statistic. Each
-/// group is resampled on its own, with replacement; the generator is seeded
-/// by `seed`, so the interval is the same on every machine. Resamples whose
-/// statistic is not finite are left out.
-pub fn bootstrap(sizes: &[usize], seed: u64, stat: impl Fn(&[&[usize]]) -> f64) -> Estimate {
-    bootstrap_at(sizes, seed, LEVEL, stat)
+/// The scale on which a [`jackknife`] interval is symmetric: `Log` for a
+/// positive statistic (a ratio, an efficiency, a mean square), whose
+/// sampling distribution is skewed on the linear scale; `Linear` for one of
+/// either sign (a slope, a difference).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scale {
+    Linear,
+    Log,
 }
 
-/// [`bootstrap`] at another two-sided confidence level.
-pub fn bootstrap_at(
+impl Scale {
+    fn to(self, v: f64) -> f64 {
+        match self {
+            Scale::Linear => v,
+            Scale::Log if v > 0.0 => v.ln(),
+            Scale::Log => f64::NAN,
+        }
+    }
+
+    fn from(self, v: f64) -> f64 {
+        match self {
+            Scale::Linear => v,
+            Scale::Log => v.exp(),
+        }
+    }
+}
+
+/// Jackknife-t interval of any smooth statistic of independent groups of
+/// runs (a ratio of means, an efficiency ratio, a slope across a sweep).
+///
+/// `sizes` are the numbers of runs of each group; `stat` gets, per group,
+/// the indices of the runs to use and returns the statistic. Each group's
+/// variance component is the jackknife's, (n−1)/n Σᵢ (θ₋ᵢ − θ̄)² over
+/// leaving out each of its runs in turn, on `scale`; the components add, and
+/// the interval is θ ± t·SE with Welch–Satterthwaite degrees of freedom, as
+/// Welch's interval of a difference of means is. Runs that belong together
+/// (several estimators of the same run) are one group whose indices the
+/// statistic uses for all of them: a paired interval.
+///
+/// Why not the percentile bootstrap: with 4 to 8 runs a group, its 95%
+/// interval covers 84–92% of the time (the resampled spread is (n−1)/n of
+/// the sample's, and its quantiles are the normal's, not t's); the
+/// jackknife-t, on the log scale for a ratio, covers 93–96% at n = 4…16 for
+/// log-normal runs with σ from 0.3 to 1 of equal spread and for χ²₁ tails
+/// (tested in `tests/calibration.rs`; the `calibration` experiment shows the
+/// whole table, including the skewed cases where it covers less). It is
+/// also deterministic: no seed, the same interval on every machine.
+///
+/// Fewer than 2 runs in a group, or a non-finite statistic of any left-out
+/// set, gives an unbounded interval: nothing is dropped silently.
+pub fn jackknife(sizes: &[usize], scale: Scale, stat: impl Fn(&[&[usize]]) -> f64) -> Estimate {
+    jackknife_at(sizes, scale, LEVEL, stat)
+}
+
+/// [`jackknife`] at another two-sided confidence level.
+pub fn jackknife_at(
     sizes: &[usize],
-    seed: u64,
+    scale: Scale,
     level: f64,
     stat: impl Fn(&[&[usize]]) -> f64,
 ) -> Estimate {
-    let identity: Vec<Vec<usize>> = sizes.iter().map(|&n| (0..n).collect()).collect();
-    let refs: Vec<&[usize]> = identity.iter().map(|v| v.as_slice()).collect();
-    let value = stat(&refs);
-    let n = sizes.iter().copied().min().unwrap_or(0);
-    let mut rng = stream(seed, 0xb007);
-    let mut picks: Vec<Vec<usize>> = sizes.iter().map(|&n| vec![0; n]).collect();
-    let mut values = Vec::with_capacity(BOOTSTRAP_RESAMPLES);
-    for _ in 0..BOOTSTRAP_RESAMPLES {
-        for (p, &m) in picks.iter_mut().zip(sizes) {
-            for slot in p.iter_mut() {
-                *slot = ((uniform(&mut rng) * m as f64) as usize).min(m.saturating_sub(1));
-            }
-        }
-        let refs: Vec<&[usize]> = picks.iter().map(|v| v.as_slice()).collect();
-        let v = stat(&refs);
-        if v.is_finite() {
-            values.push(v);
-        }
-    }
-    if values.len() < BOOTSTRAP_RESAMPLES / 2 || n < 2 {
-        return Estimate {
-            value,
-            lo: f64::NEG_INFINITY,
-            hi: f64::INFINITY,
-            n,
-        };
-    }
-    values.sort_by(f64::total_cmp);
-    let q = |p: f64| {
-        let i = (p * (values.len() - 1) as f64).round() as usize;
-        values[i.min(values.len() - 1)]
+    let mut picks: Vec<Vec<usize>> = sizes.iter().map(|&n| (0..n).collect()).collect();
+    let eval = |picks: &[Vec<usize>]| {
+        let refs: Vec<&[usize]> = picks.iter().map(Vec::as_slice).collect();
+        stat(&refs)
     };
-    let alpha = 1.0 - level;
+    let value = eval(&picks);
+    let n = sizes.iter().copied().min().unwrap_or(0);
+    let unbounded = Estimate {
+        value,
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+        n,
+    };
+    let centre = scale.to(value);
+    if n < 2 || !centre.is_finite() {
+        return unbounded;
+    }
+    // Per group: its variance component and its runs.
+    let mut components = Vec::with_capacity(sizes.len());
+    for (g, &m) in sizes.iter().enumerate() {
+        let mut left_out = Vec::with_capacity(m);
+        for i in 0..m {
+            picks[g] = (0..m).filter(|&j| j != i).collect();
+            left_out.push(scale.to(eval(&picks)));
+        }
+        picks[g] = (0..m).collect();
+        if left_out.iter().any(|v| !v.is_finite()) {
+            return unbounded;
+        }
+        let mean = super::mean(&left_out);
+        let ss: f64 = left_out.iter().map(|v| (v - mean) * (v - mean)).sum();
+        components.push(((m as f64 - 1.0) / m as f64 * ss, m as f64));
+    }
+    let se2: f64 = components.iter().map(|c| c.0).sum();
+    if se2 <= 0.0 {
+        return Estimate::exact(value, n);
+    }
+    let dof = se2 * se2
+        / components
+            .iter()
+            .map(|&(v, m)| v * v / (m - 1.0))
+            .sum::<f64>();
+    let h = t_quantile(0.5 + 0.5 * level, dof) * se2.sqrt();
     Estimate {
         value,
-        lo: q(alpha / 2.0),
-        hi: q(1.0 - alpha / 2.0),
+        lo: scale.from(centre - h),
+        hi: scale.from(centre + h),
         n,
     }
 }
 
-/// mean(a) / mean(b) with a bootstrap interval.
-pub fn ratio_of_means(a: &[f64], b: &[f64], seed: u64) -> Estimate {
-    bootstrap(&[a.len(), b.len()], seed, |ix| {
-        let ma = ix[0].iter().map(|&i| a[i]).sum::<f64>() / ix[0].len() as f64;
-        let mb = ix[1].iter().map(|&i| b[i]).sum::<f64>() / ix[1].len() as f64;
-        ma / mb
+/// mean(a) / mean(b) of independent samples (arithmetic means), with its
+/// jackknife-t interval on the log scale.
+pub fn ratio_of_means(a: &[f64], b: &[f64]) -> Estimate {
+    ratio_of_means_at(a, b, LEVEL)
+}
+
+/// [`ratio_of_means`] at another two-sided confidence level.
+pub fn ratio_of_means_at(a: &[f64], b: &[f64], level: f64) -> Estimate {
+    jackknife_at(&[a.len(), b.len()], Scale::Log, level, |ix| {
+        mean_of(a, ix[0]) / mean_of(b, ix[1])
     })
+}
+
+/// The mean of `values` at the indices `ix`.
+pub fn mean_of(values: &[f64], ix: &[usize]) -> f64 {
+    ix.iter().map(|&i| values[i]).sum::<f64>() / ix.len() as f64
 }
 
 #[cfg(test)]
@@ -328,15 +385,16 @@ mod tests {
     }
 
     #[test]
-    fn intervals_cover_at_their_level() {
+    fn t_covers_at_its_level_and_the_normal_does_not() {
         // 1000 experiments of 8 normal-ish runs each: the t interval of the
         // mean covers the truth about 95% of the time, the normal one (1.96)
-        // less often; the bootstrap of the mean is close to the t one.
+        // less often. (Every interval kind's coverage, on skewed data too,
+        // is tested in tests/calibration.rs.)
         let (mut t_cover, mut z_cover) = (0, 0);
         let mut rng = crate::rng::stream(5, 0);
         for _ in 0..1000 {
             let v: Vec<f64> = (0..8)
-                .map(|_| (0..12).map(|_| uniform(&mut rng)).sum::<f64>() - 6.0)
+                .map(|_| (0..12).map(|_| crate::rng::uniform(&mut rng)).sum::<f64>() - 6.0)
                 .collect();
             let e = mean(&v);
             t_cover += (e.lo <= 0.0 && 0.0 <= e.hi) as u32;
@@ -348,14 +406,44 @@ mod tests {
     }
 
     #[test]
-    fn bootstrap_is_seeded_and_sensible() {
+    fn the_jackknife_of_a_mean_is_students_t_and_of_two_welchs() {
+        let a = [1.0, 2.5, 2.0, 4.0, 3.5];
+        let b = [2.0, 7.0, 1.0, 3.0];
+        let j = jackknife(&[a.len()], Scale::Linear, |ix| mean_of(&a, ix[0]));
+        let t = mean(&a);
+        assert!(
+            (j.lo - t.lo).abs() < 1e-12 && (j.hi - t.hi).abs() < 1e-12,
+            "{j:?} {t:?}"
+        );
+        let j = jackknife(&[a.len(), b.len()], Scale::Linear, |ix| {
+            mean_of(&a, ix[0]) - mean_of(&b, ix[1])
+        });
+        let w = difference(&a, &b);
+        assert!(
+            (j.lo - w.lo).abs() < 1e-12 && (j.hi - w.hi).abs() < 1e-12,
+            "{j:?} {w:?}"
+        );
+        // A statistic that ignores the second group's runs is narrower: the
+        // components really are per group.
+        let one = jackknife(&[a.len(), b.len()], Scale::Linear, |ix| mean_of(&a, ix[0]));
+        assert!(one.half_width() < w.half_width());
+    }
+
+    #[test]
+    fn ratios_are_deterministic_positive_and_refuse_non_finite_runs() {
         let a: Vec<f64> = (0..50).map(|i| 1.0 + (i % 7) as f64).collect();
         let b: Vec<f64> = (0..50).map(|i| 2.0 + (i % 5) as f64).collect();
-        let r1 = ratio_of_means(&a, &b, 1);
-        assert_eq!(r1, ratio_of_means(&a, &b, 1));
-        assert!(r1.lo < r1.value && r1.value < r1.hi);
+        let r = ratio_of_means(&a, &b);
+        assert_eq!(r, ratio_of_means(&a, &b));
+        assert!(0.0 < r.lo && r.lo < r.value && r.value < r.hi);
         let m = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-        assert_eq!(r1.value, m(&a) / m(&b));
+        assert_eq!(r.value, m(&a) / m(&b));
+        // On the log scale the interval is symmetric about ln r.
+        assert!(((r.hi / r.value).ln() - (r.value / r.lo).ln()).abs() < 1e-12);
+        let mut bad = a.clone();
+        bad[3] = f64::NAN;
+        assert!(ratio_of_means(&bad, &b).hi.is_infinite());
+        assert!(ratio_of_means(&a[..1], &b).lo.is_infinite());
         let d = difference(&a, &b);
         // 3.94 against 4.0 is within noise: the interval straddles 0.
         assert!(d.lo < d.value && d.value < d.hi && d.lo < 0.0 && d.hi > 0.0);
