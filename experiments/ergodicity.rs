@@ -337,28 +337,6 @@ impl Experiment for Ergodicity {
         ));
 
         let gap_cases: Vec<&Case> = m.cases.iter().skip(1).collect();
-        if let Some(c0) = gap_cases.iter().find(|c| c.p_uniform == 0.0) {
-            let all_one = c0.sides.iter().flatten().all(|&(m, n)| m == 1.0 && n == 0);
-            let min_l1 = c0
-                .outcome
-                .runs
-                .runs
-                .iter()
-                .flatten()
-                .map(|pt| pt.error)
-                .fold(f64::INFINITY, f64::min);
-            claims.push(Claim::new(
-                "On the gap target mutate2 alone is not ergodic: the mass on the start side stays 1.0 in every run at every checkpoint",
-                Test::fact(all_one, c0.sides.len()),
-                format!(
-                    "{} runs × {} checkpoints up to {n_last} mutations; crossings per run {}; L1 never below {} (half the mass is missing)",
-                    c0.sides.len(),
-                    c0.sides[0].len(),
-                    num(c0.crossings(i_last)),
-                    num(min_l1)
-                ),
-            ));
-        }
         let fixed: Vec<&&Case> = gap_cases.iter().filter(|c| c.p_uniform > 0.0).collect();
         if !fixed.is_empty() {
             let t = p.mass_tolerance;
@@ -555,6 +533,28 @@ impl Experiment for Ergodicity {
             x0 = p.x0,
             b = p.error_bins
         ));
+        // A fact of the mutation, not a verdict: a step of at most ±r never
+        // crosses a gap wider than 2r, so no run can say otherwise.
+        if let Some(c0) = m.cases.iter().skip(1).find(|c| c.p_uniform == 0.0) {
+            let kept = c0
+                .sides
+                .iter()
+                .filter(|r| r.iter().all(|&(m, n)| m == 1.0 && n == 0))
+                .count();
+            let last = c0.outcome.runs.steps().len() - 1;
+            report.text(&format!(
+                "On the gap target mutate2 alone cannot be ergodic, by construction: its reach ±{r} is less \
+                 than the gap's width {gw}, so a chain never leaves the side it starts on. The runs show it \
+                 ({} of {} runs keep mass 1.0 on the start side at every one of {} checkpoints, {} crossings per \
+                 run), which is why it is stated here and not judged below.",
+                kept,
+                c0.sides.len(),
+                c0.sides.first().map_or(0, Vec::len),
+                num(c0.crossings(last)),
+                r = p.walk_width / 2.0,
+                gw = 2.0 * h,
+            ));
+        }
         report.heading("Slides 28–30: one chain each");
         report.figure(&fig_hist, "histograms of the three cases");
         report.heading("Mass on the start side and crossings");

@@ -35,7 +35,7 @@ use metro::engine::Mutation;
 use metro::error::Result;
 use metro::experiment::{Ctx, Experiment, RunOf};
 use metro::image_mlt::{Follow, Local, MechanismSummary, MotionField, Strategy, measure_mechanism};
-use metro::params::{in_range, left_open, list, positive, table};
+use metro::params::{ParamSet, in_range, left_open, list, positive, table};
 use metro::plot::{Corner, Line, LineChart, RatioMap, format_number as short};
 use metro::render::Scene;
 use metro::report::{Report, num};
@@ -787,6 +787,23 @@ impl Experiment for MotionBlur {
             ));
         }
         claims
+    }
+
+    fn outside_regime(run: &RunOf<Self>) -> Vec<String> {
+        let (w, full) = (run.params.setup.width, Params::defaults(false).setup.width);
+        if w >= full {
+            return Vec::new();
+        }
+        let r = run
+            .measurements
+            .scale(w)
+            .map_or(f64::NAN, |x| x.ball_radius);
+        vec![format!(
+            "slide 42's bright-region claims at {w} px wide: the balls are ≈ {} px in radius against the ±{} px step, \
+             the size at which the regime map below shows the win failing (slide grade is {full} px wide)",
+            short(r),
+            short(run.params.du)
+        )]
     }
 
     fn draw(run: &RunOf<Self>, _claims: &[Claim], report: &mut Report) -> Result<()> {

@@ -72,6 +72,13 @@ pub trait Experiment {
 
     /// Figures and markdown into `report`.
     fn draw(run: &RunOf<Self>, claims: &[Claim], report: &mut Report) -> Result<()>;
+
+    /// The claims whose regime this run's parameters leave (a film too
+    /// small for the step a slide's claim depends on, a budget far below the
+    /// slides'), one sentence each: the report names them above its verdicts.
+    fn outside_regime(_run: &RunOf<Self>) -> Vec<String> {
+        Vec::new()
+    }
 }
 
 /// A finished run as saved in `measurements.json`: how it was run, and what

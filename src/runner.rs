@@ -158,6 +158,21 @@ pub fn render<E: Experiment>(run: &RunOf<E>, dir: &Path) -> Result<Rendered> {
         run.elapsed.0,
         E::NAME,
     );
+    let mut meta = meta;
+    let outside = E::outside_regime(run);
+    if run.quick {
+        meta.push_str(
+            "\n\n> **Test size.** This run used `--quick`: fewer replicates and smaller problems, so its \
+             verdicts say that the code runs and roughly what it finds, not whether the slides' claims \
+             hold. The committed full reports in `reports/` are the verdicts.",
+        );
+    }
+    for o in &outside {
+        meta.push_str(&format!("\n>\n> - Outside the claim's regime: {o}"));
+    }
+    if !run.quick && !outside.is_empty() {
+        meta = meta.replacen("\n>\n> - ", "\n\n> - ", 1);
+    }
     let md = report.markdown(E::NAME, E::SLIDES, E::SUMMARY, &meta, &claims);
     std::fs::write(dir.join("README.md"), md)?;
     Ok(Rendered {

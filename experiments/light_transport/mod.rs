@@ -350,6 +350,16 @@ impl Experiment for LightTransport {
         judge::claims(run)
     }
 
+    fn outside_regime(run: &RunOf<Self>) -> Vec<String> {
+        let p = &run.params;
+        vec![format!(
+            "slides 60–61 compare path tracing at 210 samples per pixel with MLT at 100 mutations per pixel; \
+             this run's budget is {} spp against {} mutations per pixel",
+            p.pt_spp,
+            metro::report::num(p.mutations_per_pixel)
+        )]
+    }
+
     fn draw(run: &RunOf<Self>, claims: &[Claim], report: &mut Report) -> Result<()> {
         draw::page(run, claims, report)
     }

@@ -315,19 +315,44 @@ mod tests {
     }
 
     #[test]
-    fn ln_density_is_the_log_of_the_density() {
+    fn the_local_density_integrates_to_one_and_covers_every_proposal() {
+        // On a moving object the local part is a box sheared along the
+        // velocity: ∫ T_f(x → y) dy over a bounding box of it, by uniform
+        // sampling, is 1 (a missing factor 2 in dt or du reads 0.5 or 2), and
+        // every local proposal lies where T_f > 0 (a wrong sign of the shear
+        // puts them outside).
         let s = Scene::default_motion_blur(192, 128);
         let f = Follow::new(&s, 0.1, 4.0, 0.1);
         let mut rng = crate::rng::stream(3, 0);
         let m = f.field.movers[0];
         let (u, v, _, _) = m.at(0.4);
         let x = Uvt { u, v, t: 0.4 };
+        let (vu, vv) = f.field.velocity(&x);
+        assert!(vu.abs() + vv.abs() > 1.0, "x is on a moving object");
+        let (hu, hv) = (vu.abs() * f.dt + f.du, vv.abs() * f.dt + f.du);
+        let volume = 2.0 * hu * 2.0 * hv * 2.0 * f.dt;
+        let n = 200_000;
+        let mut sum = 0.0;
+        for _ in 0..n {
+            let y = Uvt {
+                u: x.u + hu * (2.0 * uniform(&mut rng) - 1.0),
+                v: x.v + hv * (2.0 * uniform(&mut rng) - 1.0),
+                t: x.t + f.dt * (2.0 * uniform(&mut rng) - 1.0),
+            };
+            sum += f.local_density(&x, &y);
+        }
+        let integral = sum / n as f64 * volume;
+        assert!((integral - 1.0).abs() < 0.03, "∫ T_f = {integral}");
+        let mut local = 0;
         for _ in 0..1000 {
-            let y = f.propose(&x, &mut rng).state;
-            for (a, b) in [(x, y), (y, x)] {
-                assert_eq!(f.ln_density(&a, &b), f.density(&a, &b).ln());
+            let p = f.propose(&x, &mut rng);
+            if p.kind == 1 {
+                local += 1;
+                assert!(f.local_density(&x, &p.state) > 0.0, "{:?}", p.state);
+                assert_eq!(f.ln_density(&x, &p.state), f.ln_t[1]);
             }
         }
+        assert!(local > 800, "{local} local proposals of 1000");
     }
 
     #[test]

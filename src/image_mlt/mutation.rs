@@ -312,14 +312,21 @@ mod tests {
     }
 
     #[test]
-    fn the_image_step_is_the_1d_step() {
-        // One exponential step in the code base: the image radius draws
-        // exactly what the 1D ExpStep draws for the same ξ.
+    fn the_image_radius_is_slide_44s_log_uniform_r() {
+        // r = rmax·e^(−ln(rmax/rmin)ξ): rmax at ξ = 0, the geometric mean at
+        // ξ = 1/2, rmin as ξ → 1, and ln r uniform in between (a linear
+        // r = rmin + (rmax − rmin)ξ passes the ends and fails the middle).
         let e = ExpScale::new(0.5, 80.0, 0.001, 0.5).unwrap();
-        let s = ExpStep::new(0.5, 80.0);
-        for xi in [0.0, 0.25, 0.5, 0.999] {
-            assert_eq!(e.radius(xi).to_bits(), s.radius(xi).to_bits());
+        assert_eq!(e.radius(0.0), 80.0);
+        assert!((e.radius(0.5) - (0.5f64 * 80.0).sqrt()).abs() < 1e-12);
+        assert!((e.radius(1.0 - 1e-12) - 0.5).abs() < 1e-9);
+        assert!((e.time(0.5) - (0.001f64 * 0.5).sqrt()).abs() < 1e-15);
+        let (lo, hi) = (0.5f64.ln(), 80.0f64.ln());
+        let mut bins = [0usize; 10];
+        for i in 0..10_000 {
+            let r = e.radius((i as f64 + 0.5) / 10_000.0);
+            bins[(((r.ln() - lo) / (hi - lo)) * 10.0) as usize] += 1;
         }
-        assert_eq!(e.t, ExpStep::new(0.001, 0.5));
+        assert!(bins.iter().all(|&b| (990..=1010).contains(&b)), "{bins:?}");
     }
 }
