@@ -2,9 +2,13 @@
 //! expression, a mixture of mutations typed as specs, chains started at
 //! stratified points, a histogram compared with the quadrature of the
 //! normalised target — and the numbers that say whether to trust it: the
-//! batch-means ESS and R̂ across chains, the mass and crossings of each mode,
-//! and with `--repeat K` the mean and 95% interval of every number over K
-//! seeds, so that two mixes can be compared honestly.
+//! histogram's batch-means ESS (with its worst bin) and split R̂ across
+//! chains, the rank-normalised split R̂, bulk ESS and tail ESS of x as Stan
+//! and ArviZ compute them ([`crate::stats::rank`]), the mass and crossings of
+//! each mode, and with `--repeat K` the mean and 95% interval of every number
+//! over K seeds, so that two mixes can be compared honestly. `--traces`
+//! writes the (thinned) states every chain went through, for ArviZ or any
+//! other tool.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -20,13 +24,25 @@ use crate::mutations::{Mixture, Step1D};
 use crate::oned::{Interval, stratified_starts};
 use crate::plot::{HistPanel, Line, LineChart, save_histogram_and_chart_png};
 use crate::rng::derive_seed;
+use crate::stats::ess::batch_count;
 use crate::stats::interval::{self, Estimate};
-use crate::stats::{BatchedHistogram, Histogram, RHAT_LIMIT, Trace, histogram_mixing, l1_error};
+use crate::stats::{
+    BatchedHistogram, Histogram, MIN_ESS_PER_CHAIN, RANK_RHAT_LIMIT, RHAT_LIMIT, Trace,
+    histogram_mixing, l1_error, rank_diagnostics,
+};
 
 /// Probe points used to check the target before sampling.
 pub const PROBES: usize = 64;
-/// Batches per chain whose bin masses give the ESS and R̂.
-const BATCHES: usize = 20;
+/// Most states of x all chains keep together for the rank-normalised
+/// diagnostics and `--traces` (f64s: 32 MiB; a trace keeps at least 16,
+/// which passes it only beyond 262,144 chains) ...
+const TRACE_VALUES: usize = 1 << 22;
+/// ... and most per chain: a longer chain is thinned (every 2nd, 4th, ...
+/// state), which leaves R̂ as it is and costs ESS only where the chain's
+/// autocorrelation time is shorter than the stride.
+const TRACE_PER_CHAIN: usize = 1 << 16;
+/// Most points of each chain's trace drawn by `--plot`.
+const PLOT_POINTS: usize = 512;
 /// Points of the grid on which modes are found.
 const MODE_GRID: usize = 2048;
 /// Two peaks are separate modes when f between them falls below this share
@@ -46,8 +62,10 @@ const TITLE_CHARS: usize = 60;
     comparisons < <= > >= == != (giving 1 or 0) and if(cond, a, b). Example:\n  \
     metro sample --target '(x-0.5)^2' --domain 0,1 --mutation uniform@0.1 --mutation walk:0.1@0.9 --plot f1.png\n\n\
     Chains start at stratified points of the domain (one per equal stratum) unless --start is given,\n\
-    so a chain stuck in one mode shows as disagreement: R̂ above 1.05 is flagged. With --repeat K every\n\
-    number is the mean and 95% interval over K seeds."
+    so a chain stuck in one mode shows as disagreement. Flagged: rank-normalised split R̂ of x above\n\
+    1.01, bulk or tail ESS of x below 100 per chain (Stan's and ArviZ's rules, Vehtari et al. 2021),\n\
+    or R̂ of the histogram's batch masses above 1.05. With --repeat K every number is the mean and\n\
+    95% interval over K seeds."
 )]
 pub struct SampleArgs {
     /// Target f(x) >= 0 as an expression of x, e.g. '(x-0.5)^2'.
@@ -92,6 +110,11 @@ pub struct SampleArgs {
     /// traces, into FILE.png (the first repeat).
     #[arg(long, value_name = "FILE.png")]
     plot: Option<PathBuf>,
+    /// Write every chain's states as CSV (`chain,draw,x`, after a `#`
+    /// comment line naming the thinning stride) into FILE: the states the
+    /// rank-normalised diagnostics used, of the first repeat.
+    #[arg(long, value_name = "FILE")]
+    traces: Option<PathBuf>,
 }
 
 /// A region of the domain holding one mode of the target.
@@ -107,6 +130,45 @@ pub struct Mode {
     pub crossings_per_chain: f64,
 }
 
+/// The bin of the histogram whose mass has the lowest ESS.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct WorstBin {
+    pub lo: f64,
+    pub hi: f64,
+    pub ess: f64,
+}
+
+/// The diagnostics of one run beyond the histogram's ESS and R̂.
+#[derive(Debug, Clone, Serialize)]
+pub struct Diagnostics {
+    /// Rank-normalised split R̂ of x (Vehtari et al. 2021; ArviZ
+    /// `rhat(method="rank")`): the larger of `rank_rhat_bulk` and
+    /// `rank_rhat_folded`. Flagged above 1.01.
+    pub rank_rhat: f64,
+    /// R̂ of the rank-normalised split chains (locations).
+    pub rank_rhat_bulk: f64,
+    /// R̂ of the rank-normalised split chains folded about the median
+    /// (spreads).
+    pub rank_rhat_folded: f64,
+    /// Bulk ESS of x, in kept states (ArviZ `ess(method="bulk")`). Flagged
+    /// below 100 per chain.
+    pub bulk_ess: f64,
+    /// Tail ESS of x: the smaller ESS of I(x ≤ q05) and I(x ≤ q95), in kept
+    /// states. Flagged below 100 per chain.
+    pub tail_ess: f64,
+    /// The rank diagnostics see every `trace_stride`-th state of each chain,
+    /// `trace_draws` of them per chain (what `--traces` writes).
+    pub trace_stride: u64,
+    pub trace_draws: usize,
+    /// The histogram's ESS and R̂ come from this many batches per chain.
+    pub batches_per_chain: usize,
+    /// The histogram bin of lowest ESS (none without 4 batches).
+    pub worst_bin: Option<WorstBin>,
+    /// What flagged the run: `rank_rhat`, `bulk_ess`, `tail_ess`, `rhat`
+    /// (the histogram's); empty when nothing did.
+    pub flagged_by: Vec<String>,
+}
+
 /// One run of all chains.
 #[derive(Debug, Clone, Serialize)]
 pub struct Once {
@@ -115,15 +177,19 @@ pub struct Once {
     pub acceptance_by_mutation: BTreeMap<String, f64>,
     pub density: Vec<f64>,
     pub l1_error: f64,
-    /// Effective sample size of the pooled histogram, from batch means of
-    /// all chains around the pooled histogram.
+    /// Effective sample size of the pooled histogram, from the batch masses
+    /// of all chains around the pooled histogram and their multi-chain ESS
+    /// ([`crate::stats::HistogramMixing`]).
     pub ess: f64,
-    /// Gelman–Rubin R̂ of the chains' batch masses; above 1.05 the chains
-    /// disagree and the histogram is not to be trusted.
+    /// Split-chain Gelman–Rubin R̂ of the chains' batch masses; above 1.05
+    /// the chains disagree and the histogram is not to be trusted.
     pub rhat: f64,
+    #[serde(flatten)]
+    pub diagnostics: Diagnostics,
     pub modes: Vec<Mode>,
+    /// Every chain's kept states (the first repeat only).
     #[serde(skip)]
-    traces: Vec<(Vec<f64>, u64)>,
+    traces: Vec<Vec<f64>>,
 }
 
 /// The mean and 95% interval of each number over the repeats.
@@ -133,6 +199,13 @@ pub struct Repeated {
     pub l1_error: Estimate,
     pub ess: Estimate,
     pub rhat: Estimate,
+    pub worst_bin_ess: Estimate,
+    pub rank_rhat: Estimate,
+    pub bulk_ess: Estimate,
+    pub tail_ess: Estimate,
+    /// Repeats flagged by anything, and by each diagnostic.
+    pub flagged: usize,
+    pub flagged_by: BTreeMap<String, usize>,
     pub acceptance_rate: Estimate,
     /// Per mode region: its share of the weight, and crossings per chain.
     pub mode_mass: Vec<Estimate>,
@@ -152,6 +225,8 @@ pub struct SampleResult {
     pub l1_error: f64,
     pub ess: f64,
     pub rhat: f64,
+    #[serde(flatten)]
+    pub diagnostics: Diagnostics,
     pub modes: Vec<Mode>,
     /// With `--repeat K` > 1: every repeat, and their means with intervals.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -367,6 +442,14 @@ pub fn run(args: SampleArgs) -> Result<()> {
     if let Some(p) = &args.plot {
         writable("--plot", p)?;
     }
+    if let Some(p) = &args.traces {
+        if p.as_os_str() == "-" {
+            return Err(Error::bad(
+                "--traces -: standard output is not supported, give a file",
+            ));
+        }
+        writable("--traces", p)?;
+    }
     let specs: Vec<String> = if args.mutations.is_empty() {
         vec!["uniform@0.1".into(), "walk:0.1@0.9".into()]
     } else {
@@ -428,9 +511,11 @@ pub fn run(args: SampleArgs) -> Result<()> {
 
     let bad_target =
         |e: crate::engine::InvalidTarget| Error::bad(format!("--target {:?}: {e}", args.target));
-    let batch = args.steps.div_ceil(BATCHES as u64);
+    let batches = batch_count(args.steps, args.chains, args.bins);
+    let batch = args.steps.div_ceil(batches as u64);
+    let trace_capacity = (TRACE_VALUES / args.chains).min(TRACE_PER_CHAIN);
     let started = Instant::now();
-    let once = |seed: u64| -> Result<Once> {
+    let once = |seed: u64, keep_traces: bool| -> Result<Once> {
         let starts = match args.start {
             Some(x) => vec![x; args.chains],
             None => stratified_starts(lo, hi, args.chains, &mut crate::rng::stream(seed, u64::MAX)),
@@ -439,9 +524,9 @@ pub fn run(args: SampleArgs) -> Result<()> {
             let mut rec = (
                 (
                     Histogram::new(lo, hi, args.bins),
-                    BatchedHistogram::new(lo, hi, args.bins, BATCHES, batch),
+                    BatchedHistogram::new(lo, hi, args.bins, batches, batch),
                 ),
-                (Regions::new(&regions), Trace::new(512)),
+                (Regions::new(&regions), Trace::new(trace_capacity)),
             );
             let mut chain = Chain::new(&target, mixture.clone(), starts[c], rng)?;
             chain.run(args.steps, &mut rec)?;
@@ -454,6 +539,7 @@ pub fn run(args: SampleArgs) -> Result<()> {
         let mut mode_weight = vec![0.0; regions.len()];
         let mut crossings = 0u64;
         let mut traces = Vec::new();
+        let mut stride = 1;
         for r in runs {
             let (h, b, s, reg, t) = r.map_err(bad_target)?;
             hist.merge(&h);
@@ -468,15 +554,44 @@ pub fn run(args: SampleArgs) -> Result<()> {
                 *w += v;
             }
             crossings += reg.crossings;
-            traces.push((t.values, t.stride));
+            stride = t.stride;
+            traces.push(t.values);
         }
         let nb = batches.iter().map(Vec::len).min().unwrap_or(0);
         for b in &mut batches {
             b.truncate(nb);
         }
         let mixing = histogram_mixing(&batches);
-        let weight: f64 = mode_weight.iter().sum();
+        let rank = rank_diagnostics(&traces);
         let width = (hi - lo) / args.bins as f64;
+        let min_ess = MIN_ESS_PER_CHAIN * args.chains as f64;
+        let flagged_by = [
+            ("rank_rhat", rank.rhat > RANK_RHAT_LIMIT),
+            ("bulk_ess", rank.bulk_ess < min_ess),
+            ("tail_ess", rank.tail_ess < min_ess),
+            ("rhat", mixing.rhat > RHAT_LIMIT),
+        ]
+        .into_iter()
+        .filter(|f| f.1)
+        .map(|f| f.0.to_string())
+        .collect();
+        let diagnostics = Diagnostics {
+            rank_rhat: rank.rhat,
+            rank_rhat_bulk: rank.rhat_bulk,
+            rank_rhat_folded: rank.rhat_folded,
+            bulk_ess: rank.bulk_ess,
+            tail_ess: rank.tail_ess,
+            trace_stride: stride,
+            trace_draws: traces.iter().map(Vec::len).min().unwrap_or(0),
+            batches_per_chain: nb,
+            worst_bin: mixing.worst_bin.map(|w| WorstBin {
+                lo: edges[w.bin],
+                hi: edges[w.bin + 1],
+                ess: w.ess,
+            }),
+            flagged_by,
+        };
+        let weight: f64 = mode_weight.iter().sum();
         let masses = hist.masses();
         Ok(Once {
             seed,
@@ -490,6 +605,7 @@ pub fn run(args: SampleArgs) -> Result<()> {
             l1_error: l1_error(&masses, &reference),
             ess: mixing.ess,
             rhat: mixing.rhat,
+            diagnostics,
             modes: regions
                 .iter()
                 .zip(&exact_mode_mass)
@@ -502,17 +618,18 @@ pub fn run(args: SampleArgs) -> Result<()> {
                     crossings_per_chain: crossings as f64 / args.chains as f64,
                 })
                 .collect(),
-            traces,
+            traces: if keep_traces { traces } else { Vec::new() },
         })
     };
     let all: Vec<Once> = crate::threads::with_threads(args.threads, |_| {
         (0..args.repeat)
             .map(|k| {
-                once(if k == 0 {
+                let seed = if k == 0 {
                     args.seed
                 } else {
                     derive_seed(args.seed, k as u64)
-                })
+                };
+                once(seed, k == 0)
             })
             .collect::<Result<Vec<_>>>()
     })??;
@@ -526,6 +643,24 @@ pub fn run(args: SampleArgs) -> Result<()> {
             l1_error: of(&|o| o.l1_error),
             ess: of(&|o| o.ess),
             rhat: of(&|o| o.rhat),
+            worst_bin_ess: of(&|o| o.diagnostics.worst_bin.map_or(f64::NAN, |w| w.ess)),
+            rank_rhat: of(&|o| o.diagnostics.rank_rhat),
+            bulk_ess: of(&|o| o.diagnostics.bulk_ess),
+            tail_ess: of(&|o| o.diagnostics.tail_ess),
+            flagged: all
+                .iter()
+                .filter(|o| !o.diagnostics.flagged_by.is_empty())
+                .count(),
+            flagged_by: ["rank_rhat", "bulk_ess", "tail_ess", "rhat"]
+                .into_iter()
+                .map(|d| {
+                    let n = all
+                        .iter()
+                        .filter(|o| o.diagnostics.flagged_by.iter().any(|f| f == d))
+                        .count();
+                    (d.to_string(), n)
+                })
+                .collect(),
             acceptance_rate: of(&|o| o.acceptance_rate),
             mode_mass: (0..regions.len())
                 .map(|k| of(&|o| o.modes[k].mass))
@@ -546,6 +681,7 @@ pub fn run(args: SampleArgs) -> Result<()> {
         edges: edges.clone(),
         ess: first.ess,
         rhat: first.rhat,
+        diagnostics: first.diagnostics.clone(),
         modes: first.modes.clone(),
         repeated,
         repeats: if args.repeat > 1 {
@@ -580,38 +716,130 @@ pub fn run(args: SampleArgs) -> Result<()> {
     if let Some(path) = &args.plot {
         plot(path, &args, &result, &first.traces)?;
     }
+    if let Some(path) = &args.traces {
+        write_traces(path, &args, &first.traces, result.diagnostics.trace_stride)
+            .map_err(|e| Error::bad(format!("--traces {}: {e}", path.display())))?;
+    }
     Ok(())
 }
 
-fn rhat_flag(rhat: f64) -> String {
-    if rhat.is_nan() {
-        "  ⚠ R̂ needs 2 or more chains: the ESS of one chain cannot see a mode it never visits"
-            .into()
-    } else if rhat > RHAT_LIMIT {
-        format!("  ⚠ R̂ > {RHAT_LIMIT}: the chains disagree, the histogram is not to be trusted")
+/// Every chain's kept states as CSV, `chain,draw,x`, both counted from 0,
+/// after one `#` line that says which steps they are.
+fn write_traces(
+    path: &Path,
+    args: &SampleArgs,
+    traces: &[Vec<f64>],
+    stride: u64,
+) -> std::io::Result<()> {
+    use std::io::Write as _;
+    let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
+    let target: String = args
+        .target
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    writeln!(
+        w,
+        "# metro sample --target '{target}' --domain {} --seed {}: {} chains x {} draws; draw d is the state after step 1 + {stride}*d of {} (stride {stride})",
+        args.domain.trim(),
+        args.seed,
+        traces.len(),
+        traces.iter().map(Vec::len).min().unwrap_or(0),
+        args.steps,
+    )?;
+    writeln!(w, "chain,draw,x")?;
+    for (c, t) in traces.iter().enumerate() {
+        for (d, x) in t.iter().enumerate() {
+            writeln!(w, "{c},{d},{x}")?;
+        }
+    }
+    w.flush()
+}
+
+/// How each flag reads on screen.
+fn flag_text(flag: &str, d: &Diagnostics, rhat: f64, min_ess: f64) -> String {
+    match flag {
+        "rank_rhat" => format!("rank R̂ {:.3} > {RANK_RHAT_LIMIT}", d.rank_rhat),
+        "bulk_ess" => format!("bulk ESS {:.0} < {min_ess:.0}", d.bulk_ess),
+        "tail_ess" => format!("tail ESS {:.0} < {min_ess:.0}", d.tail_ess),
+        "rhat" => format!("histogram R̂ {rhat:.3} > {RHAT_LIMIT}"),
+        other => other.to_string(),
+    }
+}
+
+/// The verdict lines of one run: what flagged it, or that nothing did.
+fn flags(r: &SampleResult) -> String {
+    let d = &r.diagnostics;
+    let min_ess = MIN_ESS_PER_CHAIN * r.chains as f64;
+    let mut s = String::new();
+    if r.chains < 2 {
+        s += "  ⚠ one chain: R̂ compares its two halves only, and cannot see a mode the chain never visits (use --chains 2 or more)\n";
+    }
+    if !d.flagged_by.is_empty() {
+        let what: Vec<String> = d
+            .flagged_by
+            .iter()
+            .map(|f| flag_text(f, d, r.rhat, min_ess))
+            .collect();
+        s += &format!(
+            "  ⚠ flagged by {}: the chains have not mixed well enough to trust the histogram\n",
+            what.join(", ")
+        );
+    } else if d.rank_rhat.is_nan() {
+        s += "  ⚠ too few states per chain (4 or more) for the rank-normalised diagnostics\n";
     } else {
-        String::new()
+        s += &format!(
+            "  not flagged: rank R̂ ≤ {RANK_RHAT_LIMIT}, bulk and tail ESS ≥ {min_ess:.0} ({MIN_ESS_PER_CHAIN} per chain), histogram R̂ ≤ {RHAT_LIMIT}\n"
+        );
+    }
+    s
+}
+
+/// "every state", "every 2nd state", "every 16th state".
+fn stride_text(stride: u64) -> String {
+    let suffix = match (stride % 10, stride % 100) {
+        (_, 11..=13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    if stride == 1 {
+        "every state".into()
+    } else {
+        format!("every {stride}{suffix} state")
     }
 }
 
 fn summary(args: &SampleArgs, r: &SampleResult, labels: &[String], elapsed: f64) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
+    let d = &r.diagnostics;
     match &r.repeated {
         None => {
             let _ = writeln!(
                 s,
-                "{} steps × {} chain(s) in {:.3} s: acceptance {:.4}, L1 error {:.5} ({} bins), ESS {:.0}, R̂ {:.3}{}",
-                r.steps,
-                r.chains,
-                elapsed,
-                r.acceptance_rate,
-                r.l1_error,
-                args.bins,
-                r.ess,
-                r.rhat,
-                rhat_flag(r.rhat)
+                "{} steps × {} chain(s) in {:.3} s: acceptance {:.4}, L1 error {:.5} ({} bins)",
+                r.steps, r.chains, elapsed, r.acceptance_rate, r.l1_error, args.bins,
             );
+            let worst = d.worst_bin.map_or(String::new(), |w| {
+                format!(" (worst bin [{:.4}, {:.4}]: {:.0})", w.lo, w.hi, w.ess)
+            });
+            let _ = writeln!(
+                s,
+                "  histogram, {} batches per chain: ESS {:.0}{worst}, split R̂ {:.3}",
+                d.batches_per_chain, r.ess, r.rhat
+            );
+            let _ = writeln!(
+                s,
+                "  x, {} ({} per chain): rank-normalised split R̂ {:.3}, bulk ESS {:.0}, tail ESS {:.0}",
+                stride_text(d.trace_stride),
+                d.trace_draws,
+                d.rank_rhat,
+                d.bulk_ess,
+                d.tail_ess
+            );
+            s += &flags(r);
             for (k, v) in &r.acceptance_by_mutation {
                 let _ = writeln!(s, "  acceptance of {k}: {v:.4}");
             }
@@ -637,8 +865,43 @@ fn summary(args: &SampleArgs, r: &SampleResult, labels: &[String], elapsed: f64)
                 q.repeats, r.steps, r.chains, elapsed
             );
             let _ = writeln!(s, "  L1 error ({} bins): {}", args.bins, q.l1_error.show());
-            let _ = writeln!(s, "  ESS: {}", q.ess.show());
-            let _ = writeln!(s, "  R̂: {}{}", q.rhat.show(), rhat_flag(q.rhat.value));
+            let _ = writeln!(
+                s,
+                "  histogram ESS ({} batches per chain): {}",
+                d.batches_per_chain,
+                q.ess.show()
+            );
+            let _ = writeln!(s, "  ESS of the worst bin: {}", q.worst_bin_ess.show());
+            let _ = writeln!(s, "  histogram split R̂: {}", q.rhat.show());
+            let _ = writeln!(
+                s,
+                "  rank-normalised split R̂ of x ({}): {}",
+                stride_text(d.trace_stride),
+                q.rank_rhat.show()
+            );
+            let _ = writeln!(s, "  bulk ESS of x: {}", q.bulk_ess.show());
+            let _ = writeln!(s, "  tail ESS of x: {}", q.tail_ess.show());
+            let min_ess = MIN_ESS_PER_CHAIN * r.chains as f64;
+            let by: Vec<String> = [
+                ("rank_rhat", format!("rank R̂ > {RANK_RHAT_LIMIT}")),
+                ("bulk_ess", format!("bulk ESS < {min_ess:.0}")),
+                ("tail_ess", format!("tail ESS < {min_ess:.0}")),
+                ("rhat", format!("histogram R̂ > {RHAT_LIMIT}")),
+            ]
+            .into_iter()
+            .map(|(k, text)| format!("{text} in {}", q.flagged_by[k]))
+            .collect();
+            let _ = writeln!(
+                s,
+                "  {}flagged in {} of {} repeats ({})",
+                if q.flagged > 0 { "⚠ " } else { "" },
+                q.flagged,
+                q.repeats,
+                by.join(", ")
+            );
+            if r.chains < 2 {
+                s += "  ⚠ one chain: R̂ compares its two halves only, and cannot see a mode the chain never visits (use --chains 2 or more)\n";
+            }
             let _ = writeln!(s, "  acceptance: {}", q.acceptance_rate.show());
             for l in labels {
                 let e = interval::mean(
@@ -680,12 +943,7 @@ fn shorten(text: &str, n: usize) -> String {
     }
 }
 
-fn plot(
-    path: &Path,
-    args: &SampleArgs,
-    r: &SampleResult,
-    traces: &[(Vec<f64>, u64)],
-) -> Result<()> {
+fn plot(path: &Path, args: &SampleArgs, r: &SampleResult, traces: &[Vec<f64>]) -> Result<()> {
     let step: Vec<(f64, f64)> = r
         .edges
         .windows(2)
@@ -695,14 +953,14 @@ fn plot(
     let panel = HistPanel {
         // "R-hat": the combining hat of R̂ does not render in the plot font.
         title: format!(
-            "L1 = {:.4}, acceptance {:.3}, R-hat = {:.3}{}",
+            "L1 = {:.4}, acceptance {:.3}, rank R-hat = {:.3}{}",
             r.l1_error,
             r.acceptance_rate,
-            r.rhat,
-            if r.rhat > RHAT_LIMIT {
-                " (chains disagree)"
+            r.diagnostics.rank_rhat,
+            if r.diagnostics.flagged_by.is_empty() {
+                String::new()
             } else {
-                ""
+                format!(" (flagged: {})", r.diagnostics.flagged_by.join(", "))
             }
         ),
         edges: r.edges.clone(),
@@ -715,12 +973,15 @@ fn plot(
         "mutation",
         "x",
     );
-    for (k, (t, stride)) in traces.iter().take(8).enumerate() {
+    let stride = r.diagnostics.trace_stride;
+    for (k, t) in traces.iter().take(8).enumerate() {
+        let every = t.len().div_ceil(PLOT_POINTS).max(1);
         chart = chart.line(Line::new(
             format!("chain {}", k + 1),
             t.iter()
                 .enumerate()
-                .map(|(i, &x)| ((i as u64 * stride) as f64, x))
+                .step_by(every)
+                .map(|(d, &x)| ((1 + d as u64 * stride) as f64, x))
                 .collect(),
         ));
     }
@@ -756,5 +1017,16 @@ mod tests {
             1
         );
         assert_eq!(shorten("abcdef", 4), "abc…");
+        let every: Vec<String> = [1, 2, 16, 32, 1 << 21].map(stride_text).to_vec();
+        assert_eq!(
+            every,
+            [
+                "every state",
+                "every 2nd state",
+                "every 16th state",
+                "every 32nd state",
+                "every 2097152nd state"
+            ]
+        );
     }
 }

@@ -56,10 +56,37 @@ fn sample_writes_the_documented_json_and_plot() {
         "reference_density",
         "l1_error",
         "ess",
+        "rhat",
+        "rank_rhat",
+        "rank_rhat_bulk",
+        "rank_rhat_folded",
+        "bulk_ess",
+        "tail_ess",
+        "trace_stride",
+        "trace_draws",
+        "batches_per_chain",
+        "worst_bin",
+        "flagged_by",
         "elapsed_s",
     ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
+    // √(200,000) batches per chain; the slide mix mixes: nothing flagged.
+    assert_eq!(v["batches_per_chain"], 447);
+    assert_eq!(v["flagged_by"].as_array().unwrap().len(), 0, "{v}");
+    let rank = v["rank_rhat"].as_f64().unwrap();
+    assert!((0.99..1.01).contains(&rank), "rank R̂ {rank}");
+    assert_eq!(
+        rank,
+        v["rank_rhat_bulk"]
+            .as_f64()
+            .unwrap()
+            .max(v["rank_rhat_folded"].as_f64().unwrap())
+    );
+    assert!(v["bulk_ess"].as_f64().unwrap() > 1000.0 && v["tail_ess"].as_f64().unwrap() > 1000.0);
+    let w = &v["worst_bin"];
+    assert!(w["ess"].as_f64().unwrap() <= v["ess"].as_f64().unwrap());
+    assert!((w["hi"].as_f64().unwrap() - w["lo"].as_f64().unwrap() - 0.02).abs() < 1e-12);
     assert_eq!(v["edges"].as_array().unwrap().len(), 51);
     assert_eq!(v["density"].as_array().unwrap().len(), 50);
     let kinds = v["acceptance_by_mutation"].as_object().unwrap();
@@ -111,6 +138,16 @@ fn a_stuck_chain_does_not_look_best() {
     assert!(q(&stuck, "rhat") > 2.0, "{}", stuck["repeated"]);
     assert!(q(&mixed, "rhat") < 1.05, "{}", mixed["repeated"]);
     assert!(q(&mixed, "ess") > 10.0 * q(&stuck, "ess"));
+    // The rank-normalised diagnostics flag every stuck repeat, and no mixed one.
+    assert!(q(&stuck, "rank_rhat") > 1.3, "{}", stuck["repeated"]);
+    assert!(q(&mixed, "rank_rhat") < 1.01, "{}", mixed["repeated"]);
+    assert!(q(&mixed, "bulk_ess") > 100.0 * q(&stuck, "bulk_ess"));
+    assert!(q(&mixed, "tail_ess") > 10.0 * q(&stuck, "tail_ess"));
+    assert!(q(&stuck, "worst_bin_ess") < q(&stuck, "ess"));
+    assert_eq!(stuck["repeated"]["flagged"], 3);
+    assert_eq!(stuck["repeated"]["flagged_by"]["rank_rhat"], 3);
+    assert_eq!(mixed["repeated"]["flagged"], 0, "{}", mixed["repeated"]);
+    assert!(stuck["repeats"][1]["flagged_by"].as_array().unwrap().len() >= 2);
     assert_eq!(stuck["modes"].as_array().unwrap().len(), 2);
     assert_eq!(stuck["modes"][0]["crossings_per_chain"], 0.0);
     assert!(mixed["modes"][0]["crossings_per_chain"].as_f64().unwrap() > 100.0);
@@ -120,6 +157,82 @@ fn a_stuck_chain_does_not_look_best() {
         e["hi"].as_f64().unwrap() - e["lo"].as_f64().unwrap()
     };
     assert!(hw(&mixed) > 0.0);
+}
+
+/// `--traces` writes every chain's kept states, `chain,draw,x` after one `#`
+/// line naming the stride: they read back as chains × draws inside the
+/// domain, and give back the JSON's rank-normalised diagnostics.
+#[test]
+fn traces_read_back_as_chains_by_draws() {
+    let d = tmp("traces");
+    let (csv, j) = (d.join("t.csv"), d.join("t.json"));
+    let out = metro(&[
+        "sample",
+        "--target",
+        "exp(-x^2)",
+        "--domain",
+        "-1,2",
+        "--steps",
+        "200000",
+        "--chains",
+        "3",
+        "--mutation",
+        "walk:0.5",
+        "--traces",
+        csv.to_str().unwrap(),
+        "--json",
+        j.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json(&j);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let comment = lines.next().unwrap();
+    // 200,000 steps in at most 65,536 values a chain: every 4th state.
+    assert_eq!(v["trace_stride"], 4);
+    assert!(
+        comment.starts_with('#') && comment.contains("stride 4") && comment.contains("1 + 4*d"),
+        "{comment}"
+    );
+    assert_eq!(lines.next(), Some("chain,draw,x"));
+    let mut chains: Vec<Vec<f64>> = Vec::new();
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f.len(), 3, "{line}");
+        let (c, draw, x): (usize, usize, f64) = (
+            f[0].parse().unwrap(),
+            f[1].parse().unwrap(),
+            f[2].parse().unwrap(),
+        );
+        if c == chains.len() {
+            chains.push(Vec::new());
+        }
+        assert_eq!((c, draw), (chains.len() - 1, chains[c].len()), "{line}");
+        assert!((-1.0..=2.0).contains(&x), "{line}");
+        chains[c].push(x);
+    }
+    assert_eq!(chains.len(), 3);
+    let draws = v["trace_draws"].as_u64().unwrap() as usize;
+    assert_eq!(draws, 50_000);
+    assert!(chains.iter().all(|c| c.len() == draws));
+    // Not one state repeated over and over: the chains moved.
+    assert!(chains.iter().all(|c| c.iter().any(|&x| x != c[0])));
+    let r = metro::stats::rank_diagnostics(&chains);
+    for (key, mine) in [
+        ("rank_rhat", r.rhat),
+        ("bulk_ess", r.bulk_ess),
+        ("tail_ess", r.tail_ess),
+    ] {
+        let theirs = v[key].as_f64().unwrap();
+        assert!(
+            (mine - theirs).abs() <= 1e-9 * theirs,
+            "{key}: {mine} vs {theirs}"
+        );
+    }
 }
 
 #[test]
@@ -315,6 +428,21 @@ fn every_bad_input_exits_2_with_one_line() {
                 "10",
             ],
             "--json",
+        ),
+        (
+            &[
+                "--target",
+                "x",
+                "--domain",
+                "0,1",
+                "--traces",
+                "/nonexistent/dir/t.csv",
+            ],
+            "--traces",
+        ),
+        (
+            &["--target", "x", "--domain", "0,1", "--traces", "-"],
+            "--traces",
         ),
         (&["--domain", "0,1"], "--target"),
     ];

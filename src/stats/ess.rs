@@ -1,12 +1,23 @@
 //! How many independent samples a correlated chain is worth: autocorrelation,
 //! effective sample size, batch means across chains, and Gelman–Rubin R̂.
+//! The rank-normalised diagnostics of Stan and ArviZ are in
+//! [`super::rank`].
 
 use crate::engine::Recorder;
 
 use super::{mean, variance};
 
 /// A chain's trace of a scalar g(x), thinned to at most `capacity` values:
-/// when full, every other value is dropped and the stride doubles.
+/// when full, every other value is dropped and the stride doubles. Memory
+/// stays at `capacity` values however long the chain runs; `values[d]` is
+/// the state after step 1 + d·`stride` (steps counted from 1), so every
+/// value is `stride` steps from the next.
+///
+/// A diagnostic computed on the trace is one of the kept values: an ESS is
+/// in kept draws (the whole chain's is about as large when its
+/// autocorrelation time is much longer than `stride`, and up to `stride`
+/// times larger when it is shorter), and R̂ compares the kept values, which
+/// is enough to see chains that disagree.
 #[derive(Debug, Clone)]
 pub struct Trace {
     pub values: Vec<f64>,
@@ -40,7 +51,8 @@ impl Trace {
         self.values.push(v);
     }
 
-    /// Effective sample size of the whole chain the trace was thinned from.
+    /// Effective sample size of the kept values (one chain, Geyer), in kept
+    /// draws: see the type's note on thinning.
     pub fn ess(&self) -> f64 {
         ess(&self.values)
     }
@@ -57,12 +69,9 @@ impl Recorder<f64> for Trace {
     }
 }
 
-/// Normalised autocorrelation ρ_k for lags 0..n, by FFT.
-pub fn autocorrelation(values: &[f64]) -> Vec<f64> {
+/// Σ_{i<n−k} (x_i − x̄)(x_{i+k} − x̄) for lags 0..n, by FFT.
+fn lagged_products(values: &[f64]) -> Vec<f64> {
     let n = values.len();
-    if n < 2 {
-        return vec![1.0; n];
-    }
     let m = mean(values);
     let size = (2 * n).next_power_of_two();
     let mut re: Vec<f64> = values.iter().map(|v| v - m).collect();
@@ -74,13 +83,34 @@ pub fn autocorrelation(values: &[f64]) -> Vec<f64> {
         *i = 0.0;
     }
     fft(&mut re, &mut im, true);
-    let c0 = re[0];
+    re.truncate(n);
+    re
+}
+
+/// Autocovariance γ_k = (1/n) Σ_{i<n−k} (x_i − x̄)(x_{i+k} − x̄) for lags
+/// 0..n, by FFT: the estimate divided by n at every lag, as Stan and ArviZ
+/// use it. Empty for an empty trace.
+pub fn autocovariance(values: &[f64]) -> Vec<f64> {
+    if values.is_empty() {
+        return Vec::new();
+    }
+    let n = values.len() as f64;
+    lagged_products(values).into_iter().map(|c| c / n).collect()
+}
+
+/// Normalised autocorrelation ρ_k = γ_k/γ_0 for lags 0..n, by FFT.
+pub fn autocorrelation(values: &[f64]) -> Vec<f64> {
+    let n = values.len();
+    if n < 2 {
+        return vec![1.0; n];
+    }
+    let c = lagged_products(values);
+    let c0 = c[0];
     if c0 <= 0.0 {
         // A constant trace: the chain never moved, so one sample's worth.
         return vec![1.0; n];
     }
-    re.truncate(n);
-    re.iter().map(|c| c / c0).collect()
+    c.iter().map(|c| c / c0).collect()
 }
 
 /// Geyer's initial monotone sequence estimate of the integrated
@@ -136,76 +166,135 @@ pub fn gelman_rubin(chains: &[Vec<f64>]) -> f64 {
     }
 }
 
+/// Most batches per chain [`batch_count`] gives (√steps up to 10⁸ steps).
+pub const MAX_BATCHES: usize = 10_000;
+
+/// Most batch masses [`batch_count`] lets all chains keep together (f64s:
+/// 128 MiB), unless that leaves fewer than 20 batches per chain.
+pub const BATCH_CELLS: usize = 1 << 24;
+
+/// Batches per chain for the histogram's ESS and R̂: about √steps, so that
+/// both the batch length and the number of batches grow with the chain (the
+/// consistent choice for batch means), at least 4 (two per half of a split
+/// chain) and at most [`MAX_BATCHES`], and fewer when `chains` × batches ×
+/// `bins` would pass [`BATCH_CELLS`] (but never fewer than 20).
+pub fn batch_count(steps: u64, chains: usize, bins: usize) -> usize {
+    let root = (steps as f64).sqrt().round() as usize;
+    let budget = BATCH_CELLS / chains.max(1).saturating_mul(bins.max(1)).max(1);
+    root.min(MAX_BATCHES).min(budget.max(20)).max(4)
+}
+
 /// A histogram recorded in equal batches of steps: batch `b` holds the
-/// expected-values records of steps `b·len .. (b+1)·len`. Several chains'
-/// batches give the variance of the bin masses across batches and chains,
-/// which is what the histogram's error is made of ([`HistogramMixing`]).
+/// expected-values records of steps `b·len .. (b+1)·len`, the last batch
+/// also those of any steps beyond. Several chains' batches give the variance
+/// of the bin masses across batches and chains, which is what the
+/// histogram's error is made of ([`HistogramMixing`]). Only the running
+/// batch is a histogram; a finished one is kept as its bin masses.
 #[derive(Debug, Clone)]
 pub struct BatchedHistogram {
-    pub batches: Vec<super::Histogram>,
+    current: super::Histogram,
+    done: Vec<Vec<f64>>,
+    batches: usize,
     len: u64,
-    step: u64,
+    in_batch: u64,
+    lo: f64,
+    hi: f64,
 }
 
 impl BatchedHistogram {
     /// `batches` histograms of `bins` bins on [lo, hi], each for `len` steps.
     pub fn new(lo: f64, hi: f64, bins: usize, batches: usize, len: u64) -> BatchedHistogram {
+        let batches = batches.max(1);
         BatchedHistogram {
-            batches: (0..batches.max(1))
-                .map(|_| super::Histogram::new(lo, hi, bins))
-                .collect(),
+            current: super::Histogram::new(lo, hi, bins),
+            done: Vec::with_capacity(batches - 1),
+            batches,
             len: len.max(1),
-            step: 0,
+            in_batch: 0,
+            lo,
+            hi,
         }
     }
 
-    #[inline(always)]
-    fn current(&mut self) -> &mut super::Histogram {
-        let last = self.batches.len() - 1;
-        let b = ((self.step / self.len) as usize).min(last);
-        &mut self.batches[b]
-    }
-
-    /// Bin masses of every batch.
+    /// Bin masses of every batch (all zero for a batch no step reached).
     pub fn masses(&self) -> Vec<Vec<f64>> {
-        self.batches.iter().map(|h| h.masses()).collect()
+        let mut m = self.done.clone();
+        m.push(self.current.masses());
+        m.resize(self.batches, vec![0.0; self.current.bins()]);
+        m
     }
 }
 
 impl Recorder<f64> for BatchedHistogram {
     #[inline(always)]
     fn record(&mut self, x: &f64, w: f64) {
-        self.current().add(*x, w);
+        self.current.add(*x, w);
     }
     #[inline(always)]
     fn record_pair(&mut self, x: &f64, wx: f64, y: &f64, wy: f64) {
-        self.current().add_pair(*x, wx, *y, wy);
+        self.current.add_pair(*x, wx, *y, wy);
     }
     #[inline(always)]
     fn end_step(&mut self, _x: &f64) {
-        self.step += 1;
+        self.in_batch += 1;
+        if self.in_batch == self.len && self.done.len() + 1 < self.batches {
+            self.next_batch();
+        }
+    }
+}
+
+impl BatchedHistogram {
+    #[cold]
+    #[inline(never)]
+    fn next_batch(&mut self) {
+        let bins = self.current.bins();
+        let full = std::mem::replace(
+            &mut self.current,
+            super::Histogram::new(self.lo, self.hi, bins),
+        );
+        self.done.push(full.masses());
+        self.in_batch = 0;
     }
 }
 
 /// How well several chains' histograms agree: the effective sample size of
-/// the pooled histogram and the Gelman–Rubin R̂ of its bin masses.
+/// the pooled histogram, that of its worst bin, and the split-chain
+/// Gelman–Rubin R̂ of its bin masses.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HistogramMixing {
     /// Σ_k p̂_k(1 − p̂_k) / Σ_k Var(p̂_k): the number of independent draws
-    /// whose histogram would have the pooled histogram's variance. The
-    /// variance comes from the batches of all chains around the pooled mean,
-    /// so chains stuck in different places count against it.
+    /// whose histogram would have the pooled histogram's variance. Var(p̂_k)
+    /// is the variance of bin k's batch masses around the pooled mass over
+    /// their multi-chain ESS ([`super::rank::multi_chain_ess`] of the split
+    /// chains' batch series, as Stan combines chains), so both batches that
+    /// are still correlated and chains stuck in different places count
+    /// against it.
     pub ess: f64,
-    /// Gelman–Rubin R̂ of the batch masses, variances summed over bins:
-    /// about 1 when the chains agree.
+    /// Split-chain Gelman–Rubin R̂ of the batch masses (each chain's batches
+    /// halved), within-chain and pooled variances summed over bins: about 1
+    /// when the chains agree. NaN with fewer than 4 batches.
     pub rhat: f64,
+    /// The bin of lowest ESS, p̂_k(1 − p̂_k)/Var(p̂_k), among the bins with
+    /// weight (None when none has any, or with fewer than 4 batches).
+    #[serde(default)]
+    pub worst_bin: Option<BinEss>,
 }
 
-/// R̂ above which chains are flagged as not having mixed.
+/// One bin's effective sample size.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BinEss {
+    pub bin: usize,
+    pub ess: f64,
+}
+
+/// R̂ of the histogram's batch masses above which chains are flagged as
+/// not having mixed (the rank-normalised R̂ has its own,
+/// [`super::rank::RANK_RHAT_LIMIT`]).
 pub const RHAT_LIMIT: f64 = 1.05;
 
 /// [`HistogramMixing`] from `masses[chain][batch][bin]`: every chain with the
-/// same number of equal batches.
+/// same number of equal batches. With fewer than 4 batches per chain the
+/// batches are taken as independent and R̂ is NaN.
 pub fn histogram_mixing(masses: &[Vec<Vec<f64>>]) -> HistogramMixing {
     let chains = masses.len();
     let nb = masses.first().map_or(0, Vec::len);
@@ -215,35 +304,52 @@ pub fn histogram_mixing(masses: &[Vec<Vec<f64>>]) -> HistogramMixing {
         return HistogramMixing {
             ess: f64::NAN,
             rhat: f64::NAN,
+            worst_bin: None,
         };
     }
+    let split = nb >= 4;
     let (mut iid, mut observed) = (0.0, 0.0);
     // Gelman–Rubin on the whole histogram: within-chain and pooled variances
     // of the batch masses summed over bins, so one number is not the largest
     // of a hundred noisy ones.
     let (mut within, mut pooled) = (0.0, 0.0);
+    let mut worst: Option<BinEss> = None;
     for k in 0..bins {
-        let all: Vec<f64> = masses.iter().flatten().map(|b| b[k]).collect();
+        let series: Vec<Vec<f64>> = masses
+            .iter()
+            .map(|c| c.iter().map(|b| b[k]).collect())
+            .collect();
+        let all = series.concat();
         let p = mean(&all);
         if p <= 0.0 {
             continue;
         }
-        // Var(p̂) = s² / (number of batches), with s² around the pooled mean.
         let s2 = all.iter().map(|m| (m - p) * (m - p)).sum::<f64>() / (total - 1.0).max(1.0);
+        let halves = super::rank::split_chains(&series);
+        // Var(p̂) = s² / (the batches' ESS), s² around the pooled mean.
+        let batches_ess = if split {
+            super::rank::multi_chain_ess(&halves)
+        } else {
+            total
+        };
+        let var = if s2 > 0.0 { s2 / batches_ess } else { 0.0 };
         iid += p * (1.0 - p);
-        observed += s2 / total;
-        if chains >= 2 && nb >= 2 {
-            let n = nb as f64;
-            let chain_means: Vec<f64> = masses
-                .iter()
-                .map(|c| mean(&c.iter().map(|b| b[k]).collect::<Vec<_>>()))
-                .collect();
-            let w = mean(
-                &masses
-                    .iter()
-                    .map(|c| variance(&c.iter().map(|b| b[k]).collect::<Vec<_>>()))
-                    .collect::<Vec<_>>(),
-            );
+        observed += var;
+        if split {
+            let bin_ess = if var > 0.0 {
+                p * (1.0 - p) / var
+            } else {
+                f64::INFINITY
+            };
+            if worst.is_none_or(|w| bin_ess < w.ess) {
+                worst = Some(BinEss {
+                    bin: k,
+                    ess: bin_ess,
+                });
+            }
+            let n = (nb / 2) as f64;
+            let chain_means: Vec<f64> = halves.iter().map(|c| mean(c)).collect();
+            let w = mean(&halves.iter().map(|c| variance(c)).collect::<Vec<_>>());
             within += w;
             pooled += (n - 1.0) / n * w + variance(&chain_means);
         }
@@ -261,11 +367,8 @@ pub fn histogram_mixing(masses: &[Vec<Vec<f64>>]) -> HistogramMixing {
         } else {
             f64::INFINITY
         },
-        rhat: if chains >= 2 && nb >= 2 {
-            rhat
-        } else {
-            f64::NAN
-        },
+        rhat: if split { rhat } else { f64::NAN },
+        worst_bin: worst,
     }
 }
 
@@ -352,6 +455,144 @@ mod tests {
         assert!(stuck.rhat > 1.5, "{stuck:?}");
         assert!(mixed.rhat < RHAT_LIMIT, "{mixed:?}");
         assert!(mixed.ess > 20.0 * stuck.ess, "{stuck:?} {mixed:?}");
+        for m in [stuck, mixed] {
+            let w = m.worst_bin.expect("bins with weight");
+            assert!(w.ess <= m.ess && w.ess > 0.0 && w.bin < 20, "{m:?}");
+        }
+    }
+
+    /// Four chains of `steps` steps of `f` with a walk, started at stratified
+    /// points: their batched histograms (`batches` per chain) on `bins` bins
+    /// and their full traces.
+    fn chains_of(
+        f: fn(&f64) -> f64,
+        width: f64,
+        steps: u64,
+        bins: usize,
+        batches: usize,
+    ) -> (Vec<Vec<Vec<f64>>>, Vec<Vec<f64>>) {
+        (0..4)
+            .map(|c| {
+                let x0 = 0.125 + 0.25 * c as f64;
+                let len = steps.div_ceil(batches as u64);
+                let mut rec = (
+                    BatchedHistogram::new(0.0, 1.0, bins, batches, len),
+                    Trace::new(steps as usize),
+                );
+                let mut chain =
+                    Chain::new(&f, Walk { width }, x0, crate::rng::stream(3, c)).unwrap();
+                chain.run(steps, &mut rec).unwrap();
+                (rec.0.masses(), rec.1.values)
+            })
+            .unzip()
+    }
+
+    /// The histogram's ESS from √n batches against the same quantity from
+    /// every state of every chain as Stan and ArviZ compute it (the
+    /// multi-chain ESS of each bin's indicator on split chains, combined as
+    /// Σ p(1 − p) / Σ p(1 − p)/ESS_k): they agree for a stuck chain and a
+    /// slow one, while taking the batches as independent (what a fixed
+    /// count of batches did) overstates both many times over.
+    #[test]
+    fn histogram_ess_agrees_with_stan_on_every_state() {
+        fn f1(x: &f64) -> f64 {
+            if (0.0..=1.0).contains(x) {
+                (x - 0.5) * (x - 0.5)
+            } else {
+                0.0
+            }
+        }
+        let (steps, bins) = (200_000u64, 10);
+        let nb = batch_count(steps, 4, bins);
+        assert_eq!(nb, 447);
+        for (name, f, width) in [
+            ("two bumps, walk 0.05", two_bumps as fn(&f64) -> f64, 0.05),
+            ("f1, walk 0.1", f1, 0.1),
+        ] {
+            let (masses, traces) = chains_of(f, width, steps, bins, nb);
+            let (mut iid, mut var) = (0.0, 0.0);
+            let mut worst = f64::INFINITY;
+            for k in 0..bins {
+                let inside: Vec<Vec<f64>> = traces
+                    .iter()
+                    .map(|t| {
+                        t.iter()
+                            .map(|&x| {
+                                f64::from(u8::from(((x * bins as f64) as usize).min(bins - 1) == k))
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let p = mean(&inside.concat());
+                if p > 0.0 {
+                    let e = super::super::rank::multi_chain_ess(&super::super::rank::split_chains(
+                        &inside,
+                    ));
+                    iid += p * (1.0 - p);
+                    var += p * (1.0 - p) / e;
+                    worst = worst.min(e);
+                }
+            }
+            let stan = iid / var;
+            let m = histogram_mixing(&masses);
+            let ratio = m.ess / stan;
+            assert!(ratio > 0.67 && ratio < 1.5, "{name}: {m:?} against {stan}");
+            let w = m.worst_bin.unwrap().ess / worst;
+            assert!(w > 0.5 && w < 2.0, "{name}: {m:?} against worst {worst}");
+            // Broken: the batches taken as independent draws.
+            let total = (4 * nb) as f64;
+            let (mut iid, mut var) = (0.0, 0.0);
+            for k in 0..bins {
+                let all: Vec<f64> = masses.iter().flatten().map(|b| b[k]).collect();
+                let p = mean(&all);
+                if p > 0.0 {
+                    iid += p * (1.0 - p);
+                    var += all.iter().map(|v| (v - p).powi(2)).sum::<f64>() / (total - 1.0) / total;
+                }
+            }
+            assert!(
+                iid / var > 5.0 * stan,
+                "{name}: independent batches {} against {stan}",
+                iid / var
+            );
+        }
+    }
+
+    #[test]
+    fn trace_keeps_every_stride_th_state_and_batches_their_steps() {
+        let mut t = Trace::new(100);
+        for step in 1..=1000u64 {
+            t.push(step as f64);
+        }
+        assert_eq!(t.stride, 16);
+        assert!(
+            t.values.len() <= 100 && t.values.len() > 50,
+            "{}",
+            t.values.len()
+        );
+        for (d, &v) in t.values.iter().enumerate() {
+            assert_eq!(v, (1 + d as u64 * t.stride) as f64);
+        }
+        // Batches of 3 steps, 4 of them: the last also takes steps 10 and 11;
+        // a batch no step reached is all zeros.
+        let mut b = BatchedHistogram::new(0.0, 4.0, 4, 4, 3);
+        for step in 0..11u64 {
+            let x = (step / 3) as f64 + 0.5;
+            b.record(&x, 1.0);
+            b.end_step(&x);
+        }
+        let m = b.masses();
+        assert_eq!(m.len(), 4);
+        assert_eq!(m[0], vec![1.0, 0.0, 0.0, 0.0]);
+        assert_eq!(m[2], vec![0.0, 0.0, 1.0, 0.0]);
+        assert_eq!(m[3], vec![0.0, 0.0, 0.0, 1.0]);
+        let m = BatchedHistogram::new(0.0, 1.0, 2, 3, 5).masses();
+        assert_eq!(m, vec![vec![0.0, 0.0]; 3]);
+        assert_eq!(batch_count(1_000_000, 4, 100), 1000);
+        assert_eq!(batch_count(10, 4, 100), 4);
+        assert_eq!(batch_count(1 << 40, 4, 100), MAX_BATCHES);
+        // 1000 chains of 1000 bins: the memory bound, not √n, sets it.
+        assert_eq!(batch_count(1_000_000, 1000, 1000), 20);
     }
 
     #[test]

@@ -5,6 +5,7 @@ pub mod ess;
 pub mod gof;
 pub mod histogram;
 pub mod interval;
+pub mod rank;
 
 pub use ess::{
     BatchedHistogram, HistogramMixing, RHAT_LIMIT, Trace, autocorrelation, ess, gelman_rubin,
@@ -13,6 +14,10 @@ pub use ess::{
 pub use gof::{ChiSquare, chi_square};
 pub use histogram::Histogram;
 pub use interval::Estimate;
+pub use rank::{
+    MIN_ESS_PER_CHAIN, RANK_RHAT_LIMIT, RankDiagnostics, bulk_ess, multi_chain_ess,
+    rank_diagnostics, rank_normalise, rank_rhat, split_chains, tail_ess,
+};
 
 /// Compensated (Neumaier) sum.
 pub fn sum(values: &[f64]) -> f64 {
