@@ -196,6 +196,44 @@ impl Runs {
         (mse, self.median_seconds(i, ix))
     }
 
+    /// The runs with a reference's own mean squared error `own` taken out of
+    /// every squared error: `√max(e² − own, e²/100)`.
+    ///
+    /// An error measured against a reference R of the truth μ is
+    /// e² = (Y − μ)² + (μ − R)² + 2(Y − μ)(μ − R), averaged over pixels; the
+    /// middle term is the same in every replicate of every method, so no
+    /// interval over replicates can see it, and it pulls every ratio of
+    /// MSEs towards 1. `own` estimates it from the reference's independent
+    /// halves h₁, h₂ (mean (h₁ − h₂)²/4 over the pixels, precise to
+    /// √(2/pixels)); the cross term has mean 0 and its spread is in the
+    /// replicates. The floor, which keeps a logarithm finite, binds only
+    /// where the reference is as noisy as the run ([`Runs::floored`]).
+    pub fn less_reference(&self, own: f64) -> Runs {
+        Runs {
+            runs: self
+                .runs
+                .iter()
+                .map(|run| {
+                    run.iter()
+                        .map(|p| ErrorPoint {
+                            error: less_reference(p.error, own),
+                            ..*p
+                        })
+                        .collect()
+                })
+                .collect(),
+        }
+    }
+
+    /// Checkpoints where the floor of [`Runs::less_reference`] binds.
+    pub fn floored(&self, own: f64) -> usize {
+        self.runs
+            .iter()
+            .flatten()
+            .filter(|p| p.error * p.error - own < p.error * p.error / 100.0)
+            .count()
+    }
+
     /// Checkpoints of the last decade of work, where error curves have left
     /// their start-up and MSE ∝ 1/t is expected to hold.
     fn last_decade(&self) -> Vec<usize> {
@@ -339,6 +377,12 @@ pub fn off_regime(a: (&str, &Runs), b: (&str, &Runs)) -> Option<String> {
         (Some(x), Some(y)) => Some(format!("{x}; {y}")),
         (x, y) => x.or(y),
     }
+}
+
+/// An error `e` with a reference's own mean squared error taken out of its
+/// square ([`Runs::less_reference`]).
+pub fn less_reference(e: f64, own: f64) -> f64 {
+    (e * e - own).max(e * e / 100.0).sqrt()
 }
 
 /// Least-squares slope of y against x.

@@ -2,7 +2,7 @@
 //! slide 57's ergodicity, the scales the door verdict depends on, and the
 //! optima of the two sweeps.
 
-use metro::curve::{ErrorPoint, Runs, efficiency_ratio_at, off_regime};
+use metro::curve::{Runs, efficiency_ratio_at, off_regime};
 use metro::experiment::RunOf;
 use metro::report::num;
 use metro::stats::Estimate;
@@ -17,47 +17,27 @@ use super::{LightTransport, Measurements, Params};
 /// The metric the slides' claim is judged by (see the module docs).
 pub const PRIMARY: Metric = Metric::Pixel;
 
-/// A study's runs in `metric` with the reference's own error subtracted:
-/// `√max(e² − own, e²/100)` (the floor, which keeps a logarithm finite,
-/// binds only where the reference is as noisy as the run; [`clamped`]
-/// counts where it did).
+/// A study's runs in `metric` with the reference's own error taken out
+/// ([`Runs::less_reference`]).
 pub fn corrected(m: &Measurements, s: &Study, metric: Metric) -> Runs {
-    let own = m.facts(s.setting).map_or(0.0, |f| metric.of(&f.own));
-    let raw = match metric {
-        Metric::Whole => &s.whole,
-        Metric::Room => &s.room,
-        Metric::Pixel => &s.pixel,
-    };
-    Runs::new(
-        raw.runs
-            .iter()
-            .map(|run| {
-                run.iter()
-                    .map(|p| ErrorPoint {
-                        error: (p.error * p.error - own)
-                            .max(p.error * p.error / 100.0)
-                            .sqrt(),
-                        ..*p
-                    })
-                    .collect()
-            })
-            .collect(),
-    )
+    raw(s, metric).less_reference(own(m, s, metric))
 }
 
 /// Checkpoints where the floor of [`corrected`] bound, over all runs.
 pub fn clamped(m: &Measurements, s: &Study, metric: Metric) -> usize {
-    let own = m.facts(s.setting).map_or(0.0, |f| metric.of(&f.own));
-    let raw = match metric {
+    raw(s, metric).floored(own(m, s, metric))
+}
+
+fn own(m: &Measurements, s: &Study, metric: Metric) -> f64 {
+    m.facts(s.setting).map_or(0.0, |f| metric.of(&f.own))
+}
+
+fn raw(s: &Study, metric: Metric) -> &Runs {
+    match metric {
         Metric::Whole => &s.whole,
         Metric::Room => &s.room,
         Metric::Pixel => &s.pixel,
-    };
-    raw.runs
-        .iter()
-        .flatten()
-        .filter(|p| p.error * p.error - own < p.error * p.error / 100.0)
-        .count()
+    }
 }
 
 /// PSSMLT's efficiency over path tracing's on `setting` in `metric`.
