@@ -1055,8 +1055,9 @@ impl Experiment for MotionBlur {
             "Scene `default_motion_blur` at {w}×{h}: five emissive balls (image radius ≈ {rad} px) moving at \
              different speeds and directions above a dim floor lit by a point light. Pixel filter {filter}. \
              Reference: stratified, {rs} spp, rendered as two independent halves; its own MSE (from the halves' \
-             difference) is {rb} in the bright region and {rd} in the dim one — part of every MSE below, \
-             {rbf:.1}% of stratified's bright MSE. **Same total number of samples** = {spp} spp-equivalent = \
+             difference) is {rb} in the bright region and {rd} in the dim one, {rbf:.1}% of stratified's bright \
+             MSE; it is taken out of every squared error below, since it is the same in every replicate of \
+             every method and no interval over replicates could see it. **Same total number of samples** = {spp} spp-equivalent = \
              {n} camera samples for every method; Metropolis spends {su} of them per pixel on b̂ = ∫Y and \
              the start-up and the rest on {chains} chains (p_new = {pn}). Bright region (the moving balls' \
              streaks): {nb} pixels that a render of the balls alone lights above {th} or that a ball's image \

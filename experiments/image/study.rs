@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use metro::artefact::Image;
-use metro::curve::{ErrorPoint, Runs, Seconds, checkpoints, since};
+use metro::curve::{ErrorPoint, Runs, Seconds, checkpoints, less_reference, since};
 use metro::engine::{Acceptance, Mutation};
 use metro::error::{Error, Result};
 use metro::image_mlt::{
@@ -143,7 +143,7 @@ pub struct ReferenceInfo {
     pub seconds: Seconds,
     /// The reference's own MSE by region, `mean (Y_A − Y_B)²/4` over the
     /// region's pixels for its halves A and B: what it adds to every
-    /// measured MSE.
+    /// measured MSE, and what [`ImageStudy::metrics`] takes out again.
     pub mse_whole: f64,
     pub mse_bright: f64,
     pub mse_dim: f64,
@@ -256,8 +256,30 @@ impl ImageStudy {
         })
     }
 
+    /// The film's errors against the reference, with the reference's own
+    /// MSE by region taken out of each squared error
+    /// ([`metro::curve::less_reference`]): otherwise the same constant
+    /// would sit in every replicate of every method, outside every interval,
+    /// and pull every MSE ratio towards 1.
     pub fn metrics(&self, film: &Film) -> Metrics {
-        self.regions.metrics(film, &self.reference)
+        let raw = self.regions.metrics(film, &self.reference);
+        let less = |rmse: f64, rel: f64, own: f64| {
+            let e = less_reference(rmse, own);
+            let scale = if rmse > 0.0 { (e / rmse).powi(2) } else { 1.0 };
+            (e, rel * scale)
+        };
+        let (rmse, rel_mse) = less(raw.rmse, raw.rel_mse, self.info.mse_whole);
+        let (rmse_bright, rel_mse_bright) =
+            less(raw.rmse_bright, raw.rel_mse_bright, self.info.mse_bright);
+        let (rmse_dim, rel_mse_dim) = less(raw.rmse_dim, raw.rel_mse_dim, self.info.mse_dim);
+        Metrics {
+            rmse,
+            rel_mse,
+            rmse_bright,
+            rel_mse_bright,
+            rmse_dim,
+            rel_mse_dim,
+        }
     }
 
     /// One Metropolis render with `mutation`, measured at `marks` (ending at
