@@ -4,6 +4,7 @@
 use metro::experiment::{Entry, entry};
 
 pub mod adaptive_photon;
+pub mod calibration;
 pub mod ergodicity;
 pub mod exponential_mutation;
 pub mod image;
@@ -26,6 +27,7 @@ pub fn all() -> Vec<Entry> {
         entry::<light_transport::LightTransport>(),
         entry::<adaptive_photon::AdaptivePhoton>(),
         entry::<stability::Stability>(),
+        entry::<calibration::Calibration>(),
     ]
 }
 

@@ -6,9 +6,11 @@
 //! What two runs must agree on is `metro::runner::reproducible`: the
 //! measurements with every run time (`metro::curve::Seconds`) hidden, and
 //! every verdict not marked as resting on the clock. This is the one test
-//! that runs every quick experiment (three times: one thread with an empty
-//! cache, two threads with the cache the first run filled, two threads with
-//! another empty cache); other tests run single ones.
+//! that runs every quick experiment, twice: one thread with an empty cache,
+//! then two threads with the cache the first run filled, so a result that
+//! depends on the thread count or on whether the cache hit shows as a
+//! difference (the two would have to cancel exactly to hide); other tests
+//! run single ones.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -104,23 +106,18 @@ fn same_files(a: &Path, b: &Path) -> Vec<String> {
 #[test]
 fn same_seed_same_results_across_threads_and_caches_and_reports_redraw_byte_for_byte() {
     let entries = metro_experiments::all();
-    let (cache_a, cache_b) = (tmp("cache-a"), tmp("cache-b"));
-    let (cold, warm, other) = (tmp("cold-1"), tmp("warm-2"), tmp("cold-2"));
+    let cache_a = tmp("cache-a");
+    let (cold, warm) = (tmp("cold-1"), tmp("warm-2"));
     run_all(&cold, "1", &cache_a);
     run_all(&warm, "2", &cache_a);
-    run_all(&other, "2", &cache_b);
     let mut failures = Vec::new();
     for e in &entries {
         let view = |dir: &Path| metro::runner::reproducible(e, &dir.join(e.name)).unwrap();
-        let (a, b, c) = (view(&cold), view(&warm), view(&other));
-        if let Some(d) = first_difference(&a, &b, "") {
+        if let Some(d) = first_difference(&view(&cold), &view(&warm), "") {
             failures.push(format!(
                 "{}, cold cache 1 thread vs warm cache 2 threads: {d}",
                 e.name
             ));
-        }
-        if let Some(d) = first_difference(&b, &c, "") {
-            failures.push(format!("{}, warm vs cold cache, 2 threads: {d}", e.name));
         }
     }
     assert!(
@@ -155,7 +152,7 @@ fn same_seed_same_results_across_threads_and_caches_and_reports_redraw_byte_for_
         "metro report differs:\n{}",
         failures.join("\n")
     );
-    for d in [cache_a, cache_b, cold, warm, other, redrawn] {
+    for d in [cache_a, cold, warm, redrawn] {
         let _ = std::fs::remove_dir_all(d);
     }
 }

@@ -1,6 +1,7 @@
 //! Statistics of chains and of replicated runs: summaries, weighted
 //! histograms, goodness of fit, effective sample size and intervals.
 
+pub mod calibration;
 pub mod ess;
 pub mod gof;
 pub mod histogram;
