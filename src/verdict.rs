@@ -290,6 +290,32 @@ impl Estimate {
     }
 }
 
+/// Each part judged at two levels: `strict` (the Bonferroni level over the
+/// parts) decides the outcome `on_strict`, 95% decides `on_loose`, and a
+/// part that neither decides is unresolved (with the strict interval
+/// where that is the claim's harder side).
+fn two_levels(parts: impl Fn(f64) -> Vec<Test>, on_strict: Status, on_loose: Status) -> Vec<Test> {
+    let loose = parts(LEVEL);
+    let strict = parts(bonferroni(loose.len()));
+    loose
+        .into_iter()
+        .zip(strict)
+        .map(|(l, s)| {
+            if s.status == on_strict {
+                s
+            } else if l.status == on_loose {
+                l
+            } else {
+                let shown = if on_strict == Status::Holds { s } else { l };
+                Test {
+                    status: Status::Unresolved,
+                    ..shown
+                }
+            }
+        })
+        .collect()
+}
+
 /// The unresolved test that needs the most replicates to settle.
 fn least_settled(tests: &[Test]) -> Option<&Test> {
     tests
@@ -362,20 +388,8 @@ impl Claim {
         parts: impl Fn(f64) -> Vec<Test>,
         evidence: impl Into<String>,
     ) -> Claim {
-        let loose = parts(LEVEL);
-        let strict = parts(bonferroni(loose.len()));
-        let tests: Vec<Test> = loose
-            .into_iter()
-            .zip(strict)
-            .map(|(l, s)| match (l.status, s.status) {
-                (_, Status::Fails) => s,
-                (Status::Holds, _) => l,
-                _ => Test {
-                    status: Status::Unresolved,
-                    ..l
-                },
-            })
-            .collect();
+        // A part fails on its Bonferroni interval and holds on its 95% one.
+        let tests = two_levels(parts, Status::Fails, Status::Holds);
         Claim::all(claim, tests, evidence)
     }
 
@@ -389,20 +403,8 @@ impl Claim {
         parts: impl Fn(f64) -> Vec<Test>,
         evidence: impl Into<String>,
     ) -> Claim {
-        let loose = parts(LEVEL);
-        let strict = parts(bonferroni(loose.len()));
-        let tests: Vec<Test> = loose
-            .into_iter()
-            .zip(strict)
-            .map(|(l, s)| match (s.status, l.status) {
-                (Status::Holds, _) => s,
-                (_, Status::Fails) => l,
-                _ => Test {
-                    status: Status::Unresolved,
-                    ..s
-                },
-            })
-            .collect();
+        // A part holds on its Bonferroni interval and fails on its 95% one.
+        let tests = two_levels(parts, Status::Holds, Status::Fails);
         let status = if tests.iter().any(|t| t.status == Status::Holds) {
             Status::Holds
         } else if !tests.is_empty() && tests.iter().all(|t| t.status == Status::Fails) {

@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::curve::{self, ErrorPoint, Runs, Seconds};
 use crate::rng::{self, Rng};
-use crate::stats::interval::{self, Estimate, LEVEL};
+use crate::stats::interval::{self, Estimate, LEVEL, proportion_at};
 use crate::verdict::{Claim, Status, Test};
 
 /// Coverage a nominal 95% interval must reach on its domain…
@@ -614,51 +614,6 @@ pub fn claim_seed(seed: u64, kind: ClaimKind, scenario: Scenario, n: usize) -> u
     )
 }
 
-/// k/n with its Clopper–Pearson interval at a two-sided `level` (the
-/// coverage of several cells judged together); [`interval::proportion`] at
-/// 95%.
-pub fn proportion_at(k: u64, n: u64, level: f64) -> Estimate {
-    if n == 0 {
-        return Estimate {
-            value: f64::NAN,
-            lo: 0.0,
-            hi: 1.0,
-            n: 0,
-        };
-    }
-    let alpha = 1.0 - level;
-    let (kf, nf) = (k as f64, n as f64);
-    let quantile = |a: f64, b: f64, q: f64| {
-        let (mut lo, mut hi) = (0.0f64, 1.0f64);
-        for _ in 0..1100 {
-            let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            if statrs::function::beta::beta_reg(a, b, mid) < q {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        0.5 * (lo + hi)
-    };
-    Estimate {
-        value: kf / nf,
-        lo: if k == 0 {
-            0.0
-        } else {
-            quantile(kf, nf - kf + 1.0, alpha / 2.0)
-        },
-        hi: if k == n {
-            1.0
-        } else {
-            quantile(kf + 1.0, nf - kf, 1.0 - alpha / 2.0)
-        },
-        n: n as usize,
-    }
-}
-
 /// A claim kind of [`crate::verdict`], its parts ratios of means (or of
 /// efficiencies) against 1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -940,20 +895,6 @@ mod tests {
             let s = runs.steps_slope(SLOPE_FROM, LEVEL);
             assert!((s.value + 0.5).abs() < 0.02, "{c:?}: {s:?}");
         }
-    }
-
-    #[test]
-    fn clopper_pearson_at_a_level_is_the_interval_modules_at_95() {
-        for (k, n) in [(0, 10), (3, 10), (10, 10), (1900, 2000), (7, 1_000_000)] {
-            let (a, b) = (proportion_at(k, n, LEVEL), interval::proportion(k, n));
-            assert!(
-                (a.lo - b.lo).abs() < 1e-12 && (a.hi - b.hi).abs() < 1e-12,
-                "{a:?} {b:?}"
-            );
-        }
-        let wide = proportion_at(1900, 2000, bonferroni(5));
-        let narrow = proportion_at(1900, 2000, LEVEL);
-        assert!(wide.lo < narrow.lo && wide.hi > narrow.hi);
     }
 
     #[test]

@@ -164,7 +164,13 @@ pub fn normal_at(value: f64, se: f64, n: usize, level: f64) -> Estimate {
 
 /// The proportion k/n with its exact (Clopper–Pearson) interval.
 pub fn proportion(k: u64, n: u64) -> Estimate {
-    let alpha = 1.0 - LEVEL;
+    proportion_at(k, n, LEVEL)
+}
+
+/// [`proportion`] at another two-sided confidence level (several
+/// proportions judged together).
+pub fn proportion_at(k: u64, n: u64, level: f64) -> Estimate {
+    let alpha = 1.0 - level;
     let (kf, nf) = (k as f64, n as f64);
     if n == 0 {
         return Estimate {
@@ -372,6 +378,12 @@ mod tests {
         let e = proportion(5, 10);
         assert!((e.lo - 0.187_1).abs() < 1e-3 && (e.hi - 0.812_9).abs() < 1e-3);
         assert_eq!(proportion(10, 10).hi, 1.0);
+        // A Bonferroni level widens it on both sides.
+        let (wide, narrow) = (
+            proportion_at(1900, 2000, bonferroni(5)),
+            proportion(1900, 2000),
+        );
+        assert!(wide.lo < narrow.lo && wide.hi > narrow.hi);
         // Millions of samples (a V_c of 1e-5 from 24 million paths; statrs's
         // inverse beta did not return from this in minutes): next to the
         // normal interval there.
