@@ -8,16 +8,23 @@
 //!
 //! Measured per chain: the expected-values mass on the start side (truth
 //! 0.5 for both targets) and the number of times the chain's state crosses
-//! x = 0.5, at checkpoints from 100 mutations to the full length.
+//! x = 0.5, at checkpoints from 100 mutations to the full length. The cases
+//! are timed in interleaved rounds (run k of each in round k). Beside them,
+//! for each case, chains started apart say how well it mixes, as Stan and
+//! ArviZ would (x's rank-normalised R̂, bulk and tail ESS) and on the
+//! histogram (its ESS, worst bin and split R̂).
 
 use serde::{Deserialize, Serialize};
 
 use metro::curve::{checkpoints, vs_time};
-use metro::engine::{Chain, Recorder};
+use metro::engine::{Chain, Mutation, Recorder};
 use metro::error::Result;
 use metro::experiment::{Ctx, Experiment, RunOf};
 use metro::mutations::{Mix2, Uniform, Walk, uniform_or_walk};
-use metro::oned::{Interval, L1Outcome, L1Study, Recording, Start};
+use metro::oned::{
+    Interval, L1Outcome, L1Study, Mixing, Recording, Start, each_in_parallel, interleaved,
+    mixing_of,
+};
 use metro::params::{in_range, left_open, list, open, probability};
 use metro::plot::{Corner, HistPanel, Line, LineChart, save_histograms};
 use metro::report::{Report, num, pm};
@@ -25,6 +32,8 @@ use metro::stats::interval::{self, Scale, mean_at};
 use metro::stats::{Histogram, l1_error, mean};
 use metro::targets::{F1Gap, f1, f1_gap, f1_gap_integral, f1_mass};
 use metro::verdict::{Claim, Test};
+
+use crate::mutate_mix::{MIXING_HEADERS, mixing_row, mixing_text};
 
 metro::params! {
     /// Parameters of `ergodicity`.
@@ -56,6 +65,11 @@ metro::params! {
         l1_goal: f64 = 0.05, left_open(0.0, 2.0);
         /// How close to 0.5 slide 30's fix must bring the start-side mass.
         mass_tolerance: f64 = 0.05, open(0.0, 0.5);
+        /// Chains started at stratified points of [0, 1] whose batched
+        /// histograms and traces of x give each case's mixing diagnostics.
+        ess_chains: usize = 8, in_range(2, 1024);
+        /// Mutations of each of those chains.
+        ess_mutations: u64 = if quick { 1_000_000 } else { 10_000_000 }, in_range(1_000, 10_000_000_000);
     }
     check(p) {
         if p.x0 >= 0.5 - p.gap_half_width {
@@ -143,6 +157,8 @@ pub struct Case {
     pub p_uniform: f64,
     pub outcome: L1Outcome,
     pub sides: Vec<Vec<(f64, u64)>>,
+    /// Chains started apart: how well this case mixes.
+    pub mixing: Mixing,
 }
 
 impl Case {
@@ -194,7 +210,7 @@ fn exact(target: Target, bins: usize, h: f64) -> Vec<f64> {
 impl Experiment for Ergodicity {
     const NAME: &'static str = "ergodicity";
     const SLIDES: &'static str = "28–30";
-    const SUMMARY: &'static str = "mutate2 alone: ergodic but slow on f1, not ergodic on a target with a zero gap; periodic uniform x' (slide 30) fixes it — side masses, crossings, L1 error vs time for the mutate1 probability";
+    const SUMMARY: &'static str = "mutate2 alone: ergodic but slow on f1, not ergodic on a target with a zero gap; periodic uniform x' (slide 30) fixes it — side masses, crossings, rank R̂ and bulk/tail ESS of chains started apart, L1 error vs time for the mutate1 probability";
     type Params = Params;
     type Measurements = Measurements;
 
@@ -206,7 +222,7 @@ impl Experiment for Ergodicity {
             f: f1,
         };
         let gap = F1Gap { h };
-        let bar = ctx.progress(3 + 1 + p.sweep.len() as u64, Self::NAME);
+        let bar = ctx.progress(3 + 2 * (1 + p.sweep.len() as u64), Self::NAME);
 
         // --- The slides' histograms: one run of 10,000 mutations each.
         let mut panels = Vec::new();
@@ -254,36 +270,50 @@ impl Experiment for Ergodicity {
             start: Start::At(p.x0),
             recording: Recording::ExpectedValues,
         };
-        let mut cases = Vec::new();
-        let (outcome, sides) = study(&f1_exact).run_with(
-            &f1_target,
-            &strategy(0.0, p.walk_width),
-            ctx.seed_for("f1 mutate2 only"),
-            || Sides::new(p.x0),
-            measure,
-        )?;
-        cases.push(Case {
-            target: Target::F1,
-            p_uniform: 0.0,
-            outcome,
-            sides,
+        // f1 with mutate2 only, then the gap target for each swept
+        // P(mutate1): timed in interleaved rounds, run k of every case in
+        // round k, each from its own seed.
+        let arms: Vec<(Target, f64, u64)> =
+            std::iter::once((Target::F1, 0.0, ctx.seed_for("f1 mutate2 only")))
+                .chain(
+                    p.sweep
+                        .iter()
+                        .map(|&pu| (Target::Gap, pu, ctx.seed_for(&format!("gap p={pu}")))),
+                )
+                .collect();
+        let extra = || Sides::new(p.x0);
+        let per_case = interleaved(p.runs, &arms, |&(target, pu, seed), k| {
+            let rng = metro::rng::stream(seed, k as u64);
+            let m = strategy(pu, p.walk_width);
+            match target {
+                Target::F1 => study(&f1_exact).run_one_with(&f1_target, &m, rng, &extra, &measure),
+                Target::Gap => study(&gap_exact).run_one_with(&gap, &m, rng, &extra, &measure),
+            }
         });
-        bar.inc(1);
-        for &pu in &p.sweep {
-            let (outcome, sides) = study(&gap_exact).run_with(
-                &gap,
-                &strategy(pu, p.walk_width),
-                ctx.seed_for(&format!("gap p={pu}")),
-                || Sides::new(p.x0),
-                measure,
-            )?;
+        bar.inc(arms.len() as u64);
+        // How well each case mixes, from chains started apart: the cases in
+        // parallel, each from its own seed.
+        let mixings = each_in_parallel(&arms, |&(target, pu, _)| {
+            let m = strategy(pu, p.walk_width);
+            let seed = ctx.seed_for(&format!("mixing {target:?} {pu}"));
+            let (range, bins, n, c) = ((0.0, 1.0), p.error_bins, p.ess_mutations, p.ess_chains);
+            match target {
+                Target::F1 => mixing_of(&f1_target, &m, range, bins, n, c, seed),
+                Target::Gap => mixing_of(&gap, &m, range, bins, n, c, seed),
+            }
+        });
+        bar.inc(arms.len() as u64);
+        let mut cases = Vec::new();
+        for ((&(target, pu, _), runs), mixing) in arms.iter().zip(per_case).zip(mixings) {
+            let kinds = strategy(pu, p.walk_width).kind_names();
+            let (outcome, sides) = L1Outcome::collect(runs, kinds)?;
             cases.push(Case {
-                target: Target::Gap,
+                target,
                 p_uniform: pu,
                 outcome,
                 sides,
+                mixing: mixing?,
             });
-            bar.inc(1);
         }
         bar.finish_and_clear();
         Ok(Measurements { panels, cases })
@@ -525,8 +555,9 @@ impl Experiment for Ergodicity {
              Every chain starts at x0 = {x0} and records expected values (slide 15). On both targets the \
              true mass left of 0.5 is 0.5. A crossing is a step whose new state is on the other side of \
              0.5. The L1 error is Σ_k |p̂_k − p_k| over {b} bins against the exact bin probabilities; \
-             run time is the median over runs. Intervals are 95% (Student's t over runs; Bonferroni where \
-             a claim rests on several).",
+             run time is the median over runs, the cases timed in interleaved rounds (round k runs run k \
+             of each case, in an order rotated from round to round). Intervals are 95% (Student's t over \
+             runs; Bonferroni where a claim rests on several).",
             w = p.walk_width,
             r = p.walk_width / 2.0,
             gw = 2.0 * h,
@@ -627,6 +658,37 @@ impl Experiment for Ergodicity {
         ]);
         let hdr: Vec<&str> = headers.iter().map(|h| h.as_str()).collect();
         report.table(&hdr, &rows);
+
+        report.heading("Mixing: chains started apart");
+        let mut headers = MIXING_HEADERS;
+        headers[0] = "case";
+        let rows: Vec<Vec<String>> = m
+            .cases
+            .iter()
+            .map(|c| mixing_row(c.name(), &c.mixing, p.error_bins))
+            .collect();
+        report.table(&headers, &rows);
+        let (flagged, clear): (Vec<&Case>, Vec<&Case>) = m
+            .cases
+            .iter()
+            .partition(|c| !c.mixing.flagged_by().is_empty());
+        let names = |cs: &[&Case]| {
+            if cs.is_empty() {
+                "none".to_string()
+            } else {
+                cs.iter().map(|c| c.name()).collect::<Vec<_>>().join("; ")
+            }
+        };
+        report.text(&format!(
+            "Every run above starts at x0 = {x0}, so those runs agree with one another even where none \
+             has crossed: a stuck chain can hide behind others stuck the same way. These chains start \
+             at stratified points of [0, 1], on both sides of 0.5, so chains that cannot or do not cross \
+             disagree. Flagged: {f}. Not flagged: {c}.",
+            x0 = p.x0,
+            f = names(&flagged),
+            c = names(&clear),
+        ));
+        report.text(&mixing_text(&m.cases[0].mixing));
         Ok(())
     }
 }

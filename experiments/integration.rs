@@ -10,6 +10,11 @@
 //! concentrated, sampling f does not help find g's peak, and the chain's
 //! correlated, costlier steps lose to independent uniform samples. Who wins
 //! at equal time is decided by efficiency, 1/(MSE·t).
+//!
+//! The estimators share each run's generator and are timed within the run,
+//! in an order rotated from run to run (standard MC, I(f)'s estimate and
+//! the chain each go first in every third run), so that no estimator is
+//! always timed first; each part's numbers do not depend on the order.
 
 use std::time::Instant;
 
@@ -28,6 +33,7 @@ use metro::params::{in_range, left_open, probability};
 use metro::plot::{Corner, Line, LineChart};
 use metro::quadrature::integrate_with_hints;
 use metro::report::{Report, num};
+use metro::rng::Rng;
 use metro::stats::interval::{self, Estimate};
 use metro::targets::f1;
 use metro::verdict::Claim;
@@ -158,15 +164,43 @@ where
     ])
     .map_err(Error::failed)?;
     let draw = uniform_draw(0.0, 1.0);
-    let runs = run_parallel(p.runs, seed, |_, mut rng| -> Result<PairRun> {
-        let mc = monte_carlo(marks, &mut rng, |x: &f64| f(*x) * g(*x), draw);
-        let i_hat = monte_carlo(marks, &mut rng, |x: &f64| f(*x), draw);
-        let t = Instant::now();
-        let start = resampled_start(&target, p.start_candidates, &mut rng, draw)?;
-        let t_start = since(t);
-        let mut chain = Chain::new(&target, mutation.clone(), start.x0, rng)?;
-        let mut mean = MeanOf::new(|x: &f64| g(*x));
-        let chain_pts = chain.run_checkpoints(marks, &mut mean, |m| m.mean())?;
+    let n = marks.iter().copied().max().unwrap_or(0);
+    let runs = run_parallel(p.runs, seed, |k, rng| -> Result<PairRun> {
+        // A run's three parts take their numbers from its generator in one
+        // sequence: standard MC's N uniform samples, then the N of I(f)'s
+        // estimate, then the chain's start and steps. Each part starts where
+        // that sequence puts it, reached by drawing the numbers before it
+        // untimed, so the parts can run in any order and keep their numbers:
+        // run k starts with part k mod 3, so that none is always timed first.
+        let mut rng_mc = rng;
+        let mut rng_if = skipped(&rng_mc, n, draw);
+        let mut rng_chain = Some(skipped(&rng_if, n, draw));
+        let (mut mc, mut i_hat, mut chain_run) = (None, None, None);
+        for j in 0..3 {
+            match (k + j) % 3 {
+                0 => {
+                    mc = Some(monte_carlo(
+                        marks,
+                        &mut rng_mc,
+                        |x: &f64| f(*x) * g(*x),
+                        draw,
+                    ))
+                }
+                1 => i_hat = Some(monte_carlo(marks, &mut rng_if, |x: &f64| f(*x), draw)),
+                _ => {
+                    let mut rng = rng_chain.take().expect("the chain runs once");
+                    let t = Instant::now();
+                    let start = resampled_start(&target, p.start_candidates, &mut rng, draw)?;
+                    let t_start = since(t);
+                    let mut chain = Chain::new(&target, mutation.clone(), start.x0, rng)?;
+                    let mut mean = MeanOf::new(|x: &f64| g(*x));
+                    let points = chain.run_checkpoints(marks, &mut mean, |m| m.mean())?;
+                    chain_run = Some((t_start, points, chain.stats.rate()));
+                }
+            }
+        }
+        let (mc, i_hat) = (mc.expect("MC ran"), i_hat.expect("I(f) ran"));
+        let (t_start, chain_pts, acceptance) = chain_run.expect("the chain ran");
         let known = chain_pts
             .iter()
             .map(|c| Running {
@@ -186,7 +220,7 @@ where
             .collect();
         Ok(PairRun {
             estimates: [mc, known, estimated],
-            acceptance: chain.stats.rate(),
+            acceptance,
         })
     });
     Ok(Pair {
@@ -195,6 +229,17 @@ where
         i_f,
         runs: runs.into_iter().collect::<Result<_>>()?,
     })
+}
+
+/// `rng` after `n` calls of `draw`: where a part of a run that follows `n`
+/// samples of standard MC (one `draw` each, as [`monte_carlo`] takes them)
+/// starts.
+fn skipped(rng: &Rng, n: u64, mut draw: impl FnMut(&mut Rng) -> (f64, f64)) -> Rng {
+    let mut r = rng.clone();
+    for _ in 0..n {
+        std::hint::black_box(draw(&mut r));
+    }
+    r
 }
 
 impl Experiment for Integration {
@@ -304,7 +349,9 @@ impl Experiment for Integration {
              a resampled x0 ({n0} candidates, slide 37) and records expected values. \"I(f) by standard MC\" \
              multiplies the chain's mean of g by (1/N) Σ f(y_j)/p(y_j) over N more uniform samples; its run \
              time includes them. The truth and I(f) come from adaptive quadrature. RMSE over {runs} \
-             independent runs with its 95% band; run time is the median over runs. Efficiency is \
+             independent runs with its 95% band; run time is the median over runs. Within each run the \
+             three parts (standard MC, I(f)'s estimate, the chain) run in an order rotated from run to run, \
+             so that none is always timed first; each part's numbers do not depend on the order. Efficiency is \
              1/(MSE·t), fitted over the last decade of each curve, with a jackknife-t interval over runs (the three estimators of a run left out together).",
             fc = p.f_center,
             gc = p.g_center,
@@ -387,5 +434,26 @@ impl Experiment for Integration {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The chain and I(f)'s estimate start where the parts before them leave
+    /// the generator, whichever order they run in: `skipped` must draw what
+    /// standard MC draws.
+    #[test]
+    fn skipped_leaves_the_generator_where_standard_mc_does() {
+        let draw = uniform_draw(0.0, 1.0);
+        let marks = checkpoints(100, 5000, 4);
+        let rng = metro::rng::stream(5, 0);
+        let mut after_mc = rng.clone();
+        let _ = monte_carlo(&marks, &mut after_mc, |x: &f64| *x, draw);
+        let next = |mut r: Rng| metro::rng::uniform(&mut r);
+        assert_eq!(next(skipped(&rng, 5000, draw)), next(after_mc.clone()));
+        // Broken: one draw short.
+        assert_ne!(next(skipped(&rng, 4999, draw)), next(after_mc));
     }
 }

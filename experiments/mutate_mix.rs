@@ -5,9 +5,12 @@
 //! the mix (slide 27), and mutate2 alone (slide 28). Here each is measured
 //! over many independent runs: the L1 error of the histogram against the
 //! exact bin probabilities 12(x − 0.5)², against mutations and run time; the
-//! acceptance of each mutation; the effective sample size of the histogram,
-//! from batch means of chains started apart, with Gelman–Rubin's R̂; a sweep
-//! of the mix ratio (slide 22: "relative frequency … not so important").
+//! acceptance of each mutation; how well chains started apart mix, on the
+//! histogram (its ESS and worst bin, its split R̂, from about √n batches) and
+//! on x (the rank-normalised split R̂, bulk ESS and tail ESS of Stan and
+//! ArviZ); a sweep of the mix ratio (slide 22: "relative frequency … not so
+//! important"). Strategies compared in run time are timed in interleaved
+//! rounds (run k of each in round k), never one block after another.
 //!
 //! Slide 27 implies the mix beats mutate1 alone. Whether it does depends on
 //! the target and on the recording, so the same three strategies are also run
@@ -22,12 +25,17 @@ use metro::engine::Chain;
 use metro::error::Result;
 use metro::experiment::{Ctx, Experiment, RunOf};
 use metro::mutations::{Mix2, Uniform, Walk, uniform_or_walk};
-use metro::oned::{Interval, L1Outcome, L1Study, Recording, Start, histogram_mixing_of};
+use metro::oned::{
+    Interval, L1Outcome, L1Study, Mixing, Recording, Start, TRACE_PER_CHAIN, each_in_parallel,
+    mixing_of,
+};
 use metro::params::{in_range, list, positive, probability};
 use metro::plot::{Corner, HistPanel, Line, LineChart, format_number, save_histograms};
 use metro::report::{Report, num, pm};
 use metro::stats::interval::{self, difference, difference_at};
-use metro::stats::{Histogram, HistogramMixing, RHAT_LIMIT, l1_error, reference_masses};
+use metro::stats::{
+    Histogram, MIN_ESS_PER_CHAIN, RANK_RHAT_LIMIT, RHAT_LIMIT, l1_error, reference_masses,
+};
 use metro::targets::{f1, f1_mass, f1_pdf};
 use metro::verdict::Claim;
 
@@ -56,8 +64,8 @@ metro::params! {
         sweep_runs: usize = if quick { 12 } else { 48 }, in_range(3, 100_000);
         /// Mutations of each sweep run.
         sweep_mutations: u64 = if quick { 100_000 } else { 1_000_000 }, in_range(1_000, 10_000_000_000);
-        /// Chains started at stratified points whose batch means give the ESS
-        /// and R̂ of each strategy's histogram.
+        /// Chains started at stratified points whose batched histograms and
+        /// traces of x give each strategy's mixing diagnostics.
         ess_chains: usize = 8, in_range(2, 1024);
         /// Mutations of each of those chains.
         ess_mutations: u64 = if quick { 100_000 } else { 1_000_000 }, in_range(1_000, 10_000_000_000);
@@ -113,7 +121,7 @@ pub struct StrategyRuns {
     pub strategy: String,
     pub p_uniform: f64,
     pub outcome: L1Outcome,
-    pub mixing: HistogramMixing,
+    pub mixing: Mixing,
 }
 
 /// One cell of the regime study: each run's L1 error at `panel_mutations`.
@@ -177,10 +185,85 @@ fn label(p: &Params, key: &str) -> String {
     }
 }
 
+/// Columns of a mixing table ([`mixing_row`]).
+pub const MIXING_HEADERS: [&str; 8] = [
+    "strategy",
+    "histogram ESS (worst bin)",
+    "histogram split R̂",
+    "x: rank R̂",
+    "x: bulk ESS",
+    "x: tail ESS",
+    "draws of x kept per chain",
+    "flagged by",
+];
+
+/// A row of a mixing table: each number with ⚠️ where Stan's rule or the
+/// histogram's flags it, the worst bin as its range on [0, 1] of `bins` bins.
+pub fn mixing_row(name: String, mx: &Mixing, bins: usize) -> Vec<String> {
+    let warn = |bad: bool| if bad { " ⚠️" } else { "" };
+    let f = mx.flags();
+    // Enough decimals to tell the bins apart: 0.99–1.00 of 100.
+    let d = (bins as f64).log10().ceil().max(1.0) as usize;
+    let worst = mx.worst_bin.map_or(String::new(), |k| {
+        format!(
+            " ({:.d$}–{:.d$}: {})",
+            k as f64 / bins as f64,
+            (k + 1) as f64 / bins as f64,
+            num(mx.worst_bin_ess)
+        )
+    });
+    let flagged = mx.flagged_by();
+    vec![
+        name,
+        format!("{}{worst}", num(mx.histogram_ess)),
+        format!("{}{}", num(mx.histogram_rhat), warn(f.histogram_rhat)),
+        format!("{}{}", num(mx.rank_rhat), warn(f.rank_rhat)),
+        format!("{}{}", num(mx.bulk_ess), warn(f.bulk_ess)),
+        format!("{}{}", num(mx.tail_ess), warn(f.tail_ess)),
+        format!(
+            "{} (every {})",
+            mx.trace_draws,
+            metro::format::nth_state(mx.trace_stride)
+        ),
+        if flagged.is_empty() {
+            "—".into()
+        } else {
+            flagged.join("; ")
+        },
+    ]
+}
+
+/// What a mixing table shows and how it is computed, for chains like `mx`.
+pub fn mixing_text(mx: &Mixing) -> String {
+    format!(
+        "One set of {c} chains of {n} mutations per row ({b} batches of {len}), started at stratified \
+         points of [0, 1]: a description of how they mixed, not a verdict. **The histogram's** ESS and \
+         R̂ come from the {b} batches per chain (about √n, so that batches and their length both grow \
+         with the chain): the ESS is Σ_k p̂_k(1 − p̂_k) / Σ_k Var(p̂_k), Var(p̂_k) being the variance \
+         of bin k's batch masses around the pooled histogram over their multi-chain ESS (Stan's), so \
+         both batches that are \
+         still correlated and chains that disagree count against it; in brackets the bin of lowest \
+         ESS, by its range. Its R̂ is Gelman–Rubin's on the split chains' batch masses, within-chain \
+         and pooled variances summed over bins (⚠️ above {RHAT_LIMIT}). **x's** are Stan's and \
+         ArviZ's (Vehtari, Gelman, Simpson, Carpenter and Bürkner 2021): the rank-normalised split R̂, \
+         the larger of the R̂ of the ranks and of the ranks folded about the median (⚠️ above \
+         {RANK_RHAT_LIMIT}), and the bulk ESS (of the ranks) and tail ESS (of the indicators of the 5% \
+         and 95% quantiles), ⚠️ below {MIN_ESS_PER_CHAIN} per chain ({min} here). They use each \
+         chain's states thinned to at most {cap} and count kept states, so with a stride above 1 an \
+         ESS of nearly independent states is up to the stride smaller than the chain's.",
+        c = mx.chains,
+        n = mx.steps,
+        b = mx.batches,
+        len = mx.steps / mx.batches.max(1) as u64,
+        min = mx.min_ess(),
+        cap = TRACE_PER_CHAIN,
+    )
+}
+
 impl Experiment for MutateMix {
     const NAME: &'static str = "mutate-mix";
     const SLIDES: &'static str = "22–28";
-    const SUMMARY: &'static str = "f1(x) = (x−0.5)² with mutate1, mutate2 and their mix: slide 27's histograms, L1 error vs mutations and run time, acceptance, batch-means ESS and R̂, the mix-ratio sweep, and the regime where the mix beats mutate1";
+    const SUMMARY: &'static str = "f1(x) = (x−0.5)² with mutate1, mutate2 and their mix: slide 27's histograms, L1 error vs mutations and run time, acceptance, the histogram's ESS and split R̂ and x's rank R̂, bulk and tail ESS, the mix-ratio sweep, and the regime where the mix beats mutate1";
     type Params = Params;
     type Measurements = Measurements;
 
@@ -210,8 +293,9 @@ impl Experiment for MutateMix {
             bar.inc(1);
         }
 
-        // --- Error against mutations and run time, over many runs, and the
-        // histogram's ESS and R̂ from chains started apart.
+        // --- Error against mutations and run time, over many runs, the three
+        // strategies timed in interleaved rounds; then how well chains started
+        // apart mix.
         let exact = f1_bins(p.error_bins);
         let mut marks = checkpoints(100, p.mutations, 4);
         marks.push(p.panel_mutations);
@@ -226,46 +310,63 @@ impl Experiment for MutateMix {
             start,
             recording: Recording::ExpectedValues,
         };
-        let mut runs = Vec::new();
-        for (key, pu) in strategies(p) {
-            let m = strategy(pu, p.walk_width);
-            let outcome = study.run(&f1_target, &m, ctx.seed_for(&format!("curve {key}")))?;
-            bar.inc(1);
-            let mixing = histogram_mixing_of(
+        let arms: Vec<_> = strategies(p)
+            .iter()
+            .map(|(key, pu)| {
+                (
+                    strategy(*pu, p.walk_width),
+                    ctx.seed_for(&format!("curve {key}")),
+                )
+            })
+            .collect();
+        let outcomes = study.run_interleaved(&f1_target, &arms)?;
+        bar.inc(3);
+        let mixings = each_in_parallel(&strategies(p), |(key, pu)| {
+            mixing_of(
                 &f1_target,
-                &m,
+                &strategy(*pu, p.walk_width),
                 (0.0, 1.0),
                 p.error_bins,
                 p.ess_mutations,
                 p.ess_chains,
-                20,
                 ctx.seed_for(&format!("ess {key}")),
-            )?;
-            bar.inc(1);
+            )
+        });
+        bar.inc(3);
+        let mut runs = Vec::new();
+        for (((key, pu), outcome), mixing) in strategies(p).into_iter().zip(outcomes).zip(mixings) {
             runs.push(StrategyRuns {
                 strategy: key.into(),
                 p_uniform: pu,
                 outcome,
-                mixing,
+                mixing: mixing?,
             });
         }
 
-        // --- Mix-ratio sweep (slide 22).
+        // --- Mix-ratio sweep (slide 22), its ratios timed in interleaved rounds.
         let sweep_marks = checkpoints(1000, p.sweep_mutations, 4);
         let sweep_study = L1Study {
             checkpoints: &sweep_marks,
             runs: p.sweep_runs,
             ..study
         };
-        let mut sweep = Vec::new();
-        for &pu in &p.sweep {
-            let m = strategy(pu, p.walk_width);
-            sweep.push((
-                pu,
-                sweep_study.run(&f1_target, &m, ctx.seed_for(&format!("sweep {pu}")))?,
-            ));
-            bar.inc(1);
-        }
+        let arms: Vec<_> = p
+            .sweep
+            .iter()
+            .map(|&pu| {
+                (
+                    strategy(pu, p.walk_width),
+                    ctx.seed_for(&format!("sweep {pu}")),
+                )
+            })
+            .collect();
+        let sweep: Vec<(f64, L1Outcome)> = p
+            .sweep
+            .iter()
+            .copied()
+            .zip(sweep_study.run_interleaved(&f1_target, &arms)?)
+            .collect();
+        bar.inc(p.sweep.len() as u64);
 
         // --- The regime behind slide 27: both targets, both recordings.
         let bump_f = bump(p.bump_sigma);
@@ -610,7 +711,9 @@ impl Experiment for MutateMix {
              records expected values (slide 15) unless marked otherwise. The L1 error is Σ_k |p̂_k − p_k| \
              over {b} bins against the exact bin probabilities of 12(x − 0.5)² (range 0 to 2). Intervals \
              are 95%: Student's t over runs for means, Welch's for differences, the jackknife-t over runs \
-             (log scale) for ratios and efficiencies.",
+             (log scale) for ratios and efficiencies. The three strategies, and the sweep's ratios, are \
+             timed in interleaved rounds: round k runs run k of each, in an order rotated from round to \
+             round, so that load which drifts during the run falls on all of them alike.",
             w = p.walk_width,
             pu = p.mix_uniform,
             b = p.error_bins
@@ -624,6 +727,7 @@ impl Experiment for MutateMix {
             (fig_steps, "L1 error vs mutations".into()),
         ]);
         let mut rows = Vec::new();
+        let mut mixing_rows = Vec::new();
         for s in &m.strategies {
             let runs = &s.outcome.runs;
             let at = interval::mean(
@@ -640,29 +744,26 @@ impl Experiment for MutateMix {
                 .iter()
                 .map(|(kind, r)| format!("{kind}: {r:.3}"))
                 .collect();
-            let ess = s.mixing.ess / (p.ess_chains as f64 * p.ess_mutations as f64);
-            let flag = if s.mixing.rhat > RHAT_LIMIT {
-                " ⚠️"
-            } else {
-                ""
-            };
+            let mx = &s.mixing;
+            let ess = mx.histogram_ess / (mx.chains as f64 * mx.steps as f64);
             rows.push(vec![
                 label(p, &s.strategy),
                 pm(at.value, at.half_width()),
                 pm(last.value, last.half_width()),
                 acc.join(", "),
-                num(ess * 1e6),
-                format!("{}{flag}", num(s.mixing.rhat)),
                 num(rate),
+                num(ess * 1e6),
                 num(ess * rate),
             ]);
+            mixing_rows.push(mixing_row(label(p, &s.strategy), mx, p.error_bins));
             report.result(
                 &s.strategy,
                 serde_json::json!({
                     "l1_at_panel_mutations": at,
                     "l1_final": last,
-                    "ess_per_mutation": ess,
-                    "rhat": s.mixing.rhat,
+                    "histogram_ess_per_mutation": ess,
+                    "mixing": mx,
+                    "flagged_by": mx.flagged_by(),
                 }),
             );
         }
@@ -672,22 +773,15 @@ impl Experiment for MutateMix {
                 &format!("L1 at {} (mean ± 95%)", p.panel_mutations),
                 &format!("L1 at {} (mean ± 95%)", p.mutations),
                 "acceptance per mutation",
-                "ESS per 10⁶ mutations",
-                "R̂",
                 "mutations/s (one chain)",
-                "ESS/s",
+                "histogram ESS per 10⁶ mutations",
+                "histogram ESS/s",
             ],
             &rows,
         );
-        report.text(&format!(
-            "ESS and R̂ are measured on the quantity the error is about, the histogram: {c} chains of {n} \
-             mutations started at stratified points of [0, 1], each cut into 20 batches; the ESS is \
-             Σ_k p̂_k(1 − p̂_k) / Σ_k Var(p̂_k) with the variance of the batch masses taken around the \
-             pooled histogram (so chains that disagree lower it); R̂ is Gelman–Rubin's on the batch masses, \
-             within-chain and pooled variances summed over bins (⚠️ above {RHAT_LIMIT}).",
-            c = p.ess_chains,
-            n = p.ess_mutations
-        ));
+        report.heading("Mixing: chains started apart");
+        report.table(&MIXING_HEADERS, &mixing_rows);
+        report.text(&mixing_text(&m.strategies[0].mixing));
 
         report.heading("Mix-ratio sweep (slide 22)");
         report.figures_side_by_side(&[

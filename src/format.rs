@@ -21,6 +21,23 @@ pub fn pm(value: f64, half_width: f64) -> String {
     format!("{} ± {}", num(value), num(half_width))
 }
 
+/// "state", "2nd state", "16th state": which states a trace thinned by
+/// `stride` keeps.
+pub fn nth_state(stride: u64) -> String {
+    let suffix = match (stride % 10, stride % 100) {
+        (_, 11..=13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    if stride == 1 {
+        "state".into()
+    } else {
+        format!("{stride}{suffix} state")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -31,5 +48,9 @@ mod tests {
         assert_eq!(num(0.012345), "0.01235");
         assert_eq!(num(123456.0), "1.235e5");
         assert_eq!(pm(0.5, 0.01), "0.5000 ± 0.01000");
+        assert_eq!(nth_state(1), "state");
+        assert_eq!(nth_state(2), "2nd state");
+        assert_eq!(nth_state(12), "12th state");
+        assert_eq!(nth_state(16), "16th state");
     }
 }

@@ -21,7 +21,12 @@ use crate::engine::{Acceptance, Chain, Recorder, run_parallel};
 use crate::error::{Error, Result};
 use crate::expr::Expr;
 use crate::mutations::{Mixture, Step1D};
-use crate::oned::{Interval, stratified_starts};
+// The states of x kept for the rank-normalised diagnostics and `--traces`
+// are bounded as the 1D reports' (TRACE_VALUES in all, TRACE_PER_CHAIN a
+// chain): a longer chain is thinned (every 2nd, 4th, ... state), which
+// leaves R̂ as it is and costs ESS only where the chain's autocorrelation
+// time is shorter than the stride.
+use crate::oned::{Interval, TRACE_PER_CHAIN, TRACE_VALUES, stratified_starts};
 use crate::plot::{HistPanel, Line, LineChart, save_histogram_and_chart_png};
 use crate::rng::derive_seed;
 use crate::stats::ess::batch_count;
@@ -33,14 +38,6 @@ use crate::stats::{
 
 /// Probe points used to check the target before sampling.
 pub const PROBES: usize = 64;
-/// Most states of x all chains keep together for the rank-normalised
-/// diagnostics and `--traces` (f64s: 32 MiB; a trace keeps at least 16,
-/// which passes it only beyond 262,144 chains) ...
-const TRACE_VALUES: usize = 1 << 22;
-/// ... and most per chain: a longer chain is thinned (every 2nd, 4th, ...
-/// state), which leaves R̂ as it is and costs ESS only where the chain's
-/// autocorrelation time is shorter than the stride.
-const TRACE_PER_CHAIN: usize = 1 << 16;
 /// Most points of each chain's trace drawn by `--plot`.
 const PLOT_POINTS: usize = 512;
 /// Points of the grid on which modes are found.
@@ -797,18 +794,7 @@ fn flags(r: &SampleResult) -> String {
 
 /// "every state", "every 2nd state", "every 16th state".
 fn stride_text(stride: u64) -> String {
-    let suffix = match (stride % 10, stride % 100) {
-        (_, 11..=13) => "th",
-        (1, _) => "st",
-        (2, _) => "nd",
-        (3, _) => "rd",
-        _ => "th",
-    };
-    if stride == 1 {
-        "every state".into()
-    } else {
-        format!("every {stride}{suffix} state")
-    }
+    format!("every {}", crate::format::nth_state(stride))
 }
 
 fn summary(args: &SampleArgs, r: &SampleResult, labels: &[String], elapsed: f64) -> String {
