@@ -728,6 +728,10 @@ struct Point {
     vc: Estimate,
     speedup: Estimate,
     known: Estimate,
+    /// Why the speed-up (and with V_c known) is no equal-time statement,
+    /// if it is not ([`off_regime`]).
+    regime: Option<String>,
+    regime_known: Option<String>,
 }
 
 fn sweep_points(run: &RunOf<AdaptivePhoton>) -> Vec<Point> {
@@ -741,10 +745,13 @@ fn sweep_points_at(run: &RunOf<AdaptivePhoton>, level: f64) -> Vec<Point> {
         .iter()
         .map(|s| {
             let (a, u) = (s.get(ADAPTIVE), s.get(UNIFORM));
+            let known = a.known_vc.as_ref().expect("chain");
             Point {
                 vc: s.vc_pooled(false),
                 speedup: efficiency_ratio_at(&a.runs, &u.runs, level),
-                known: efficiency_ratio_at(a.known_vc.as_ref().expect("chain"), &u.runs, level),
+                known: efficiency_ratio_at(known, &u.runs, level),
+                regime: off_regime(("adaptive", &a.runs), ("uniform", &u.runs)),
+                regime_known: off_regime(("adaptive, V_c known", known), ("uniform", &u.runs)),
             }
         })
         .collect()
@@ -941,7 +948,10 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
         let above = |level: f64| -> Vec<Test> {
             sweep_points_at(run, level)
                 .iter()
-                .map(|pt| f(pt).above(target))
+                .map(|pt| {
+                    let regime = if known { &pt.regime_known } else { &pt.regime };
+                    f(pt).above(target).unless(regime.clone())
+                })
                 .collect()
         };
         let strict = above(bonferroni(points.len()));
@@ -1108,7 +1118,7 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
         let lead = if kn { "Diagnostic: " } else { "" };
         let runs: Vec<&Runs> = fixed.iter().map(|r| pick(r)).collect();
         // "Varies by more than 2×" is "some pair differs by more than 2×";
-        // "within 1.25× of the best" is "within 1.25× of some fixed θ".
+        // "within 1.25× of the best" is "at least 0.8× every fixed θ".
         let pairs: Vec<(usize, usize)> = (0..runs.len())
             .flat_map(|i| (i + 1..runs.len()).map(move |j| (i, j)))
             .collect();
@@ -1125,7 +1135,11 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
                 |level| {
                     pairs
                         .iter()
-                        .map(|&(i, j)| efficiency_ratio_at(runs[i], runs[j], level).outside(0.5, 2.0))
+                        .map(|&(i, j)| {
+                            efficiency_ratio_at(runs[i], runs[j], level)
+                                .outside(0.5, 2.0)
+                                .unless(off_regime(("one θ", runs[i]), ("another", runs[j])))
+                        })
                         .collect()
                 },
                 format!(
@@ -1137,11 +1151,15 @@ fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
             .timed(),
         );
         claims.push(
-            Claim::any(
+            Claim::every(
                 format!("{lead}on `slit` the adaptive θ needs no tuning{what}: its efficiency is within 1.25× of the best fixed θ's"),
                 |level| {
                     runs.iter()
-                        .map(|r| efficiency_ratio_at(pick(ada), r, level).above(0.8))
+                        .map(|r| {
+                            efficiency_ratio_at(pick(ada), r, level)
+                                .above(0.8)
+                                .unless(off_regime(("adaptive", pick(ada)), ("fixed θ", r)))
+                        })
                         .collect()
                 },
                 format!(

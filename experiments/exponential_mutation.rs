@@ -284,15 +284,15 @@ impl Experiment for ExponentialMutation {
         // Without tuning, close to the best fixed size.
         let mut best_groups = vec![whole(exp)];
         best_groups.extend(fixed.iter().map(|(_, x)| whole(x)));
-        // "Within 1.5× of the best fixed size" is "within 1.5× of some fixed
-        // size": an any-of-k claim over the sizes.
+        // "Within 1.5× of the best fixed size" is "within 1.5× of every fixed
+        // size" (the best is the lowest): a claim on every size.
         let near = |level: f64| -> Vec<Test> {
             best_groups[1..]
                 .iter()
                 .map(|f| interval::ratio_of_means_at(&best_groups[0], f, level).below(1.5))
                 .collect()
         };
-        claims.push(Claim::any(
+        claims.push(Claim::every(
             format!(
                 "Without tuning, the exponential mutation over slide 43's range ({}–{} px) is within 1.5× of the best fixed size's whole-image RMSE",
                 short(p.rmin),
@@ -300,7 +300,7 @@ impl Experiment for ExponentialMutation {
             ),
             near,
             format!(
-                "RMSE {} vs the fixed sizes' {}; estimate is exponential / the fixed size that decides (ratio of mean RMSEs, some size within 1.5×)",
+                "RMSE {} vs the fixed sizes' {}; estimate is exponential / the fixed size that decides (ratio of mean RMSEs, below 1.5 against every size)",
                 mean_cell(&whole(exp)),
                 fixed
                     .iter()
