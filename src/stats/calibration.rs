@@ -862,7 +862,6 @@ pub fn nominal_wrong(kind: ClaimKind, scenario: Scenario) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stats::interval::bonferroni;
 
     #[test]
     fn data_have_mean_one() {
