@@ -89,7 +89,8 @@ pub struct Replicates {
 
 /// The replicate counts of every experiment, read from their parameters'
 /// defaults, with the interval kinds their claims use (from reading their
-/// `judge`; proportions of photon paths are over 10⁵–10⁶ paths, not runs).
+/// `judge`; `TimeSlope` wherever an equal-time claim passes the MSE ∝ 1/t
+/// guard; proportions of photon paths are over 10⁵–10⁶ paths, not runs).
 pub fn replicates_in_use() -> Vec<Replicates> {
     use Kind::*;
     let row =
@@ -105,7 +106,7 @@ pub fn replicates_in_use() -> Vec<Replicates> {
             "mutate-mix",
             "runs",
             |q| crate::mutate_mix::Params::defaults(q).runs,
-            &[Mean, Difference, EfficiencyRatio],
+            &[Mean, Difference, EfficiencyRatio, TimeSlope],
         ),
         row(
             "mutate-mix",
@@ -129,7 +130,7 @@ pub fn replicates_in_use() -> Vec<Replicates> {
             "integration",
             "runs",
             |q| crate::integration::Params::defaults(q).runs,
-            &[Efficiency, EfficiencyRatio, TimeSlope, StepsSlope],
+            &[EfficiencyRatio, TimeSlope, StepsSlope],
         ),
         row(
             "startup-bias",
@@ -141,31 +142,31 @@ pub fn replicates_in_use() -> Vec<Replicates> {
             "motion-blur",
             "setup.seeds",
             |q| crate::motion_blur::Params::defaults(q).setup.seeds,
-            &[Mean, EfficiencyRatio],
+            &[Mean, RatioOfMeans, EfficiencyRatio, TimeSlope],
         ),
         row(
             "motion-blur",
             "regime_seeds",
             |q| crate::motion_blur::Params::defaults(q).regime_seeds,
-            &[Mean, Difference],
+            &[RatioOfMeans],
         ),
         row(
             "exponential-mutation",
             "setup.seeds",
             |q| crate::exponential_mutation::Params::defaults(q).setup.seeds,
-            &[Mean, Difference, EfficiencyRatio],
+            &[Difference, RatioOfMeans, EfficiencyRatio, TimeSlope],
         ),
         row(
             "light-transport",
             "replicates",
             |q| crate::light_transport::Params::defaults(q).replicates,
-            &[Mean, Difference, Efficiency, EfficiencyRatio, TimeSlope],
+            &[Mean, Difference, EfficiencyRatio, TimeSlope],
         ),
         row(
             "light-transport",
             "sweep_replicates",
             |q| crate::light_transport::Params::defaults(q).sweep_replicates,
-            &[EfficiencyRatio],
+            &[RatioOfMeans, EfficiencyRatio],
         ),
         row(
             "adaptive-photon",
