@@ -172,7 +172,15 @@ pub fn replicates_in_use() -> Vec<Replicates> {
             "adaptive-photon",
             "runs",
             |q| crate::adaptive_photon::Params::defaults(q).runs,
-            &[Mean, Difference, RatioOfMeans, EfficiencyRatio, TimeSlope],
+            &[
+                Mean,
+                Difference,
+                Proportion,
+                RatioOfMeans,
+                SdRatio,
+                EfficiencyRatio,
+                TimeSlope,
+            ],
         ),
         row(
             "stability",

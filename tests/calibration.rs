@@ -68,7 +68,7 @@ fn outside(cells: &[(Kind, Dist, usize)], lo: f64, hi: f64) -> Vec<String> {
 }
 
 /// Student's t, Welch's t, Clopper–Pearson, the jackknife-t of a ratio of
-/// means, of an efficiency and of an efficiency ratio: 93–97.5% on every
+/// means, of a ratio of spreads, of an efficiency and of an efficiency ratio: 93–97.5% on every
 /// cell of their domains (the default run measures 93.5–96.9%).
 #[test]
 fn every_interval_kind_covers_93_to_97_5_percent_on_its_domain() {
@@ -77,6 +77,7 @@ fn every_interval_kind_covers_93_to_97_5_percent_on_its_domain() {
         Kind::Difference,
         Kind::Proportion,
         Kind::RatioOfMeans,
+        Kind::SdRatio,
         Kind::Efficiency,
         Kind::EfficiencyRatio,
     ]);

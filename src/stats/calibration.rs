@@ -198,6 +198,8 @@ pub enum Kind {
     Proportion,
     /// `interval::ratio_of_means`: jackknife-t on the log scale.
     RatioOfMeans,
+    /// `interval::sd_ratio`: jackknife-t on the log scale.
+    SdRatio,
     /// `Runs::efficiency`: jackknife-t on the log scale.
     Efficiency,
     /// `curve::efficiency_ratio`: jackknife-t on the log scale.
@@ -220,6 +222,7 @@ impl Kind {
             Kind::Difference => "difference of means (Welch)",
             Kind::Proportion => "proportion (Clopper–Pearson)",
             Kind::RatioOfMeans => "ratio of means (jackknife-t, log)",
+            Kind::SdRatio => "ratio of standard deviations (jackknife-t, log)",
             Kind::Efficiency => "efficiency 1/(MSE·t) (jackknife-t, log)",
             Kind::EfficiencyRatio => "efficiency ratio (jackknife-t, log)",
             Kind::TimeSlope => "slope of ln MSE vs ln t (jackknife-t)",
@@ -235,6 +238,7 @@ impl Kind {
             Kind::Difference => "interval::difference",
             Kind::Proportion => "interval::proportion",
             Kind::RatioOfMeans => "interval::ratio_of_means",
+            Kind::SdRatio => "interval::sd_ratio",
             Kind::Efficiency => "Runs::efficiency",
             Kind::EfficiencyRatio => "curve::efficiency_ratio",
             Kind::TimeSlope => "Runs::time_slope",
@@ -244,11 +248,12 @@ impl Kind {
     }
 
     /// Every kind in use, then the broken variant.
-    pub const ALL: [Kind; 9] = [
+    pub const ALL: [Kind; 10] = [
         Kind::Mean,
         Kind::Difference,
         Kind::Proportion,
         Kind::RatioOfMeans,
+        Kind::SdRatio,
         Kind::Efficiency,
         Kind::EfficiencyRatio,
         Kind::TimeSlope,
@@ -325,6 +330,16 @@ pub fn cells(sigmas: &[f64], probabilities: &[f64]) -> Vec<(Kind, Dist)> {
             );
         }
     }
+    out.push((
+        Kind::SdRatio,
+        Dist::Two(Data::Normal { sd: 0.3 }, Data::Normal { sd: 0.3 }),
+    ));
+    out.extend(
+        sorted
+            .iter()
+            .map(|&s| (Kind::SdRatio, Dist::Two(ln(s), ln(s)))),
+    );
+    out.push((Kind::SdRatio, Dist::Two(chi, chi)));
     let factor = |sigma| Curve::Factor { sigma };
     let running = |sigma| Curve::Running { sigma };
     out.extend(
@@ -375,6 +390,9 @@ pub fn in_domain(kind: Kind, dist: &Dist, n: usize) -> bool {
             a == b && a.sigma() <= 0.6 && !matches!(a, Data::ChiSquare { .. })
         }
         (Kind::RatioOfMeans, Dist::Two(a, b)) => a == b,
+        (Kind::SdRatio, Dist::Two(a, b)) => {
+            a == b && a.sigma() <= 0.3 && !matches!(a, Data::ChiSquare { .. }) && n >= 6
+        }
         (Kind::Proportion, Dist::Bernoulli(p)) => n as f64 * p.min(1.0 - p) >= 10.0,
         (Kind::Efficiency, Dist::Curve(c)) => matches!(c, Curve::Factor { .. }) && c.sigma() <= 0.6,
         (Kind::EfficiencyRatio, Dist::Curves(a, b)) => a == b,
@@ -393,6 +411,10 @@ pub fn in_domain(kind: Kind, dist: &Dist, n: usize) -> bool {
 ///   but the t statistic is short-tailed, so at 4 to 8 runs it covers more
 ///   than 97.5% (too wide); with unequal spreads (σ 1 against 0.3) the skew
 ///   of one group is left and it covers far less.
+/// - The ratio of spreads: two groups of the same near-normal shape, n ≥ 6.
+///   At 4 runs a group it is too wide (97.9% on normal runs); on skewed
+///   runs (log-normal σ 0.6) a spread is itself skewed and the log does
+///   not cure it: 91% at 8 and 16 runs.
 /// - The ratio of means: two groups of the same shape (equal log-normal σ,
 ///   or both χ²₁), whose skew cancels on the log scale; unequal spreads do
 ///   not cancel.
@@ -410,6 +432,7 @@ pub fn domain(kind: Kind) -> &'static str {
         Kind::Difference => "two groups of the same shape, log-normal σ ≤ 0.6",
         Kind::Proportion => "n·min(p, 1 − p) ≥ 10",
         Kind::RatioOfMeans => "two groups of the same shape",
+        Kind::SdRatio => "two groups of the same near-normal shape (log-normal σ ≤ 0.3), n ≥ 6",
         Kind::Efficiency => "runs differing by a log-normal factor σ ≤ 0.6",
         Kind::EfficiencyRatio => "two curves of the same shape",
         Kind::TimeSlope | Kind::StepsSlope => "every curve",
@@ -423,7 +446,7 @@ pub fn truth(kind: Kind, dist: &Dist) -> f64 {
         (Kind::Mean, _) => 1.0,
         (Kind::Difference, _) => 0.0,
         (Kind::Proportion, Dist::Bernoulli(p)) => *p,
-        (Kind::RatioOfMeans | Kind::PercentileBootstrap, _) => 1.0,
+        (Kind::RatioOfMeans | Kind::SdRatio | Kind::PercentileBootstrap, _) => 1.0,
         (Kind::Efficiency | Kind::EfficiencyRatio, _) => 1.0,
         (Kind::TimeSlope, _) => -1.0,
         (Kind::StepsSlope, _) => -0.5,
@@ -480,6 +503,10 @@ pub fn simulate(kind: Kind, dist: &Dist, n: usize, rng: &mut Rng) -> Estimate {
         (Kind::RatioOfMeans, Dist::Two(a, b)) => {
             let (x, y) = (a.sample(n, rng), b.sample(n, rng));
             interval::ratio_of_means(&x, &y)
+        }
+        (Kind::SdRatio, Dist::Two(a, b)) => {
+            let (x, y) = (a.sample(n, rng), b.sample(n, rng));
+            interval::sd_ratio(&x, &y)
         }
         (Kind::PercentileBootstrap, Dist::Two(a, b)) => {
             let (x, y) = (a.sample(n, rng), b.sample(n, rng));

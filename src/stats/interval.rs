@@ -344,6 +344,24 @@ pub fn ratio_of_means_at(a: &[f64], b: &[f64], level: f64) -> Estimate {
     })
 }
 
+/// sd(a)/sd(b), two independent groups, with a jackknife-t interval on the
+/// log scale (Miller's jackknife for a ratio of spreads, which does not lean
+/// on normality as the F interval does).
+pub fn sd_ratio(a: &[f64], b: &[f64]) -> Estimate {
+    sd_ratio_at(a, b, LEVEL)
+}
+
+/// [`sd_ratio`] at another two-sided confidence level.
+pub fn sd_ratio_at(a: &[f64], b: &[f64], level: f64) -> Estimate {
+    let sd = |v: &[f64], ix: &[usize]| {
+        let x: Vec<f64> = ix.iter().map(|&i| v[i]).collect();
+        super::variance(&x).sqrt()
+    };
+    jackknife_at(&[a.len(), b.len()], Scale::Log, level, |ix| {
+        sd(a, ix[0]) / sd(b, ix[1])
+    })
+}
+
 /// The mean of `values` at the indices `ix`.
 pub fn mean_of(values: &[f64], ix: &[usize]) -> f64 {
     ix.iter().map(|&i| values[i]).sum::<f64>() / ix.len() as f64
