@@ -364,8 +364,13 @@ pub fn efficiency_ratio_at(a: &Runs, b: &Runs, level: f64) -> Estimate {
 /// run i of both at once, so what the runs share cancels in the ratio
 /// instead of widening it as two independent groups would.
 pub fn paired_efficiency_ratio(a: &Runs, b: &Runs) -> Estimate {
+    paired_efficiency_ratio_at(a, b, interval::LEVEL)
+}
+
+/// [`paired_efficiency_ratio`] at another two-sided confidence level.
+pub fn paired_efficiency_ratio_at(a: &Runs, b: &Runs, level: f64) -> Estimate {
     assert_eq!(a.len(), b.len(), "paired runs differ in number");
-    interval::jackknife(&[a.len()], Scale::Log, |ix| {
+    interval::jackknife_at(&[a.len()], Scale::Log, level, |ix| {
         (a.ln_efficiency(ix[0]) - b.ln_efficiency(ix[0])).exp()
     })
 }

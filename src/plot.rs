@@ -679,6 +679,108 @@ impl RatioMap {
     }
 }
 
+/// A per-pixel quantity in false colour (linear, 0 black … `max` pale
+/// yellow, the scale of [`crate::render::film::false_colour`]), shown at
+/// `scale`× its native size with a labelled colour bar to its right: an
+/// error map whose colours can be read as numbers. PNG only (an SVG of
+/// every pixel would be megabytes).
+#[derive(Debug, Clone)]
+pub struct ErrorMap {
+    pub title: String,
+    pub width: usize,
+    pub height: usize,
+    /// Row-major from the top-left; NaN draws magenta.
+    pub values: Vec<f64>,
+    pub max: f64,
+    pub scale: u32,
+    /// What the colours measure (shown above the bar).
+    pub bar_label: String,
+}
+
+const MAP_TITLE: u32 = 30;
+const MAP_BAR: u32 = 150;
+
+impl ErrorMap {
+    /// Write `dir/stem.png`; returns its file name.
+    pub fn save(&self, dir: &Path, stem: &str) -> Result<String> {
+        let (w, h) = (
+            self.width as u32 * self.scale,
+            self.height as u32 * self.scale,
+        );
+        let name = format!("{stem}.png");
+        save_png(&dir.join(&name), (w + MAP_BAR, h + MAP_TITLE + 24), self)?;
+        Ok(name)
+    }
+}
+
+impl Figure for ErrorMap {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String> {
+        use crate::render::film::false_colour;
+        let s = self.scale.max(1) as i32;
+        let (w, h) = (self.width as i32 * s, self.height as i32 * s);
+        let top = MAP_TITLE as i32;
+        root.draw_text(&self.title, &(FONT, 15).into_font().color(&BLACK), (4, 6))
+            .map_err(err)?;
+        let colour = |x: f64| {
+            let [r, g, b] = false_colour(x / self.max);
+            RGBColor(r, g, b)
+        };
+        for (k, &v) in self.values.iter().enumerate() {
+            let (i, j) = ((k % self.width) as i32, (k / self.width) as i32);
+            root.draw(&Rectangle::new(
+                [(i * s, top + j * s), ((i + 1) * s, top + (j + 1) * s)],
+                colour(v).filled(),
+            ))
+            .map_err(err)?;
+        }
+        // The bar: 0 at the bottom, max at the top, five labelled ticks.
+        let x0 = w + 14;
+        for y in 0..h {
+            let v = self.max * (1.0 - y as f64 / (h - 1).max(1) as f64);
+            root.draw(&Rectangle::new(
+                [(x0, top + y), (x0 + 18, top + y + 1)],
+                colour(v).filled(),
+            ))
+            .map_err(err)?;
+        }
+        root.draw(&Rectangle::new(
+            [(x0, top), (x0 + 18, top + h)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(err)?;
+        for t in 0..=4 {
+            let f = t as f64 / 4.0;
+            let y = top + ((1.0 - f) * (h - 1) as f64).round() as i32;
+            let label = if t == 4 {
+                format!("≥ {}", format_number(self.max))
+            } else {
+                format_number(self.max * f)
+            };
+            root.draw(&PathElement::new(vec![(x0 + 18, y), (x0 + 23, y)], BLACK))
+                .map_err(err)?;
+            root.draw_text(
+                &label,
+                &(FONT, 12)
+                    .into_font()
+                    .color(&BLACK)
+                    .pos(Pos::new(HPos::Left, VPos::Center)),
+                (x0 + 26, y),
+            )
+            .map_err(err)?;
+        }
+        root.draw_text(
+            &self.bar_label,
+            &(FONT, 12).into_font().color(&BLACK),
+            (4, top + h + 6),
+        )
+        .map_err(err)?;
+        Ok(())
+    }
+}
+
 /// Text of `size` in `colour`, centred horizontally at its point.
 fn centred_text(size: u32, colour: RGBColor, v: VPos) -> TextStyle<'static> {
     (FONT, size)

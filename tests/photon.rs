@@ -118,6 +118,7 @@ fn config() -> ChainConfig {
         },
         replica_exchange: true,
         start_tries: 100_000,
+        uniform_per_iteration: 1,
     }
 }
 
@@ -135,7 +136,9 @@ fn open_scene_mcmc_agrees_with_uniform_photon_tracing() {
     let mut mcmc = Vec::new();
     let mut unscaled = Vec::new();
     for r in 0..runs {
-        let mut c = VisibilityChain::new(&scene, &grid, config(), stream(22, r)).unwrap();
+        let mut c =
+            VisibilityChain::new(&scene, &grid, config(), stream(22, r), stream(22 + 1000, r))
+                .unwrap();
         c.run(50_000);
         mcmc.push(mean_luminance(&c.estimate()));
         // The broken variant: the chain's sum over N without the V_c factor.
@@ -167,7 +170,7 @@ fn zero_visibility_is_a_clear_error_in_bounded_time() {
     let grid = MeasurementGrid::new(&scene, 0.08);
     let mut cfg = config();
     cfg.start_tries = 20_000;
-    match VisibilityChain::new(&scene, &grid, cfg, stream(1, 0)) {
+    match VisibilityChain::new(&scene, &grid, cfg, stream(1, 0), stream(2, 0)) {
         Err(Error::BadInput(msg)) => {
             assert!(msg.contains("V_c = 0") && msg.contains("20000"), "{msg}");
             assert!(!msg.contains('\n'), "one-line message");
@@ -210,7 +213,8 @@ fn hash_grid_finds_exactly_the_points_within_the_radius() {
 fn same_seed_same_estimate() {
     let (scene, grid) = open_scene();
     let run = || {
-        let mut c = VisibilityChain::new(&scene, &grid, config(), stream(9, 0)).unwrap();
+        let mut c =
+            VisibilityChain::new(&scene, &grid, config(), stream(9, 0), stream(10, 0)).unwrap();
         c.advance_to(5_000).unwrap();
         (c.estimate(), c.mutation.theta, c.vc())
     };
@@ -237,20 +241,22 @@ fn quick_run_writes_a_complete_report() {
     let claims = results["claims"].as_array().unwrap();
     assert!(claims.len() >= 10, "{} claims", claims.len());
     let series = results["series"].as_object().unwrap();
-    for scene in ["slit", "two-slits", "open"] {
-        for method in ["uniform", "adaptive"] {
-            let key = format!("error_vs_time:{scene}:{method}");
-            assert!(series.contains_key(&key), "no {key}");
-        }
+    for method in ["uniform", "adaptive", "fixed-0.1", "adaptive-one-uniform"] {
+        let key = format!("error_vs_time:theta:{method}");
+        assert!(series.contains_key(&key), "no {key}");
     }
-    let speedup = series["speedup_vs_vc"].as_array().unwrap();
-    assert!(speedup.len() >= 5, "{} sweep points", speedup.len());
-    let vcs: Vec<f64> = speedup.iter().map(|p| p[0].as_f64().unwrap()).collect();
-    assert!(
-        vcs[0] > 1e-3 && *vcs.last().unwrap() < 1e-4,
-        "V_c range {vcs:?}"
-    );
-    assert!(results["results"]["speedup_vs_vc"]["slope"]["value"].is_number());
+    for metric in ["per-point", "bright-excluded", "scale-fitted", "global"] {
+        let speedup = series[&format!("speedup_vs_vc:{metric}")]
+            .as_array()
+            .unwrap();
+        assert!(speedup.len() >= 5, "{} family members", speedup.len());
+        let vcs: Vec<f64> = speedup.iter().map(|p| p[0].as_f64().unwrap()).collect();
+        assert!(
+            vcs[0] > 5e-3 && *vcs.last().unwrap() < 2e-5,
+            "V_c range {vcs:?}"
+        );
+    }
+    assert!(results["results"]["speedup_vs_vc"]["slopes"]["per-point"]["value"].is_number());
     assert!(shown >= 20, "{shown} images");
     // `metro report` re-draws the same page from measurements.json.
     let readme = std::fs::read(dir.join("README.md")).unwrap();
@@ -308,13 +314,31 @@ fn chain_runs<M: PathMutation>(
     seed: u64,
     mutation: impl Fn() -> M + Sync,
 ) -> Vec<ChainRun> {
+    chain_runs_with(config(), scene, grid, runs, iterations, seed, mutation)
+}
+
+fn chain_runs_with<M: PathMutation>(
+    cfg: ChainConfig,
+    scene: &PhotonScene,
+    grid: &MeasurementGrid,
+    runs: u64,
+    iterations: u64,
+    seed: u64,
+    mutation: impl Fn() -> M + Sync,
+) -> Vec<ChainRun> {
     let regions = grid.surface_regions();
     (0..runs)
         .into_par_iter()
         .map(|r| {
-            let mut c =
-                VisibilityChain::with_mutation(scene, grid, config(), mutation(), stream(seed, r))
-                    .unwrap();
+            let mut c = VisibilityChain::with_mutation(
+                scene,
+                grid,
+                cfg,
+                mutation(),
+                stream(seed, r),
+                stream(seed + 1, r),
+            )
+            .unwrap();
             c.run(iterations);
             ChainRun {
                 summary: summary(&c.estimate(), &regions),
@@ -540,9 +564,15 @@ fn batch_means_ess_matches_the_spread_over_runs() {
         let out: Vec<(Vec<f64>, Vec<f64>, PointEss, f64)> = (0..runs)
             .into_par_iter()
             .map(|r| {
-                let mut c = VisibilityChain::new(&scene, &grid, config(), stream(80, r))
-                    .unwrap()
-                    .with_batches(batches, iterations / batches as u64);
+                let mut c = VisibilityChain::new(
+                    &scene,
+                    &grid,
+                    config(),
+                    stream(80, r),
+                    stream(80 + 1000, r),
+                )
+                .unwrap()
+                .with_batches(batches, iterations / batches as u64);
                 c.run(iterations);
                 let k = 1.0 / c.iterations as f64;
                 let average: Vec<Vec3> = c.sum().iter().map(|&s| s * k).collect();
@@ -579,4 +609,203 @@ fn batch_means_ess_matches_the_spread_over_runs() {
         short > 2.0,
         "batches of 5 iterations must understate the variance: spread / predicted = {short}"
     );
+}
+
+// ------------------------------------------------ the spot family and its shortcuts
+
+/// A fixed u (every coordinate drawn up front), traced: (visible,
+/// contributions).
+fn trace_fixed(
+    scene: &PhotonScene,
+    grid: &MeasurementGrid,
+    u: &[f64],
+) -> (bool, Vec<(u32, [f64; 3])>) {
+    let mut coords = u.to_vec();
+    let mut rng = stream(0, 0);
+    let mut c = metro::photon::Lazy {
+        u: &mut coords,
+        rng: &mut rng,
+        k: 0,
+    };
+    let mut out = Vec::new();
+    let info = metro::photon::trace(scene, grid, &mut c, |j, v| out.push((j, v.to_array())));
+    (info.visible(), out)
+}
+
+/// The sealed-chamber shortcuts (a direction too far off the lamp's normal,
+/// a ray that misses the opening) skip only paths that deposit nothing:
+/// path by path, the scene with them gives exactly the contributions of the
+/// scene without them. A bound that leaves out the lamp's and the hole's
+/// extent (the axis angle alone) is caught killing visible paths.
+#[test]
+fn the_sealed_chamber_shortcuts_are_exact() {
+    let cos_max = 0.2;
+    let scene = PhotonScene::spot(24, 24, cos_max);
+    let grid = MeasurementGrid::new(&scene, 0.08);
+    let mut plain = scene.clone();
+    plain.openings.clear();
+    plain.leave_cos = vec![-1.0; plain.lights.len()];
+    let mut tight = scene.clone();
+    tight.leave_cos[0] = 1.0 - 1e-7;
+    // Aim most samples at the hole (the lamp faces it: small polar
+    // angles), so that visible paths are many.
+    let mut rng = stream(3, 0);
+    let (mut visible, mut caught) = (0, 0);
+    for i in 0..200_000 {
+        let mut u: Vec<f64> = (0..metro::photon::MAX_DIM)
+            .map(|_| uniform(&mut rng))
+            .collect();
+        if i % 2 == 0 {
+            u[2] *= 2e-4 / (1.0 - cos_max);
+        }
+        let a = trace_fixed(&scene, &grid, &u);
+        assert_eq!(a, trace_fixed(&plain, &grid, &u), "sample {i}");
+        visible += a.0 as usize;
+        caught += (trace_fixed(&tight, &grid, &u) != a) as usize;
+    }
+    assert!(visible > 1000, "{visible} visible paths");
+    assert!(
+        caught > 100,
+        "a bound without the lamp's and hole's extent must kill visible paths: {caught}"
+    );
+}
+
+/// The family varies V_c and nothing else: two cones' references (aimed,
+/// same seed) are the same image, and their V_c are in the ratio of the
+/// cones' solid angles. A lamp whose radiance is not scaled with its cone
+/// (a brighter image in the narrower cone) is caught.
+#[test]
+fn the_spot_family_changes_only_vc() {
+    let (wide, narrow) = (0.3, 0.99);
+    let sa = |c: f64| 1.0 - c;
+    let run = |scene: &PhotonScene| {
+        let grid = MeasurementGrid::new(scene, 0.08);
+        let mut a = Aimed::new(scene, &grid, stream(5, 0)).expect("an opening");
+        a.run(200_000);
+        (a.estimate(), a.vc())
+    };
+    let (ew, vw) = run(&PhotonScene::spot(24, 24, wide));
+    let (en, vn) = run(&PhotonScene::spot(24, 24, narrow));
+    let ratio = (vn / vw) / (sa(wide) / sa(narrow));
+    assert!(
+        (ratio - 1.0).abs() < 1e-9,
+        "V_c ratio over the solid-angle ratio {ratio}"
+    );
+    let (mw, mn) = (mean_luminance(&ew), mean_luminance(&en));
+    assert!((mw / mn - 1.0).abs() < 1e-9, "mean radiance {mw} vs {mn}");
+    let mut bright = PhotonScene::spot(24, 24, narrow);
+    bright.lights[0].radiance *= 1.05;
+    let (eb, _) = run(&bright);
+    assert!(
+        (mean_luminance(&eb) / mw - 1.0).abs() > 0.04,
+        "an unscaled lamp must be caught"
+    );
+}
+
+/// Several replica samples per iteration (what sizes V̂_c at small V_c) keep
+/// the chain exact: on `spot` at V_c ≈ 1e-3 with k = 8 it agrees with uniform
+/// tracing on every surface and in its mean; a mean 30% off is rejected.
+#[test]
+fn several_replica_samples_per_iteration_keep_the_chain_exact() {
+    let scene = PhotonScene::spot(24, 24, 1.0 - 8.2e-6 / 1e-3 * 0.65);
+    let grid = MeasurementGrid::new(&scene, 0.08);
+    let regions = grid.surface_regions();
+    let mut names: Vec<&str> = regions.iter().map(|r| r.name).collect();
+    names.push("mean luminance");
+    let tests = names.len();
+    let (runs, paths, iterations) = (12, 2_000_000, 100_000);
+    let (u, _) = uniform_runs(&scene, &grid, runs, paths, 90);
+    let chains = |k: u32, seed: u64| -> Vec<ChainRun> {
+        let cfg = ChainConfig {
+            uniform_per_iteration: k,
+            ..config()
+        };
+        chain_runs_with(cfg, &scene, &grid, runs, iterations, seed, || {
+            PrimaryMutation::new(cfg.theta)
+        })
+    };
+    let good = chains(8, 91);
+    agree(&u, &good, &names, tests).unwrap_or_else(|e| panic!("k = 8: {e}"));
+    // A normalisation 30% off (what counting the start search, which stops
+    // at a visible sample, does to V̂_c early on) is caught.
+    let biased: Vec<ChainRun> = chains(8, 93)
+        .into_iter()
+        .map(|mut c| {
+            let n = c.summary.len();
+            c.summary[n - 1] *= 1.3;
+            c
+        })
+        .collect();
+    assert!(
+        agree(&u, &biased, &names, tests).is_err(),
+        "a 30% too bright mean must be rejected"
+    );
+}
+
+/// A checkpoint before any mutation was proposed (every iteration an
+/// exchange, likely on `open`) has no acceptance rate: absent, not NaN, so
+/// the measurements always read back.
+#[test]
+fn acceptance_before_any_mutation_is_absent() {
+    let (scene, grid) = open_scene();
+    let reference = metro::photon::reference(&scene, &grid, 20_000, 2, 1, false).unwrap();
+    let metrics = metro::photon::PointMetrics::new(&reference);
+    let marks = [1, 2, 3, 1000];
+    let study = metro::photon::Study {
+        scene: &scene,
+        grid: &grid,
+        metrics: &metrics,
+        uniform_checkpoints: &marks,
+        chain_checkpoints: &marks,
+        start_tries: 1000,
+        uniform_per_iteration: 4,
+        ess_batches: 0,
+        known_vc: Some(reference.vc()),
+    };
+    let method = metro::photon::Method::Chain {
+        theta: config().theta,
+        replica_exchange: true,
+    };
+    let o = study
+        .run(method, false, stream(1, 0), stream(2, 0))
+        .unwrap();
+    assert_eq!(
+        o.chain[0].acceptance, None,
+        "k = 4 at V_c ≈ 0.7: the first iteration exchanges"
+    );
+    assert!(o.chain[3].acceptance.is_some_and(f64::is_finite));
+    let json = serde_json::to_string(&o.chain).unwrap();
+    let back: Vec<metro::photon::ChainPoint> = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, o.chain);
+    for curve in o.curves.iter().chain(&o.known_vc_curves) {
+        assert!(curve.iter().all(|p| p.error.is_finite()), "{curve:?}");
+    }
+}
+
+/// The seeds that once lost the whole run (a NaN acceptance written as
+/// null) complete, at a reduced size.
+#[test]
+fn adaptive_photon_completes_on_the_seeds_that_died() {
+    let entries = metro_experiments::all();
+    let entry = entries
+        .iter()
+        .find(|e| e.name == "adaptive-photon")
+        .expect("registered");
+    let params: toml::Table = toml::from_str(
+        "resolution = 24\nsweep_vc = [1e-2, 1e-3, 1e-4]\ntheta_vc = 1e-3\nruns = 3\nchain_iterations = 5000\nvisible_per_run = 50\nreference_paths = 50000\npilot_paths = 20000\nopen_uniform_paths = 5000\nopen_chain_iterations = 3000\nopen_reference_paths = 100000\ness_runs = 2\ncache_reference = false\n",
+    )
+    .unwrap();
+    for seed in [7, 10] {
+        let out =
+            std::env::temp_dir().join(format!("metro-photon-seed-{seed}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        let ctx = Ctx {
+            seed,
+            quick: true,
+            threads: 2,
+        };
+        metro::runner::run_one(entry, &params, &ctx, &out)
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let _ = std::fs::remove_dir_all(&out);
+    }
 }

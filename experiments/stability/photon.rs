@@ -41,10 +41,11 @@ pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measured> {
         },
         replica_exchange: true,
         start_tries: bound,
+        uniform_per_iteration: 1,
     };
     let seed = ctx.seed_for("closed");
     let clock = std::time::Instant::now();
-    let result = VisibilityChain::new(&scene, &grid, config, stream(seed, 0));
+    let result = VisibilityChain::new(&scene, &grid, config, stream(seed, 0), stream(seed, 1));
     let seconds = since(clock);
     let (kind, message) = match &result {
         Err(Error::BadInput(m)) => ("BadInput", m.clone()),

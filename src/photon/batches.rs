@@ -141,7 +141,7 @@ impl PointBatches {
     pub fn chain_ess(&self, vc: f64, samples: u64) -> PointEss {
         let (n, nb, l) = (self.steps() as f64, self.batches as f64, self.len as f64);
         // V̂_c is a binomial proportion of its own uniform samples (the
-        // start search included, which no batch holds).
+        // start search excluded).
         let var_vc = vc * (1.0 - vc) / samples.max(1) as f64;
         let (mut w, mut v, mut var_pi, mut var_m) = (0.0, 0.0, 0.0, 0.0);
         for j in 0..self.points {

@@ -58,6 +58,29 @@ fn cell_hash(ix: i64, iy: i64, iz: i64) -> usize {
         as usize
 }
 
+/// The median side of a pixel's footprint at the measurement points
+/// (perpendicular to the view, at the point's depth): the natural unit of a
+/// gather radius, since a smaller one leaves points between photons' discs
+/// and a larger one blurs the image over several pixels.
+pub fn pixel_footprint(scene: &PhotonScene) -> f64 {
+    let cam = &scene.camera;
+    let (w, h) = (cam.width(), cam.height());
+    let pixel = (cam.ray(1.0, 0.0).d - cam.ray(0.0, 0.0).d).length();
+    let depth = cam.film_rows()[0];
+    let mut sides: Vec<f64> = Vec::with_capacity(w * h);
+    for k in 0..h {
+        for i in 0..w {
+            let ray = cam.ray(i as f64 + 0.5, k as f64 + 0.5);
+            if let Some((q, t)) = closest_hit(&scene.quads, &ray, 0.0, f64::INFINITY)
+                && matches!(scene.surfaces[q], Surface::Diffuse { albedo } if albedo.max_component() > 0.0)
+            {
+                sides.push(depth.dot(ray.at(t) - cam.origin()) * pixel);
+            }
+        }
+    }
+    crate::stats::median(&sides)
+}
+
 impl MeasurementGrid {
     /// Trace the camera ray through each pixel centre; diffuse hits become
     /// measurement points. `radius` must be > 0 and finite.

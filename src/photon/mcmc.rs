@@ -18,7 +18,7 @@
 
 use std::time::Instant;
 
-use crate::curve::{ErrorPoint, Seconds};
+use crate::curve::Seconds;
 use crate::engine::{Acceptance, Mutation, Proposal};
 use crate::error::{Error, Result};
 use crate::mutations::circle_displacements;
@@ -261,27 +261,23 @@ pub trait Estimator {
 }
 
 /// Run to each checkpoint, timing only the estimator's own work (plus
-/// `setup_seconds` already spent, e.g. finding a visible start), and evaluate
-/// `error` on the estimate there; `at_checkpoint` sees the estimator too.
-pub fn error_curve<E: Estimator>(
+/// `setup_seconds` already spent, e.g. finding a visible start), and
+/// `measure` the estimator and its estimate there, outside the timing:
+/// `(work done, seconds, measured)` per checkpoint.
+pub fn error_curve<E: Estimator, T>(
     est: &mut E,
     checkpoints: &[u64],
     setup_seconds: Seconds,
-    mut error: impl FnMut(&[Vec3]) -> f64,
-    mut at_checkpoint: impl FnMut(&E, usize),
-) -> Result<Vec<ErrorPoint>> {
+    mut measure: impl FnMut(&E, &[Vec3]) -> T,
+) -> Result<Vec<(u64, Seconds, T)>> {
     let mut seconds = setup_seconds;
     let mut out = Vec::with_capacity(checkpoints.len());
-    for (i, &c) in checkpoints.iter().enumerate() {
+    for &c in checkpoints {
         let start = Instant::now();
         est.advance_to(c)?;
         seconds += crate::curve::since(start);
-        out.push(ErrorPoint {
-            steps: est.done(),
-            seconds,
-            error: error(&est.estimate()),
-        });
-        at_checkpoint(est, i);
+        let m = measure(est, &est.estimate());
+        out.push((est.done(), seconds, m));
     }
     Ok(out)
 }
@@ -391,6 +387,25 @@ pub struct ChainConfig {
     pub replica_exchange: bool,
     /// Uniform samples tried for a visible start before V_c = 0 is declared.
     pub start_tries: u64,
+    /// Uniform samples per iteration (the paper: 1). Each counts towards
+    /// V̂_c and the first visible one is the exchange proposal; more than one
+    /// is the uniform replica taking several steps per step of the
+    /// visibility chain, still a valid replica exchange, and what lets V̂_c
+    /// rest on enough visible samples when V_c is tiny (an invisible sample
+    /// in a sealed scene costs one ray against the opening).
+    pub uniform_per_iteration: u32,
+}
+
+impl ChainConfig {
+    /// The paper's chain: one uniform sample per iteration.
+    pub fn paper(theta: Theta, replica_exchange: bool, start_tries: u64) -> ChainConfig {
+        ChainConfig {
+            theta,
+            replica_exchange,
+            start_tries,
+            uniform_per_iteration: 1,
+        }
+    }
 }
 
 /// Kinds of the [`Acceptance`] counters of [`VisibilityChain::stats`].
@@ -403,7 +418,12 @@ pub struct VisibilityChain<'s, M = PrimaryMutation> {
     scene: &'s PhotonScene,
     grid: &'s MeasurementGrid,
     config: ChainConfig,
+    /// The mutations' stream (and the start search's).
     rng: Rng,
+    /// The uniform replica's own stream: chains that differ only in their
+    /// mutation draw the same uniform samples, so their V̂_c agree at every
+    /// iteration (common random numbers).
+    uniform_rng: Rng,
     pub mutation: M,
     current: Path,
     proposal: Path,
@@ -415,7 +435,8 @@ pub struct VisibilityChain<'s, M = PrimaryMutation> {
     /// added once, times the count.
     hold: u64,
     pub iterations: u64,
-    /// Uniform samples drawn (start search included) and how many were visible.
+    /// Uniform samples of the replica (not the start search, whose stopping
+    /// at the first visible sample would bias V̂_c up) and how many were visible.
     pub uniform_samples: u64,
     pub uniform_visible: u64,
     /// Proposed / accepted: kind 0 mutations, kind 1 replica-exchange swaps
@@ -432,20 +453,31 @@ pub struct VisibilityChain<'s, M = PrimaryMutation> {
     recording: Option<Recording>,
     /// Seconds spent finding the visible start.
     pub start_seconds: Seconds,
+    /// Uniform samples the start search drew.
+    pub start_samples: u64,
 }
 
 impl<'s> VisibilityChain<'s> {
     /// Step 7 of the algorithm: draw uniform samples until one is visible, at
     /// most `start_tries` of them; none visible is V_c = 0 (bad input: no
     /// photon path reaches a measurement point). The mutation is the
-    /// paper's, with `config.theta`.
+    /// paper's, with `config.theta`. `rng` drives the start search and the
+    /// mutations, `uniform_rng` the uniform replica.
     pub fn new(
         scene: &'s PhotonScene,
         grid: &'s MeasurementGrid,
         config: ChainConfig,
         rng: Rng,
+        uniform_rng: Rng,
     ) -> Result<VisibilityChain<'s>> {
-        VisibilityChain::with_mutation(scene, grid, config, PrimaryMutation::new(config.theta), rng)
+        VisibilityChain::with_mutation(
+            scene,
+            grid,
+            config,
+            PrimaryMutation::new(config.theta),
+            rng,
+            uniform_rng,
+        )
     }
 }
 
@@ -457,6 +489,7 @@ impl<'s, M: PathMutation> VisibilityChain<'s, M> {
         config: ChainConfig,
         mutation: M,
         mut rng: Rng,
+        uniform_rng: Rng,
     ) -> Result<VisibilityChain<'s, M>> {
         let start = Instant::now();
         let mut current = Path::with_capacity();
@@ -486,14 +519,15 @@ impl<'s, M: PathMutation> VisibilityChain<'s, M> {
             grid,
             config,
             rng,
+            uniform_rng,
             mutation,
             current,
             proposal: Path::with_capacity(),
             sum: vec![Vec3::ZERO; grid.points.len()],
             hold: 0,
             iterations: 0,
-            uniform_samples: tries,
-            uniform_visible: 1,
+            uniform_samples: 0,
+            uniform_visible: 0,
             stats: Acceptance::default(),
             recorded: 0,
             on_light0: 0,
@@ -501,6 +535,7 @@ impl<'s, M: PathMutation> VisibilityChain<'s, M> {
             last_light,
             recording: None,
             start_seconds: crate::curve::since(start),
+            start_samples: tries,
         })
     }
 
@@ -518,14 +553,14 @@ impl<'s, M: PathMutation> VisibilityChain<'s, M> {
         self
     }
 
-    /// V_c ≈ (visible uniform samples) / (all uniform samples).
+    /// V_c ≈ (visible uniform samples) / (all uniform samples); 0 before any.
     pub fn vc(&self) -> f64 {
-        self.uniform_visible as f64 / self.uniform_samples as f64
+        self.uniform_visible as f64 / self.uniform_samples.max(1) as f64
     }
 
     /// Path traces so far (start search, uniform chain and mutations).
     pub fn paths_traced(&self) -> u64 {
-        self.uniform_samples + self.stats.proposed[KIND_MUTATION]
+        self.start_samples + self.uniform_samples + self.stats.proposed[KIND_MUTATION]
     }
 
     /// Traced paths that were visible.
@@ -540,7 +575,13 @@ impl<'s, M: PathMutation> VisibilityChain<'s, M> {
 
     /// The per-point batch-means ESS (None without [`VisibilityChain::with_batches`]).
     pub fn ess(&self) -> Option<PointEss> {
-        let (vc, n) = (self.vc(), self.uniform_samples);
+        self.recording_ess(None)
+    }
+
+    /// [`VisibilityChain::ess`] at V_c = `vc` (when given) instead of the
+    /// chain's own V̂_c, whose luck would otherwise move the ESS.
+    pub fn recording_ess(&self, vc: Option<f64>) -> Option<PointEss> {
+        let (vc, n) = (vc.unwrap_or(self.vc()), self.uniform_samples);
         self.recording.as_ref().map(|r| r.batches.chain_ess(vc, n))
     }
 
@@ -586,23 +627,30 @@ impl<'s, M: PathMutation> VisibilityChain<'s, M> {
     /// `n` iterations of the algorithm.
     pub fn run(&mut self, n: u64) {
         let (scene, grid) = (self.scene, self.grid);
+        let k = self.config.uniform_per_iteration.max(1);
         for _ in 0..n {
-            // 1. The uniform chain: a fresh u_I. Its V(u_I) counts towards V_c.
-            self.proposal.u.clear();
-            self.proposal.trace(scene, grid, &mut self.rng);
-            self.uniform_samples += 1;
-            let visible_uniform = self.proposal.info.visible();
-            self.uniform_visible += visible_uniform as u64;
-            if self.config.replica_exchange {
-                self.stats.proposed[KIND_SWAP] += 1;
-                self.stats.accepted[KIND_SWAP] += visible_uniform as u64;
+            // 1. The uniform chain: fresh samples u_I. Each V(u_I) counts
+            // towards V_c; the first visible one is the exchange proposal.
+            let mut swapped = false;
+            for _ in 0..k {
+                self.proposal.u.clear();
+                self.proposal.trace(scene, grid, &mut self.uniform_rng);
+                self.uniform_samples += 1;
+                let visible_uniform = self.proposal.info.visible();
+                self.uniform_visible += visible_uniform as u64;
+                if self.config.replica_exchange && !swapped {
+                    self.stats.proposed[KIND_SWAP] += 1;
+                    self.stats.accepted[KIND_SWAP] += visible_uniform as u64;
+                    if visible_uniform {
+                        // 2a. Replica exchange: accepted with probability V(u_I) = 1.
+                        self.flush();
+                        std::mem::swap(&mut self.current, &mut self.proposal);
+                        self.changed();
+                        swapped = true;
+                    }
+                }
             }
-            if visible_uniform && self.config.replica_exchange {
-                // 2a. Replica exchange: accepted with probability V(u_I) = 1.
-                self.flush();
-                std::mem::swap(&mut self.current, &mut self.proposal);
-                self.changed();
-            } else {
+            if !swapped {
                 // 2b. Mutate the current state; accept iff the new path is visible.
                 self.mutation
                     .mutate_into(&self.current.u, &mut self.proposal.u, &mut self.rng);

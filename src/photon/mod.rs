@@ -12,6 +12,7 @@
 //! - [`portal`]: photons aimed through the openings (for references where
 //!   V_c is small).
 //! - [`batches`]: per-point batch means and the effective sample size.
+//! - [`metric`]: the error metrics (per point, bright-excluded, scale-fitted, global).
 //! - [`study`]: one run of one method at checkpoints.
 //! - here: the reference (uniform or aimed photon tracing with many paths,
 //!   in [`crate::cache`]), error metrics and images.
@@ -19,19 +20,21 @@
 pub mod batches;
 pub mod grid;
 pub mod mcmc;
+pub mod metric;
 pub mod portal;
 pub mod scene;
 pub mod study;
 pub mod tracer;
 
 pub use batches::{PointBatches, PointEss};
-pub use grid::{MeasurementGrid, MeasurementPoint, PixelHit, Region};
+pub use grid::{MeasurementGrid, MeasurementPoint, PixelHit, Region, pixel_footprint};
 pub use mcmc::{
     ChainConfig, Estimator, PathMutation, PrimaryMutation, TARGET_ACCEPTANCE, Theta, Uniform,
     VisibilityChain, error_curve, wrap01,
 };
+pub use metric::PointMetrics;
 pub use portal::Aimed;
-pub use scene::{Opening, PhotonScene};
+pub use scene::{Emission, Opening, PhotonScene};
 pub use study::{ChainPoint, Method, RunOutcome, Study};
 pub use tracer::{Coords, Fresh, Lazy, MAX_BOUNCES, MAX_DIM, PathInfo, propagate, trace};
 
@@ -133,24 +136,25 @@ impl Reference {
         let var = self.variance.iter().sum::<f64>() / self.variance.len().max(1) as f64;
         var.sqrt() / mean_luminance(&self.values())
     }
-    /// [`Reference::noise_relative_rmse`] with a 95% interval that assumes
-    /// no more independent pieces of information than batches (B − 1
-    /// degrees of freedom, chi-square): wider than the truth, never narrower.
+    /// [`Reference::noise_relative_rmse`] with its [`batch_noise_interval`].
     pub fn noise_relative_rmse_interval(&self) -> Estimate {
-        use statrs::distribution::{ChiSquared, ContinuousCDF};
-        let r = self.noise_relative_rmse();
-        let dof = (self.batches.max(2) - 1) as f64;
-        let q = |p: f64| {
-            ChiSquared::new(dof)
-                .map(|c| c.inverse_cdf(p))
-                .unwrap_or(f64::NAN)
-        };
-        Estimate {
-            value: r,
-            lo: r * (dof / q(0.975)).sqrt(),
-            hi: r * (dof / q(0.025)).sqrt(),
-            n: self.batches,
-        }
+        batch_noise_interval(self.noise_relative_rmse(), self.batches)
+    }
+}
+
+/// A reference's own RMS error `r` estimated from `batches` batches, with a
+/// 95% interval that assumes no more independent pieces of information than
+/// batches (B − 1 degrees of freedom, chi-square): wider than the truth,
+/// never narrower.
+pub fn batch_noise_interval(r: f64, batches: usize) -> Estimate {
+    use statrs::distribution::{ChiSquared, ContinuousCDF};
+    let dof = (batches.max(2) - 1) as f64;
+    let q = |p: f64| ChiSquared::new(dof).map_or(f64::NAN, |c| c.inverse_cdf(p));
+    Estimate {
+        value: r,
+        lo: r * (dof / q(0.975)).sqrt(),
+        hi: r * (dof / q(0.025)).sqrt(),
+        n: batches,
     }
 }
 
@@ -311,6 +315,17 @@ pub fn to_film(grid: &MeasurementGrid, values: &[Vec3]) -> Film {
             PixelHit::Void => Vec3::ZERO,
         };
         film.set(px % grid.width, px / grid.width, v.to_array());
+    }
+    film
+}
+
+/// One number per measurement point as a grey image (lights and void: 0).
+pub fn point_map(grid: &MeasurementGrid, values: &[f64]) -> Film {
+    let mut film = Film::new(grid.width, grid.height, Filter::Box);
+    for (px, hit) in grid.pixels.iter().enumerate() {
+        if let PixelHit::Point(j) = *hit {
+            film.set(px % grid.width, px / grid.width, [values[j]; 3]);
+        }
     }
     film
 }

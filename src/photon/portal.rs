@@ -5,11 +5,12 @@
 //! reaches a measurement point).
 //!
 //! Uniform tracing draws a point on the light (density 1/A_l) and a
-//! cosine-weighted direction (density cos θ_l / π per steradian). Here the
+//! direction of density p_e(θ_l) per steradian (cos θ_l / π for a Lambertian
+//! light, 1/Ω inside a spot lamp's cone). Here the
 //! direction is that towards a uniform point of the opening (density
 //! d² / (A_h cos θ_h) per steradian), so the photon carries the extra weight
 //!
-//!   w = (cos θ_l / π) · A_h cos θ_h / d²,
+//!   w = p_e(θ_l) · A_h cos θ_h / d²,
 //!
 //! and every traced path passes the opening: the cost per visible path no
 //! longer grows as 1/V_c. The same weight makes V_c = E[w · V(u)] (the
@@ -85,7 +86,7 @@ pub fn trace_aimed(
         });
     }
     let cos_h = hole.normal().dot(dir).abs();
-    let weight = k as f64 * (cos_l / std::f64::consts::PI) * hole.area() * cos_h / d2;
+    let weight = k as f64 * l.emission.density(cos_l) * hole.area() * cos_h / d2;
     let flux = l.power() * (n_lights as f64 * weight);
     let info = propagate(
         scene,

@@ -13,7 +13,12 @@
 //! - `two-slits`: a black chamber on each side, each with its own light and
 //!   its own hole at a different place, so the visible paths form two islands
 //!   in primary sample space (which light, and where its photons go);
-//! - `closed`: the `slit` scene with the hole shut (V_c = 0, for the error path).
+//! - `closed`: the `slit` scene with the hole shut (V_c = 0, for the error path);
+//! - `spot`: the family that varies only V_c. A fixed hole, a small lamp far
+//!   behind it in a black corridor, aimed at it, emitting uniformly into a cone
+//!   of solid angle Ω; its power grows with Ω, so the photons through the hole,
+//!   and so the room's image, are the same for every Ω, while V_c = Ω_hole/Ω
+//!   (the share of emitted photons that pass) falls as the cone widens.
 
 use crate::render::geometry::{Quad, Vec3};
 use crate::render::scene::Camera;
@@ -31,6 +36,15 @@ const BLACK: Vec3 = Vec3::ZERO;
 /// mostly a window of emission directions, not a thin sheet coupling the
 /// emission point with the direction.
 const SLIT_LAMP: f64 = 0.05;
+/// Side of the fixed hole of the `spot` family.
+pub const SPOT_HOLE: f64 = 0.1;
+/// Distance from the `spot` lamp to its hole: far enough that a hemisphere of
+/// emission leaves V_c ≈ 8e-6, so the family reaches 1e-5.
+pub const SPOT_DISTANCE: f64 = 10.0;
+/// Side of the `spot` lamp (from the lamp, the hole spans at most 0.43° off
+/// the axis, inside the narrowest cone of the family's default, 1.8°, so
+/// every lamp point lights the whole hole).
+const SPOT_LAMP: f64 = 0.05;
 /// The camera room spans `z ∈ [FRONT, 1]`; the camera stands in it near the
 /// front wall and sees the part `z ≳ 0`, so paths are not lost through an
 /// open front.
@@ -40,17 +54,55 @@ const LIGHT_RADIANCE: f64 = 10.0;
 /// Gap between a ceiling light and the ceiling, so the two never coincide.
 const LIGHT_GAP: f64 = 1e-4;
 
-/// A one-sided Lambertian area light: radiance `radiance` leaves the side of
-/// `quad.normal()`; total power Φ = π · area · radiance.
+/// How a light's photons leave it, about `quad.normal()`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Emission {
+    /// Cosine-weighted over the hemisphere (a Lambertian emitter).
+    Lambertian,
+    /// Uniform over the cone cos θ ≥ `cos_max` (a spot lamp of constant
+    /// intensity inside its cone).
+    Cone { cos_max: f64 },
+}
+
+impl Emission {
+    /// Solid angle of the emitted directions, weighted as the power is:
+    /// π for a Lambertian emitter, Ω = 2π(1 − cos_max) for a cone.
+    pub fn solid_angle(self) -> f64 {
+        match self {
+            Emission::Lambertian => std::f64::consts::PI,
+            Emission::Cone { cos_max } => std::f64::consts::TAU * (1.0 - cos_max),
+        }
+    }
+    /// Density (per steradian) of an emitted direction at cos θ = `cos`
+    /// from the light's normal.
+    #[inline(always)]
+    pub fn density(self, cos: f64) -> f64 {
+        match self {
+            Emission::Lambertian => cos.max(0.0) / std::f64::consts::PI,
+            Emission::Cone { cos_max } => {
+                if cos >= cos_max {
+                    1.0 / self.solid_angle()
+                } else {
+                    0.0
+                }
+            }
+        }
+    }
+}
+
+/// A one-sided area light: radiance `radiance` leaves the side of
+/// `quad.normal()` as `emission` says; total power Φ = Ω · area · radiance
+/// (Ω of [`Emission::solid_angle`]: π · area · radiance when Lambertian).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AreaLight {
     pub quad: Quad,
     pub radiance: Vec3,
+    pub emission: Emission,
 }
 
 impl AreaLight {
     pub fn power(&self) -> Vec3 {
-        self.radiance * (std::f64::consts::PI * self.quad.area())
+        self.radiance * (self.emission.solid_angle() * self.quad.area())
     }
 }
 
@@ -88,6 +140,11 @@ pub struct PhotonScene {
     pub lights: Vec<AreaLight>,
     /// The openings of black light chambers (none in `open`).
     pub openings: Vec<Opening>,
+    /// Per light: a photon whose direction has cos θ below this (θ from the
+    /// light's normal) cannot pass any of its openings; −1 for a light that
+    /// is not sealed. A bound that lets a sealed scene's invisible photons
+    /// die before their direction is even computed.
+    pub leave_cos: Vec<f64>,
 }
 
 /// A square opening in an axis-aligned wall: centre (in the wall's two free
@@ -105,6 +162,36 @@ impl Hole {
         c2: 0.0,
         side: 0.0,
     };
+}
+
+/// The smallest cos θ (from the light's normal) of a direction from a
+/// point of `light` to a point of `hole`: every such direction lies within
+/// asin((r_l + r_h)/L) of the axis between their centres (r: the radii of
+/// their bounding spheres, L: the centres' distance), so θ is at most the
+/// axis's angle plus that. −1 (no bound) when the spheres are too close.
+fn leave_bound(light: &Quad, hole: &Quad) -> f64 {
+    let centre = |q: &Quad| q.point(0.5, 0.5);
+    let radius = |q: &Quad| {
+        (q.point(1.0, 1.0) - q.point(0.0, 0.0))
+            .length()
+            .max((q.point(1.0, 0.0) - q.point(0.0, 1.0)).length())
+            / 2.0
+    };
+    let axis = centre(hole) - centre(light);
+    let l = axis.length();
+    let spread = radius(light) + radius(hole);
+    if l <= spread {
+        return -1.0;
+    }
+    let theta = light.normal().dot(axis * (1.0 / l)).clamp(-1.0, 1.0).acos() + (spread / l).asin();
+    // A hair wider than the exact bound, against rounding.
+    if theta >= std::f64::consts::PI {
+        -1.0
+    } else {
+        (theta * (1.0 + 1e-9) + 1e-12)
+            .min(std::f64::consts::PI)
+            .cos()
+    }
 }
 
 impl PhotonScene {
@@ -127,6 +214,7 @@ impl PhotonScene {
             groups: Vec::new(),
             lights: Vec::new(),
             openings: Vec::new(),
+            leave_cos: Vec::new(),
         }
     }
 
@@ -156,7 +244,12 @@ impl PhotonScene {
             Vec3::new(0.0, 0.0, size),
         );
         let radiance = Vec3::splat(LIGHT_RADIANCE);
-        self.lights.push(AreaLight { quad, radiance });
+        self.lights.push(AreaLight {
+            quad,
+            radiance,
+            emission: Emission::Lambertian,
+        });
+        self.leave_cos.push(-1.0);
         let g = self.next_group();
         self.quads.push(quad);
         self.surfaces.push(Surface::Emitter { radiance });
@@ -183,9 +276,12 @@ impl PhotonScene {
 
     /// Light `light` reaches the room only through `hole` (if open).
     fn opening(&mut self, light: usize, hole: Option<Quad>) {
-        if let Some(quad) = hole {
-            self.openings.push(Opening { light, quad });
-        }
+        let Some(quad) = hole else { return };
+        let first = !self.openings.iter().any(|o| o.light == light);
+        self.openings.push(Opening { light, quad });
+        let bound = leave_bound(&self.lights[light].quad, &quad);
+        let c = &mut self.leave_cos[light];
+        *c = if first { bound } else { c.min(bound) };
     }
 
     /// Floor, ceiling, back and front of the camera room.
@@ -237,6 +333,87 @@ impl PhotonScene {
             GREEN,
         );
         s.chamber(-0.6, 0.0, -0.6, BLACK, SLIT_LAMP);
+        s.opening(0, hole);
+        s
+    }
+
+    /// The hole of `spot`: its centre and its quad.
+    fn spot_hole() -> (Vec3, Quad) {
+        let c = Vec3::new(0.0, 0.5, 0.5);
+        let h = SPOT_HOLE / 2.0;
+        (c, Quad::rect_yz(c.y - h, c.y + h, c.z - h, c.z + h, 0.0))
+    }
+
+    /// Unit direction from the `spot` lamp to its hole: the `slit` lamp's
+    /// direction to its hole, so the beam lands on the same floor spot.
+    fn spot_axis() -> Vec3 {
+        Vec3::new(0.3, -0.5, 0.0).normalized()
+    }
+
+    /// The solid angle the `spot` hole subtends from the lamp's centre.
+    pub fn spot_hole_solid_angle() -> f64 {
+        let (_, hole) = PhotonScene::spot_hole();
+        let cos_h = hole.normal().dot(PhotonScene::spot_axis()).abs();
+        hole.area() * cos_h / (SPOT_DISTANCE * SPOT_DISTANCE)
+    }
+
+    /// The `spot` family member with emission cone cos θ ≥ `cos_max`: the
+    /// camera room of `slit`, a hole of side [`SPOT_HOLE`] in its green wall,
+    /// and behind it a black corridor with a small lamp [`SPOT_DISTANCE`]
+    /// away, facing the hole. The lamp's radiance is the same for every cone
+    /// (an intensity of radiance × area per steradian inside it), so its
+    /// power grows with Ω while the light through the hole and the room's
+    /// image stay the same; only V_c changes.
+    pub fn spot(width: usize, height: usize, cos_max: f64) -> PhotonScene {
+        assert!((0.0..1.0).contains(&cos_max), "cos_max {cos_max}");
+        let mut s = PhotonScene::empty("spot", width, height);
+        s.room_shell();
+        s.side_wall(1.0, Hole::NONE, RED);
+        let (c, _) = PhotonScene::spot_hole();
+        let hole = s.side_wall(
+            0.0,
+            Hole {
+                c1: c.y,
+                c2: c.z,
+                side: SPOT_HOLE,
+            },
+            GREEN,
+        );
+        debug_assert_eq!(hole, Some(PhotonScene::spot_hole().1));
+        // The black corridor [−5.7, 0] × [0, 9.7] × [0, 1] around the lamp
+        // at (−5.14, 9.07, 0.5): its side x = 0 is the room's wall below
+        // y = 1 and a black panel above.
+        let (x0, y1) = (-5.7, 9.7);
+        s.wall(Quad::rect_xz(x0, 0.0, 0.0, 1.0, 0.0), BLACK);
+        s.wall(Quad::rect_xz(x0, 0.0, 0.0, 1.0, y1), BLACK);
+        s.wall(Quad::rect_xy(x0, 0.0, 0.0, y1, 0.0), BLACK);
+        s.wall(Quad::rect_xy(x0, 0.0, 0.0, y1, 1.0), BLACK);
+        s.wall(Quad::rect_yz(0.0, y1, 0.0, 1.0, x0), BLACK);
+        s.wall(Quad::rect_yz(1.0, y1, 0.0, 1.0, 0.0), BLACK);
+        // The lamp: a square facing the hole, centred SPOT_DISTANCE back
+        // along the axis.
+        let axis = PhotonScene::spot_axis();
+        let centre = c - axis * SPOT_DISTANCE;
+        let (t, b) = crate::photon::tracer::frame(axis);
+        let (t, b) = if t.cross(b).dot(axis) > 0.0 {
+            (t, b)
+        } else {
+            (b, t)
+        };
+        let h = SPOT_LAMP / 2.0;
+        let quad = Quad::new(centre - t * h - b * h, t * SPOT_LAMP, b * SPOT_LAMP);
+        let emission = Emission::Cone { cos_max };
+        let radiance = Vec3::splat(LIGHT_RADIANCE);
+        s.lights.push(AreaLight {
+            quad,
+            radiance,
+            emission,
+        });
+        s.leave_cos.push(-1.0);
+        let g = s.next_group();
+        s.quads.push(quad);
+        s.surfaces.push(Surface::Emitter { radiance });
+        s.groups.push(g);
         s.opening(0, hole);
         s
     }
@@ -300,6 +477,24 @@ impl PhotonScene {
             "closed" => Some(PhotonScene::closed(width, height)),
             _ => None,
         }
+    }
+
+    /// Whether a photon of light `light` leaving along `ray` can reach a
+    /// measurement point: a light with openings is sealed in a black chamber
+    /// ([`Opening`]), so only a ray through one of them can.
+    #[inline]
+    pub fn may_leave(&self, light: usize, ray: &crate::render::geometry::Ray) -> bool {
+        use crate::render::geometry::Intersect;
+        let mut sealed = false;
+        for o in &self.openings {
+            if o.light == light {
+                sealed = true;
+                if o.quad.intersect(ray, 0.0, f64::INFINITY).is_some() {
+                    return true;
+                }
+            }
+        }
+        !sealed
     }
 
     /// A stable fingerprint of the scene (its `Debug` form prints every float

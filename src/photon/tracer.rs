@@ -3,8 +3,8 @@
 //!
 //! Coordinates, in the order the path consumes them:
 //! - light choice (only when the scene has more than one light): light ⌊n·u⌋;
-//! - emission: two for the position on the light, two for the cosine-weighted
-//!   direction;
+//! - emission: two for the position on the light, two for the direction
+//!   (cosine-weighted, or uniform in a spot lamp's cone);
 //! - per diffuse bounce: one Russian-roulette number (survive with probability
 //!   q = max ρ, flux × ρ/q) and two for the cosine-weighted new direction.
 //!   The roulette number is also the scattering choice: with diffuse-only
@@ -19,7 +19,7 @@ use crate::render::geometry::{Ray, Vec3, closest_hit};
 use crate::rng::{Rng, uniform};
 
 use super::grid::MeasurementGrid;
-use super::scene::{PhotonScene, Surface};
+use super::scene::{Emission, PhotonScene, Surface};
 
 /// Diffuse hits after which a path is cut (the same bias for every method).
 pub const MAX_BOUNCES: usize = 16;
@@ -109,6 +109,16 @@ pub fn cosine_direction(n: Vec3, u1: f64, u2: f64) -> Vec3 {
     t * (r * c) + b * (r * s) + n * (1.0 - u1).max(0.0).sqrt()
 }
 
+/// Uniform direction in the cone cos θ ≥ `cos_max` about unit `n`.
+#[inline(always)]
+pub fn cone_direction(n: Vec3, cos_max: f64, u1: f64, u2: f64) -> Vec3 {
+    let (t, b) = frame(n);
+    let cos = 1.0 - u1 * (1.0 - cos_max);
+    let sin = (1.0 - cos * cos).max(0.0).sqrt();
+    let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
+    t * (sin * c) + b * (sin * s) + n * cos
+}
+
 /// Trace the photon path of u (read through `coords`); every contribution
 /// "measurement point j receives radiance `value`" (unscaled by the number
 /// of paths) goes to `sink(j, value)`.
@@ -131,8 +141,30 @@ pub fn trace<C: Coords>(
     let (a, b) = (coords.next(), coords.next());
     let (d1, d2) = (coords.next(), coords.next());
     dims += 4;
+    let cos = match l.emission {
+        Emission::Lambertian => (1.0 - d1).max(0.0).sqrt(),
+        Emission::Cone { cos_max } => 1.0 - d1 * (1.0 - cos_max),
+    };
+    let dead = PathInfo {
+        dims,
+        light,
+        ..PathInfo::default()
+    };
+    if cos < scene.leave_cos[light] {
+        // Sealed, and too far off the normal to pass any opening.
+        return dead;
+    }
     let n = l.quad.normal();
-    let ray = Ray::new(l.quad.point(a, b), cosine_direction(n, d1, d2));
+    let dir = match l.emission {
+        Emission::Lambertian => cosine_direction(n, d1, d2),
+        Emission::Cone { cos_max } => cone_direction(n, cos_max, d1, d2),
+    };
+    let ray = Ray::new(l.quad.point(a, b), dir);
+    if !scene.may_leave(light, &ray) {
+        // Sealed in a black chamber and not through its opening: the path
+        // deposits nothing anywhere (exact; it skips only the trace).
+        return dead;
+    }
     // Φ of the chosen light over its choice probability 1/n.
     let flux = l.power() * n_lights as f64;
     let mut info = propagate(scene, grid, ray, flux, coords, sink);

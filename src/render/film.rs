@@ -424,7 +424,7 @@ fn srgb_oetf(c: f64) -> f64 {
 
 /// Inferno-like colour map of `x` clamped to [0, 1] (NaN → magenta, so
 /// invalid values stand out).
-fn false_colour(x: f64) -> [u8; 3] {
+pub fn false_colour(x: f64) -> [u8; 3] {
     const STOPS: [[f64; 3]; 5] = [
         [0.0, 0.0, 4.0],
         [87.0, 16.0, 110.0],
