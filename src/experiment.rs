@@ -190,9 +190,27 @@ pub fn entry<E: Experiment>() -> Entry {
 }
 
 fn parse<E: Experiment>(text: &str, dir: &Path) -> Result<RunOf<E>> {
-    crate::artefact::reading_from(dir, || serde_json::from_str(text)).map_err(|e| {
+    crate::artefact::reading_from(dir, || serde_json::from_str(text)).map_err(|e: serde_json::Error| {
+        // serde_json writes a non-finite f64 as null: say which field held it.
+        let hint = if e.to_string().contains("invalid type: null") {
+            let at = text
+                .lines()
+                .take(e.line().saturating_sub(1))
+                .map(|l| l.len() + 1)
+                .sum::<usize>()
+                + e.column();
+            let before = &text[..at.min(text.len())];
+            before
+                .rfind("\":")
+                .and_then(|end| before[..end].rfind('"').map(|start| &before[start + 1..end]))
+                .map_or(String::new(), |key| {
+                    format!(" (field `{key}`: a NaN or infinite number was measured where a finite one is needed)")
+                })
+        } else {
+            String::new()
+        };
         Error::bad(format!(
-            "{}: measurements.json does not read as this experiment's measurements: {e}",
+            "{}: measurements.json does not read as this experiment's measurements: {e}{hint}",
             E::NAME
         ))
     })
