@@ -346,40 +346,99 @@ fn run(args: RunArgs, all: &[Entry]) -> Result<()> {
         }
         return Ok(());
     }
-    std::fs::create_dir_all(&args.out).map_err(|e| {
-        Error::bad(format!(
-            "--out {}: cannot create the folder: {e}",
-            args.out.display()
-        ))
-    })?;
+    let targets: Vec<&str> = selected.iter().map(|e| e.name).collect();
+    check_out(&args.out, &targets)?;
     with_threads(args.threads, |threads| {
         let ctx = Ctx {
             seed: args.seed,
             quick: args.quick,
             threads,
         };
+        // Every experiment runs even when one fails: a failure costs its
+        // own report, never the others'.
+        let mut failed: Vec<(&str, Error)> = Vec::new();
         for e in &selected {
             eprintln!(
                 "metro: running {} ({})",
                 e.name,
                 if args.quick { "quick" } else { "full" }
             );
-            let r = run_one(
+            match run_one(
                 e,
                 &overrides_for(e.name, &overrides, &names),
                 &ctx,
                 &args.out,
-            )?;
-            eprintln!(
-                "metro: {} measured in {:.1} s, {} -> {}",
-                e.name,
-                r.elapsed.0,
-                tally(&r.claims),
-                args.out.join(e.name).display()
-            );
+            ) {
+                Ok(r) => eprintln!(
+                    "metro: {} measured in {:.1} s, {} -> {}",
+                    e.name,
+                    r.elapsed.0,
+                    tally(&r.claims),
+                    args.out.join(e.name).display()
+                ),
+                Err(err) if selected.len() == 1 => return Err(err),
+                Err(err) => {
+                    eprintln!("metro: {} failed: {err}", e.name);
+                    failed.push((e.name, err));
+                }
+            }
         }
-        write_index(&args.out, &names)
+        write_index(&args.out, &names)?;
+        if failed.is_empty() {
+            return Ok(());
+        }
+        let summary = format!(
+            "{} of {} experiments failed (their previous reports are left as they were): {}",
+            failed.len(),
+            selected.len(),
+            failed
+                .iter()
+                .map(|(n, e)| format!("{n}: {e}"))
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
+        Err(
+            if failed.iter().all(|(_, e)| matches!(e, Error::BadInput(_))) {
+                Error::bad(summary)
+            } else {
+                Error::failed(summary)
+            },
+        )
     })?
+}
+
+/// The output folder, checked before any chain runs: it can be created and
+/// written to (a probe file), and no experiment's folder in it is blocked
+/// by a file; what interrupted runs left there is tidied. Each failure is
+/// the user's path, so bad input, naming it.
+fn check_out(out: &std::path::Path, names: &[&str]) -> Result<()> {
+    let at = out.display();
+    std::fs::create_dir_all(out)
+        .map_err(|e| Error::bad(format!("--out {at}: cannot create the folder: {e}")))?;
+    let probe = out.join(format!(".metro-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"")
+        .and_then(|_| std::fs::remove_file(&probe))
+        .map_err(|e| Error::bad(format!("--out {at}: cannot write there: {e}")))?;
+    for name in names.iter().chain(&["README.md"]) {
+        let path = out.join(name);
+        let blocked = if *name == "README.md" {
+            path.is_dir()
+        } else {
+            path.exists() && !path.is_dir()
+        };
+        if blocked {
+            return Err(Error::bad(format!(
+                "--out {at}: {} is in the way of the report (move it or choose another --out)",
+                path.display()
+            )));
+        }
+        crate::runner::clean_stale(out, name).map_err(|e| {
+            Error::bad(format!(
+                "--out {at}: cannot tidy what an earlier run left: {e}"
+            ))
+        })?;
+    }
+    Ok(())
 }
 
 /// `3 hold, 1 fails, 2 unresolved`.

@@ -358,3 +358,74 @@ fn bench_repeat_prints_every_run_then_the_best_and_median() {
         assert!(rates.iter().filter(|&&x| x >= median).count() >= 2);
     }
 }
+
+/// An experiment's folder blocked by a file is refused before anything
+/// runs, naming the path; nothing is left behind.
+#[test]
+fn a_blocked_report_folder_is_refused_before_any_chain() {
+    let dir = tmp("blocked");
+    std::fs::write(dir.join("mutate-mix"), b"not a folder").unwrap();
+    let d = dir.to_str().unwrap();
+    let out = metro(&["run", "mutate-mix", "ergodicity", "--quick", "--out", d]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(&dir.join("mutate-mix").display().to_string()),
+        "{err}"
+    );
+    assert!(!err.contains("running"), "nothing may run: {err}");
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        left,
+        vec![std::ffi::OsString::from("mutate-mix")],
+        "{left:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// One failing experiment costs only its own report: the others are run
+/// and written, the index lists what is on disk, the summary names the
+/// failure and the exit code is non-zero. (A `sweep_vc` below the spot
+/// lamp's hemisphere passes the parameter checks and fails in measure.)
+#[test]
+fn a_failing_experiment_does_not_stop_the_others() {
+    let dir = tmp("keeps-going");
+    let d = dir.to_str().unwrap();
+    let out = metro(&[
+        "run",
+        "mutate-mix",
+        "adaptive-photon",
+        "ergodicity",
+        "--quick",
+        "--out",
+        d,
+        "--set",
+        "adaptive-photon.sweep_vc=[1e-2, 1e-3, 1e-8]",
+        "--set",
+        "adaptive-photon.theta_vc=1e-2",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("1 of 3 experiments failed") && err.contains("1e-8"),
+        "{err}"
+    );
+    for name in ["mutate-mix", "ergodicity"] {
+        assert!(
+            dir.join(name).join("results.json").exists(),
+            "{name} not written: {err}"
+        );
+    }
+    assert!(!dir.join("adaptive-photon").exists());
+    let index = std::fs::read_to_string(dir.join("README.md")).unwrap();
+    assert!(
+        index.contains("`mutate-mix`")
+            && index.contains("`ergodicity`")
+            && !index.contains("`adaptive-photon`"),
+        "{index}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

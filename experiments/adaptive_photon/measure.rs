@@ -235,7 +235,7 @@ fn scene_specs(p: &Params, hemisphere: f64) -> Result<Vec<SceneSpec>> {
         let cos_max = 1.0 - hemisphere / vc;
         if !(0.0..1.0).contains(&cos_max) {
             return Err(Error::bad(format!(
-                "sweep_vc value {vc} is below the spot lamp's V_c with a hemisphere of emission, {hemisphere:.3e}: no cone gives it"
+                "sweep_vc value {vc:e} is below the spot lamp's V_c with a hemisphere of emission, {hemisphere:.3e}: no cone gives it"
             )));
         }
         let theta_point = vc == p.theta_vc;
