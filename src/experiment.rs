@@ -190,6 +190,26 @@ pub fn entry<E: Experiment>() -> Entry {
 }
 
 fn parse<E: Experiment>(text: &str, dir: &Path) -> Result<RunOf<E>> {
+    let run = read::<E>(text, dir)?;
+    // What was read must be what `run` could have written: this
+    // experiment's, and parameters its own checks accept.
+    if run.experiment != E::NAME {
+        return Err(Error::bad(format!(
+            "{}: measurements.json holds a run of `{}`, not of this experiment",
+            E::NAME,
+            run.experiment
+        )));
+    }
+    let table = toml::Table::try_from(&run.params).map_err(|e| Error::failed(e.to_string()))?;
+    crate::params::resolve::<E::Params>(E::NAME, run.quick, &table).map_err(|e| {
+        Error::bad(format!(
+            "measurements.json: its parameters do not pass the checks: {e}"
+        ))
+    })?;
+    Ok(run)
+}
+
+fn read<E: Experiment>(text: &str, dir: &Path) -> Result<RunOf<E>> {
     crate::artefact::reading_from(dir, || serde_json::from_str(text)).map_err(|e: serde_json::Error| {
         // serde_json writes a non-finite f64 as null: say which field held it.
         let hint = if e.to_string().contains("invalid type: null") {

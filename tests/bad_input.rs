@@ -429,3 +429,39 @@ fn a_failing_experiment_does_not_stop_the_others() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `metro report` checks what it reads as `run` checks what it is given:
+/// a run of another experiment, or parameters outside their ranges, in a
+/// well-formed `measurements.json` are one-line errors, exit 2.
+#[test]
+fn report_refuses_edited_measurements() {
+    let dir = tmp("edited");
+    let d = dir.to_str().unwrap();
+    let out = metro(&["run", "mutate-mix", "--quick", "--out", d]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let path = dir.join("mutate-mix").join("measurements.json");
+    let good = std::fs::read_to_string(&path).unwrap();
+    for (edit, names) in [
+        (
+            good.replacen(
+                "\"experiment\":\"mutate-mix\"",
+                "\"experiment\":\"ergodicity\"",
+                1,
+            ),
+            vec!["ergodicity"],
+        ),
+        (
+            good.replacen("\"runs\":", "\"runs\":2,\"was\":", 1),
+            vec!["runs"],
+        ),
+    ] {
+        assert_ne!(edit, good, "the edit must change the file");
+        std::fs::write(&path, &edit).unwrap();
+        rejects(&["report", "mutate-mix", "--from", d], &names);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
