@@ -160,13 +160,13 @@ pub fn replicates_in_use() -> Vec<Replicates> {
             "light-transport",
             "replicates",
             |q| crate::light_transport::Params::defaults(q).replicates,
-            &[Mean, Difference, EfficiencyRatio, TimeSlope],
+            &[EfficiencyRatio, TimeSlope],
         ),
         row(
             "light-transport",
             "sweep_replicates",
             |q| crate::light_transport::Params::defaults(q).sweep_replicates,
-            &[RatioOfMeans, EfficiencyRatio],
+            &[Mean, Difference, RatioOfMeans, EfficiencyRatio],
         ),
         row(
             "adaptive-photon",

@@ -587,3 +587,82 @@ fn measure_throughput() {
         }
     }
 }
+
+/// Synthetic renders of a 200-pixel image: run `r` is `μ_j + s_r σ_j z_rj`
+/// with a log-normal scale `s_r` per run (σ 0.5), so, as with real renders,
+/// some runs are much noisier than others. The true MSE (over pixels, unit
+/// weights) is `E s² Σ σ_j² = e^(2·0.25) Σ σ_j²`.
+fn synthetic_runs(n: usize, sigma: f64, rng: &mut metro::rng::Rng) -> Vec<Vec<Vec<f64>>> {
+    let normal = |rng: &mut metro::rng::Rng| {
+        // Box–Muller.
+        let (a, b) = (uniform(rng).max(1e-300), uniform(rng));
+        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+    };
+    (0..n)
+        .map(|_| {
+            let s = (0.5 * normal(rng)).exp();
+            vec![
+                (0..200)
+                    .map(|j| 1.0 + (j % 7) as f64 * 0.1 + s * sigma * normal(rng))
+                    .collect(),
+            ]
+        })
+        .collect()
+}
+
+/// The efficiency interval of [`metro::light::spread`] (the delete-one
+/// jackknife of the U-statistic) covers the true ratio about 95% of the
+/// time at the light experiment's 4 runs per method; the broken twin, a
+/// jackknife over each run's share of the pairs as if the shares were
+/// independent, covers far less (its interval is about 3× too narrow).
+#[test]
+fn the_spread_interval_covers_and_the_per_run_shortcut_does_not() {
+    use metro::light::spread::efficiency_ratio_at_checkpoint;
+    let (n, trials) = (4, 400);
+    let (sa, sb) = (0.3, 0.5);
+    // Equal times, so the efficiency ratio of a over b is MSE_b / MSE_a.
+    let truth = (sb * sb) / (sa * sa);
+    let w = vec![1.0; 200];
+    let mut rng = stream(77, 0);
+    let (mut good, mut naive) = (0, 0);
+    for _ in 0..trials {
+        let a = synthetic_runs(n, sa, &mut rng);
+        let b = synthetic_runs(n, sb, &mut rng);
+        let spread = |runs: &[Vec<Vec<f64>>]| {
+            metro::light::Spread::new(runs, &w, vec![1], vec![vec![metro::curve::Seconds(1.0)]; n])
+        };
+        let (ua, ub) = (spread(&a), spread(&b));
+        let e = efficiency_ratio_at_checkpoint(&ua, 0, &ub, 0, 0.95);
+        good += (e.lo <= truth && truth <= e.hi) as usize;
+        // Each run's share of the pairs it is in: their mean is Û.
+        let shares = |u: &metro::light::Spread| -> Vec<f64> {
+            (0..n)
+                .map(|r| {
+                    (0..n)
+                        .filter(|&s| s != r)
+                        .map(|s| u.d[0][r * n + s])
+                        .sum::<f64>()
+                        / (2.0 * (n - 1) as f64)
+                })
+                .collect()
+        };
+        let x = metro::stats::interval::ratio_of_means(&shares(&ub), &shares(&ua));
+        naive += (x.lo <= truth && truth <= x.hi) as usize;
+    }
+    let (good, naive) = (good as f64 / trials as f64, naive as f64 / trials as f64);
+    eprintln!("coverage at n = {n}: U-statistic jackknife {good}, per-run shortcut {naive}");
+    assert!(
+        (0.9..=0.995).contains(&good),
+        "U-statistic jackknife covers {good}"
+    );
+    assert!(naive < 0.85, "the per-run shortcut covers {naive}");
+}
+
+/// The step constants live with the mutation: `mutation.rs` does not use
+/// `pssmlt.rs`, which uses it (no module cycle).
+#[test]
+fn the_mutation_does_not_depend_on_the_sampler() {
+    let mutation = include_str!("../src/light/mutation.rs");
+    assert!(!mutation.contains("pssmlt::"), "mutation.rs uses pssmlt.rs");
+    assert!(include_str!("../src/light/pssmlt.rs").contains("use super::mutation::"));
+}

@@ -1,25 +1,26 @@
 //! What one measurement is of: a scene at a film size and door gap (a
-//! [`Setting`]), rendered by a [`Method`]; and the setting's long reference,
-//! cached.
+//! [`Setting`]), rendered by a [`Method`] to the checkpoints of a [`Budget`].
 
 use serde::{Deserialize, Serialize};
 
 use metro::error::Result;
-use metro::light::{LightScene, Lighting, PssmltParams, render_pt};
-use metro::render::{Film, Filter};
-use metro::rng::derive_seed;
+use metro::light::LightScene;
+use metro::render::Filter;
 
 /// The pixel filter of every render (PSSMLT's default, a tent of radius 1).
 pub const FILTER: Filter = Filter::Tent { radius: 1.0 };
-/// Bump when the reference's computation changes, so old cache entries miss.
-const REFERENCE_VERSION: &str = "light-transport reference v1";
 
-/// The two scenes of slides 58–61.
+/// The scenes: Veach's set-up, its counterexample, and path tracing's
+/// home ground.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "snake_case")]
 pub enum Scene {
-    /// Lit only through the gap of a door barely open (slides 60–61).
+    /// Slides 60–61: lit only through the gap of a door barely open, the
+    /// camera seeing only the camera room.
     Door,
+    /// The same, the camera looking at the doorway: the gap and a sliver of
+    /// the lit next room in view.
+    DoorSeen,
     /// The same rooms with the light in the camera room.
     Open,
 }
@@ -28,7 +29,17 @@ impl Scene {
     pub fn name(self) -> &'static str {
         match self {
             Scene::Door => "door",
+            Scene::DoorSeen => "door_seen",
             Scene::Open => "open",
+        }
+    }
+
+    /// How the report names what the camera sees.
+    pub fn view(self) -> &'static str {
+        match self {
+            Scene::Door => "gap hidden",
+            Scene::DoorSeen => "gap visible",
+            Scene::Open => "light in the room",
         }
     }
 }
@@ -60,7 +71,7 @@ impl Setting {
         self.width * self.height
     }
 
-    /// `door 384×288, gap 0.02`.
+    /// `door 256×192, gap 0.02`.
     pub fn label(&self) -> String {
         format!(
             "{} {}×{}, gap {}",
@@ -72,36 +83,64 @@ impl Setting {
     }
 }
 
-/// How a setting is rendered.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// How a setting is rendered. PSSMLT's s1, s2 and p_large are the run's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Method {
     /// Stratified path tracing with next-event estimation.
     Pt,
-    /// Kelemen's PSSMLT with small steps up to `s2` and large steps with
-    /// probability `p_large` (the rest of its parameters are the run's).
-    Pssmlt { s2: f64, p_large: f64 },
+    /// Kelemen's PSSMLT, small and large steps.
+    Pssmlt,
+    /// PSSMLT without large steps (slide 57's ergodicity): biased, so
+    /// measured only by the regions it misses.
+    PssmltNoLarge,
 }
 
 impl Method {
-    pub fn label(&self) -> String {
+    pub fn label(self) -> &'static str {
         match self {
-            Method::Pt => "path tracing".into(),
-            Method::Pssmlt { s2, p_large } => {
-                format!("PSSMLT (s2 = 1/{}, p_large = {p_large})", fmt_inverse(*s2))
-            }
+            Method::Pt => "path tracing",
+            Method::Pssmlt => "PSSMLT",
+            Method::PssmltNoLarge => "PSSMLT, p_large = 0",
         }
     }
 
-    /// The PSSMLT parameters of this method, from the run's `base`.
-    pub fn pssmlt(&self, base: &PssmltParams) -> Option<PssmltParams> {
-        match *self {
-            Method::Pt => None,
-            Method::Pssmlt { s2, p_large } => Some(PssmltParams {
-                s2,
-                p_large,
-                ..*base
-            }),
+    /// The file-name part of its images and series.
+    pub fn key(self) -> &'static str {
+        match self {
+            Method::Pt => "pt",
+            Method::Pssmlt => "pssmlt",
+            Method::PssmltNoLarge => "pssmlt_p0",
         }
+    }
+
+    /// Unbiased for the image, so its error is its spread across runs.
+    pub fn unbiased(self) -> bool {
+        self != Method::PssmltNoLarge
+    }
+}
+
+/// The checkpoints of one progressive run of each method: path tracing's
+/// cumulative samples per pixel, and PSSMLT's mutations per pixel at the
+/// same checkpoint, `mutations_per_spp` × that (the slides' mix, 100
+/// mutations per 210 samples).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Budget {
+    pub spp: Vec<usize>,
+    pub mutations_per_spp: f64,
+}
+
+impl Budget {
+    /// PSSMLT's mutations per pixel at each checkpoint.
+    pub fn mutations_per_pixel(&self) -> Vec<f64> {
+        self.spp
+            .iter()
+            .map(|&s| s as f64 * self.mutations_per_spp)
+            .collect()
+    }
+
+    /// Index of the checkpoint at `spp` samples per pixel.
+    pub fn index_of(&self, spp: usize) -> Option<usize> {
+        self.spp.iter().position(|&s| s == spp)
     }
 }
 
@@ -113,31 +152,4 @@ pub fn fmt_inverse(s: f64) -> String {
     } else {
         metro::report::num(inv)
     }
-}
-
-/// The two halves of the setting's reference: path tracing with next-event
-/// estimation, `spp / 2` stratified samples per pixel each, seeds derived
-/// from `seed`; from the cache when the very same render was made before.
-pub fn reference_halves(scene: &LightScene, spp: usize, seed: u64) -> Result<(Film, Film)> {
-    let half = (spp / 2).max(1);
-    let key = format!(
-        "{REFERENCE_VERSION}; scene {} {:016x}; {}x{}; spp {half} twice; lighting {:?}; filter {FILTER:?}; seed {seed}",
-        scene.name,
-        scene.fingerprint(),
-        scene.width(),
-        scene.height(),
-        Lighting::NextEvent
-    );
-    metro::cache::get_or_compute("light-reference", &key, || {
-        let render = |k| {
-            render_pt(
-                scene,
-                Lighting::NextEvent,
-                half,
-                FILTER,
-                derive_seed(seed, k),
-            )
-        };
-        Ok((render(1), render(2)))
-    })
 }

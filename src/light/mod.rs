@@ -2,21 +2,26 @@
 //! with next-event estimation against Kelemen et al.'s PSSMLT, both built on
 //! one path function of u ∈ [0,1)^D.
 //!
-//! - [`scene`]: `door` (Veach's light through a door barely open, slides
-//!   60–61), `open` (the same rooms lit from inside) and `tiny` (tests);
-//!   diffuse quads, one area light, a pinhole camera.
+//! - [`scene`]: `door` (Veach's light through a door barely open, the
+//!   camera seeing only the camera room, slides 60–61), `door_seen` (the
+//!   same with the gap in view), `open` (the same rooms lit from inside)
+//!   and `tiny` (tests); diffuse quads, one area light, a pinhole camera.
 //! - [`path`]: the camera path of u (film point, then per vertex: light
 //!   sample, direction, roulette), coordinates read lazily through
 //!   [`crate::photon::tracer::Coords`].
 //! - [`pt`]: stratified path tracing of that function, progressive
 //!   checkpoints for error-against-time curves.
-//! - [`mutation`]: slide 57's small (exponential, slide 44) and large steps.
+//! - [`mutation`]: slide 57's small (exponential, slide 44) and large steps,
+//!   with their constants.
 //! - [`pssmlt`]: the state, target, recorder, bootstrap (b̂ and slide 37's
-//!   start) and the parallel chains on [`crate::engine::Chain`].
+//!   start) and the parallel chains on [`crate::engine::Chain`]; it uses
+//!   [`mutation`], never the other way round.
+//! - [`spread`]: the error of unbiased renders without a reference, from
+//!   their spread across independent runs, and efficiencies from it.
 //!
 //! Defaults: PSSMLT's in one place, [`pssmlt::PssmltParams`] (its
-//! [`Default`] is [`pssmlt::S1`] = 1/1024, [`pssmlt::S2`] = 1/64,
-//! [`pssmlt::P_LARGE`] = 0.3, [`pssmlt::BOOTSTRAP`] = 100 000 paths,
+//! [`Default`] is [`mutation::S1`] = 1/1024, [`mutation::S2`] = 1/64,
+//! [`mutation::P_LARGE`] = 0.3, [`pssmlt::BOOTSTRAP`] = 100 000 paths,
 //! [`pssmlt::CHAINS`] = 32, next-event estimation, tent filter of radius 1);
 //! the scenes' and the path's where they are defined:
 //! [`scene::DEFAULT_GAP`] = 0.02 (door width 0.4), [`path::MAX_VERTICES`] = 16,
@@ -27,6 +32,7 @@ pub mod path;
 pub mod pssmlt;
 pub mod pt;
 pub mod scene;
+pub mod spread;
 
 pub use mutation::{Kelemen, SmallStep};
 pub use path::{Lighting, MAX_DIM, MAX_VERTICES, PathValue, trace};
@@ -35,3 +41,4 @@ pub use pssmlt::{
 };
 pub use pt::{PtRun, pt_curve, render_pt};
 pub use scene::{DEFAULT_GAP, LightScene};
+pub use spread::Spread;

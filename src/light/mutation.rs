@@ -16,7 +16,14 @@ use crate::error::{Result, ensure};
 use crate::mutations::{circle_displacements, ln_mixture, on_atom, wrap01};
 use crate::rng::{Rng, uniform};
 
-use super::pssmlt::{P_LARGE, S1, S2};
+/// Kelemen's smallest small-step size `s1` (unit-cube units). The step
+/// constants live with the step, so that [`super::pssmlt`] depends on this
+/// module and not the other way round.
+pub const S1: f64 = 1.0 / 1024.0;
+/// Kelemen's largest small-step size `s2`.
+pub const S2: f64 = 1.0 / 64.0;
+/// Probability of a large step (Kelemen's and pbrt's 0.3).
+pub const P_LARGE: f64 = 0.3;
 
 /// One coordinate's small step: `u' = wrap(u ± Δ)` with
 /// `Δ = s2 · exp(−ln(s2/s1) · ξ)`, so `|Δ|` has density `1 / (Δ ln(s2/s1))`

@@ -33,15 +33,10 @@ use crate::render::{Film, Filter};
 use crate::rng::{Rng, derive_seed, stream, uniform};
 
 use super::mutation::Kelemen;
+pub use super::mutation::{P_LARGE, S1, S2};
 use super::path::{Lighting, trace};
 use super::scene::LightScene;
 
-/// Kelemen's smallest small-step size `s1` (unit-cube units).
-pub const S1: f64 = 1.0 / 1024.0;
-/// Kelemen's largest small-step size `s2`.
-pub const S2: f64 = 1.0 / 64.0;
-/// Probability of a large step (Kelemen's and pbrt's 0.3).
-pub const P_LARGE: f64 = 0.3;
 /// Bootstrap paths estimating `b` and proposing the start states (pbrt's
 /// `bootstrapsamples`).
 pub const BOOTSTRAP: usize = 100_000;
