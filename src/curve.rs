@@ -308,17 +308,7 @@ impl Runs {
     /// equal time where the slope is compatible with −1: elsewhere the
     /// ratio depends on the time at which it is read.
     pub fn off_regime(&self, name: &str) -> Option<String> {
-        let s = self.time_slope();
-        let lo = -1.0 - SLOPE_TOLERANCE;
-        let hi = -1.0 + SLOPE_TOLERANCE;
-        (s.hi < lo || s.lo > hi).then(|| {
-            format!(
-                "{name}'s ln MSE against ln t has slope {} over its last decade, not −1 ± {}: \
-                 MSE ∝ 1/t does not hold there, so its efficiency depends on the time it is read at",
-                s.show(),
-                SLOPE_TOLERANCE
-            )
-        })
+        off_regime_of(name, &self.time_slope())
     }
 
     /// Slope of ln RMS error against ln steps over the checkpoints with at
@@ -372,6 +362,21 @@ pub fn paired_efficiency_ratio_at(a: &Runs, b: &Runs, level: f64) -> Estimate {
     assert_eq!(a.len(), b.len(), "paired runs differ in number");
     interval::jackknife_at(&[a.len()], Scale::Log, level, |ix| {
         (a.ln_efficiency(ix[0]) - b.ln_efficiency(ix[0])).exp()
+    })
+}
+
+/// Why a curve whose ln MSE against ln t has time slope `s` (with its
+/// interval) has no efficiency that holds at every time, if it has none:
+/// the slope lies wholly outside −1 ± [`SLOPE_TOLERANCE`].
+pub fn off_regime_of(name: &str, s: &Estimate) -> Option<String> {
+    let (lo, hi) = (-1.0 - SLOPE_TOLERANCE, -1.0 + SLOPE_TOLERANCE);
+    (s.hi < lo || s.lo > hi).then(|| {
+        format!(
+            "{name}'s ln MSE against ln t has slope {} over its last decade, not −1 ± {}: \
+             MSE ∝ 1/t does not hold there, so its efficiency depends on the time it is read at",
+            s.show(),
+            SLOPE_TOLERANCE
+        )
     })
 }
 

@@ -698,7 +698,9 @@ pub struct ErrorMap {
 }
 
 const MAP_TITLE: u32 = 30;
-const MAP_BAR: u32 = 150;
+/// Width of the colour bar's column to the right of an [`ErrorMap`] (the
+/// PNG is this much wider than the map at its scale).
+pub const ERROR_MAP_BAR: u32 = 150;
 
 impl ErrorMap {
     /// Write `dir/stem.png`; returns its file name.
@@ -708,7 +710,11 @@ impl ErrorMap {
             self.height as u32 * self.scale,
         );
         let name = format!("{stem}.png");
-        save_png(&dir.join(&name), (w + MAP_BAR, h + MAP_TITLE + 24), self)?;
+        save_png(
+            &dir.join(&name),
+            (w + ERROR_MAP_BAR, h + MAP_TITLE + 24),
+            self,
+        )?;
         Ok(name)
     }
 }

@@ -114,7 +114,12 @@ fn quick_run_writes_the_report_and_a_second_run_gives_the_same_measurements() {
             let png = dir.join(format!("{prefix}_{what}_error.png"));
             let (w, h) = png_size(&png);
             let film = if prefix == "door" { width } else { map_width };
-            assert!(w == film && h > film * 3 / 4, "{}: {w}×{h}", png.display());
+            let bar = metro::plot::ERROR_MAP_BAR;
+            assert!(
+                w == film + bar && h > film * 3 / 4,
+                "{}: {w}×{h}",
+                png.display()
+            );
             assert!(readme.contains(&format!("{prefix}_{what}_error.png")));
         }
     }

@@ -6,7 +6,7 @@ use metro::curve::{efficiency_ratio, vs_time};
 use metro::error::{Error, Result};
 use metro::experiment::RunOf;
 use metro::photon::metric::{BRIGHT_EXCLUDED, GLOBAL, PER_POINT, SCALE_FITTED};
-use metro::plot::{Corner, ErrorMap, Line, LineChart};
+use metro::plot::{Corner, ERROR_MAP_BAR, ErrorMap, Line, LineChart};
 use metro::render::{Film, Filter};
 use metro::report::{Report, num};
 use metro::stats::interval::{self, Estimate};
@@ -724,7 +724,7 @@ fn scene_images(report: &mut Report, s: &SceneRuns, p: &Params, keys: &[&str]) -
             ),
         ));
     }
-    report.images_side_by_side(&out, width + 150);
+    report.images_side_by_side(&out, width + ERROR_MAP_BAR as usize);
     report.text(&format!(
         "Top: the reference and run 0 of each method at its end, at the reference's exposure. Below: each \
          point's relative RMSE over the {} runs (the expected error at the end, not one run's noise; the \

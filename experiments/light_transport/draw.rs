@@ -4,7 +4,9 @@ use metro::curve::{CurvePoint, Seconds, vs_time};
 use metro::error::{Error, Result};
 use metro::experiment::RunOf;
 use metro::light::Spread;
-use metro::plot::{Corner, ErrorMap, Line, LineChart, RatioMap, format_number as short};
+use metro::plot::{
+    Corner, ERROR_MAP_BAR, ErrorMap, Line, LineChart, RatioMap, format_number as short,
+};
 use metro::render::Film;
 use metro::report::{Report, num, pm};
 use metro::stats::Estimate;
@@ -255,7 +257,7 @@ fn images_and_maps(
         num(scale)
     ));
     report.images_side_by_side(&row, setting.width);
-    report.images_side_by_side(&maps, setting.width);
+    report.images_side_by_side(&maps, setting.width + ERROR_MAP_BAR as usize);
     if !rows.is_empty() {
         report.table(
             &[

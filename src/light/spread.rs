@@ -34,7 +34,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::curve::{SLOPE_TOLERANCE, Seconds, slope};
+use crate::curve::{Seconds, slope};
 use crate::stats::Estimate;
 use crate::stats::interval::{self, Scale, jackknife_at};
 
@@ -166,16 +166,7 @@ impl Spread {
     /// Why this spread's efficiency is no constant over its last decade, if
     /// it is not (as [`crate::curve::Runs::off_regime`]).
     pub fn off_regime(&self, name: &str) -> Option<String> {
-        let s = self.time_slope_at(interval::LEVEL);
-        let (lo, hi) = (-1.0 - SLOPE_TOLERANCE, -1.0 + SLOPE_TOLERANCE);
-        (s.hi < lo || s.lo > hi).then(|| {
-            format!(
-                "{name}'s ln MSE against ln t has slope {} over its last decade, not −1 ± {}: \
-                 MSE ∝ 1/t does not hold there, so its efficiency depends on the time it is read at",
-                s.show(),
-                SLOPE_TOLERANCE
-            )
-        })
+        crate::curve::off_regime_of(name, &self.time_slope_at(interval::LEVEL))
     }
 }
 
