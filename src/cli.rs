@@ -409,8 +409,9 @@ fn run(args: RunArgs, all: &[Entry]) -> Result<()> {
 
 /// The output folder, checked before any chain runs: it can be created and
 /// written to (a probe file), and no experiment's folder in it is blocked
-/// by a file; what interrupted runs left there is tidied. Each failure is
-/// the user's path, so bad input, naming it.
+/// by a file (what interrupted runs left there is tidied as each report is
+/// replaced, by `runner::clean_stale`). Each failure is the user's path, so
+/// bad input, naming it.
 fn check_out(out: &std::path::Path, names: &[&str]) -> Result<()> {
     let at = out.display();
     std::fs::create_dir_all(out)
@@ -432,11 +433,6 @@ fn check_out(out: &std::path::Path, names: &[&str]) -> Result<()> {
                 path.display()
             )));
         }
-        crate::runner::clean_stale(out, name).map_err(|e| {
-            Error::bad(format!(
-                "--out {at}: cannot tidy what an earlier run left: {e}"
-            ))
-        })?;
     }
     Ok(())
 }

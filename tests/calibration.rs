@@ -163,8 +163,9 @@ fn beyond_their_domains_intervals_cover_less() {
     );
 }
 
-/// The claim rules, their truth on the threshold, at the replicate counts
-/// of `light-transport` (6) and `adaptive-photon` (16): false holds and
+/// The claim rules, their truth on the threshold, at 6 and 16 replicates
+/// (16: `adaptive-photon`; the `calibration` report covers every count in
+/// use, light-transport's 4 among them): false holds and
 /// false fails at most 5% (nominal 2.5%; the default run measures 0–3.5%);
 /// the uncorrected "some one of 7" rule, 15.8–18.6% false holds.
 #[test]

@@ -301,13 +301,13 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
         let (u, a) = (s.get(UNIFORM), s.get(ADAPTIVE));
         let secs = |x: &MethodRuns| metro::stats::median(&x.final_seconds());
         let (tu, ta) = (secs(u), secs(a));
-        let up = u.stats[0].uniform_samples;
+        let up = u.stats[0].counts.uniform_samples;
         let it = a.stats[0].chain.last().map_or(0, |c| c.iterations);
         let vis = |x: &MethodRuns| {
             metro::stats::mean(
                 &x.stats
                     .iter()
-                    .map(|r| r.uniform_visible as f64)
+                    .map(|r| r.counts.uniform_visible as f64)
                     .collect::<Vec<_>>(),
             )
         };
@@ -320,7 +320,7 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
             &finals
                 .iter()
                 .zip(&u.stats)
-                .map(|(e, st)| e * e * st.uniform_visible as f64)
+                .map(|(e, st)| e * e * st.counts.uniform_visible as f64)
                 .collect::<Vec<_>>(),
         );
         let c_u = tu / up as f64;
@@ -564,7 +564,7 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
             .stats
             .iter()
             .enumerate()
-            .map(|(i, s)| (i as f64, s.share_light0))
+            .map(|(i, s)| (i as f64, s.counts.share_light0))
             .collect()
     };
     let f_share = LineChart::new(
@@ -678,20 +678,10 @@ fn scene_images(report: &mut Report, s: &SceneRuns, p: &Params, keys: &[&str]) -
     report.images_side_by_side(&images, width);
     // Per-point relative RMSE over runs, the reference's own error out.
     let rmse = |mr: &MethodRuns| -> Vec<f64> {
-        mr.point_errors
-            .as_ref()
+        s.point_mse(mr)
             .expect("a mapped method")
-            .rgb
             .iter()
-            .zip(&s.floor_map.rgb)
-            .map(|(e, f)| {
-                let (e, f) = (f64::from(e[0]), f64::from(f[0]));
-                if e > 0.0 {
-                    (e - f).max(e / 100.0).sqrt()
-                } else {
-                    0.0
-                }
-            })
+            .map(|e| e.sqrt())
             .collect()
     };
     let maps: Vec<(&MethodRuns, Vec<f64>)> =
@@ -783,7 +773,7 @@ fn method_table(report: &mut Report, s: &SceneRuns) {
             num(metro::stats::mean(
                 &mr.stats
                     .iter()
-                    .map(RunStats::fraction_contributing)
+                    .map(|s| s.counts.fraction_contributing())
                     .collect::<Vec<_>>(),
             )),
             if mr.ess.is_empty() {

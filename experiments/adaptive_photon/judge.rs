@@ -100,20 +100,14 @@ pub fn point_speedups(s: &SceneRuns, key: &str) -> (f64, f64, f64) {
     let (u, a) = (s.get(UNIFORM), s.get(key));
     let t = |m: &MethodRuns| metro::stats::mean(&m.final_seconds());
     let (tu, ta) = (t(u), t(a));
-    let (Some(um), Some(am)) = (&u.point_errors, &a.point_errors) else {
+    let (Some(um), Some(am)) = (s.point_mse(u), s.point_mse(a)) else {
         return (f64::NAN, f64::NAN, f64::NAN);
     };
-    let less = |e: f64, f: f64| (e - f).max(e / 100.0);
     let ratios: Vec<f64> = um
-        .rgb
         .iter()
-        .zip(&am.rgb)
-        .zip(&s.floor_map.rgb)
-        .filter(|((eu, ea), _)| eu[0] > 0.0 && ea[0] > 0.0)
-        .map(|((eu, ea), f)| {
-            let f = f64::from(f[0]);
-            less(f64::from(eu[0]), f) * tu / (less(f64::from(ea[0]), f) * ta)
-        })
+        .zip(&am)
+        .filter(|(eu, ea)| **eu > 0.0 && **ea > 0.0)
+        .map(|(eu, ea)| eu * tu / (ea * ta))
         .collect();
     let q = |x| metro::stats::rank::quantile(&ratios, x);
     (q(0.25), q(0.5), q(0.75))
@@ -229,12 +223,6 @@ fn floor_ratio(s: &SceneRuns) -> (Estimate, String) {
             e.show()
         ),
     )
-}
-
-/// Standard deviation of `v` over the runs `ix`.
-fn sd_of(v: &[f64], ix: &[usize]) -> f64 {
-    let x: Vec<f64> = ix.iter().map(|&i| v[i]).collect();
-    metro::stats::variance(&x).sqrt()
 }
 
 pub fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
@@ -569,7 +557,7 @@ pub fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
     let fc = |o: &MethodRuns| {
         o.stats
             .iter()
-            .map(RunStats::fraction_contributing)
+            .map(|s| s.counts.fraction_contributing())
             .collect::<Vec<_>>()
     };
     let frac = ratio_of_means(&fc(s.get(ADAPTIVE)), &fc(s.get(UNIFORM)));
@@ -602,7 +590,12 @@ pub fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
     // it, so batches inside one run cannot show this).
     let two = &m.two_slits;
     let share = two.reference.share_light0;
-    let shares = |o: &MethodRuns| o.stats.iter().map(|s| s.share_light0).collect::<Vec<_>>();
+    let shares = |o: &MethodRuns| {
+        o.stats
+            .iter()
+            .map(|s| s.counts.share_light0)
+            .collect::<Vec<_>>()
+    };
     let (re, nore) = (shares(two.get(ADAPTIVE)), shares(two.get(NO_RE)));
     let sd_ratio = |level: f64| interval::sd_ratio_at(&nore, &re, level);
     let dev_re: Vec<f64> = re.iter().map(|x| x - share).collect();
@@ -616,12 +609,12 @@ pub fn judge(run: &RunOf<AdaptivePhoton>) -> Vec<Claim> {
         },
         format!(
             "SD of the share over runs: without {}, with {} (ratio {}, `interval::sd_ratio`); share with replica exchange − reference ({}) {}; light switches per run without: {}",
-            num(sd_of(&nore, &(0..nore.len()).collect::<Vec<_>>())),
-            num(sd_of(&re, &(0..re.len()).collect::<Vec<_>>())),
+            num(metro::stats::variance(&nore).sqrt()),
+            num(metro::stats::variance(&re).sqrt()),
             sd_ratio(interval::LEVEL).show(),
             num(share),
             interval::mean(&dev_re).show(),
-            two.get(NO_RE).stats.iter().map(|s| s.light_switches.to_string()).collect::<Vec<_>>().join(", ")
+            two.get(NO_RE).stats.iter().map(|s| s.counts.light_switches.to_string()).collect::<Vec<_>>().join(", ")
         ),
     ));
 

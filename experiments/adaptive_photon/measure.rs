@@ -428,13 +428,7 @@ pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         }
         Ok(Out::Timed(Box::new(JobOut {
             stats: RunStats {
-                uniform_samples: o.uniform_samples,
-                uniform_visible: o.uniform_visible,
-                paths_traced: o.paths_traced,
-                visible_traced: o.visible_traced,
-                recorded: o.recorded,
-                share_light0: o.share_light0,
-                light_switches: o.light_switches,
+                counts: o.counts,
                 regions: photon::region_means(&o.final_estimate, &s.regions),
                 chain: o.chain,
             },
@@ -513,14 +507,6 @@ pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
                 ess,
             });
         }
-        let floor: Vec<f64> = {
-            let mut f = vec![0.0; s.metrics.r.len()];
-            for &j in &s.metrics.lit {
-                let j = j as usize;
-                f[j] = s.metrics.var[j] / s.metrics.r[j].powi(2);
-            }
-            f
-        };
         done.push(SceneRuns {
             name: s.spec.scene.name.clone(),
             tag: tag.clone(),
@@ -538,7 +524,7 @@ pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
             ),
             floor_map: Image::from_film(
                 format!("{tag}_floor"),
-                &photon::point_map(&s.grid, &floor),
+                &photon::point_map(&s.grid, &s.metrics.point_floor()),
             ),
             methods,
             shown,

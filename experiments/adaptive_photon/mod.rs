@@ -37,7 +37,7 @@ use metro::artefact::Image;
 use metro::curve::{Runs, Seconds};
 use metro::experiment::{Ctx, Experiment, RunOf};
 use metro::params::{any, in_range, left_open, list, open, positive};
-use metro::photon::{self, ChainPoint, Sampler, metric};
+use metro::photon::{self, ChainPoint, RunCounts, Sampler, metric};
 use metro::report::Report;
 use metro::stats::interval::{self, Estimate};
 use metro::verdict::Claim;
@@ -140,26 +140,12 @@ pub fn fixed_key(theta: f64) -> String {
 /// What one run measured, besides its error curves.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunStats {
-    /// The uniform samples behind the run's V_c (uniform tracing: its
-    /// paths; a chain: its replica's, start search excluded).
-    pub uniform_samples: u64,
-    pub uniform_visible: u64,
-    pub paths_traced: u64,
-    pub visible_traced: u64,
-    pub recorded: u64,
-    /// Share of iterations (chain) or visible paths (uniform) on light 0.
-    pub share_light0: f64,
-    pub light_switches: u64,
+    #[serde(flatten)]
+    pub counts: RunCounts,
     /// Mean luminance of each surface region of the final estimate.
     pub regions: Vec<f64>,
     /// θ and acceptance at every checkpoint (chains).
     pub chain: Vec<ChainPoint>,
-}
-
-impl RunStats {
-    pub fn fraction_contributing(&self) -> f64 {
-        self.visible_traced as f64 / self.paths_traced.max(1) as f64
-    }
 }
 
 /// The per-point batch-means ESS of one untimed re-run (`src/photon/batches.rs`).
@@ -315,8 +301,8 @@ impl SceneRuns {
                 continue;
             }
             for s in &m.stats {
-                k += s.uniform_visible;
-                n += s.uniform_samples;
+                k += s.counts.uniform_visible;
+                n += s.counts.uniform_samples;
             }
         }
         interval::proportion(k, n)
@@ -326,6 +312,23 @@ impl SceneRuns {
         let m = self.get(key);
         let r = if known { m.known(k) } else { m.of(k) };
         r.less_reference(self.reference.floor[k])
+    }
+    /// Each pixel's squared relative error at the end (mean over runs) of a
+    /// mapped method, the reference's own taken out as
+    /// [`metro::curve::less_reference`] does (never below a hundredth of
+    /// it); 0 where there is no lit point.
+    pub fn point_mse(&self, m: &MethodRuns) -> Option<Vec<f64>> {
+        let map = m.point_errors.as_ref()?;
+        Some(
+            map.rgb
+                .iter()
+                .zip(&self.floor_map.rgb)
+                .map(|(e, f)| {
+                    let (e, f) = (f64::from(e[0]), f64::from(f[0]));
+                    if e > 0.0 { (e - f).max(e / 100.0) } else { 0.0 }
+                })
+                .collect(),
+        )
     }
     pub fn label(&self) -> String {
         match (self.vc_target, self.side) {

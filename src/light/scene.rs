@@ -203,16 +203,7 @@ impl LightScene {
                 width,
                 height,
             ),
-            // Slightly off the room's axis of symmetry, so that no pixel
-            // centre lands exactly on a corner edge of the room.
-            Setup::GapSeen | Setup::LightInside => Camera::look_at(
-                Vec3::new(0.5, 0.47, -1.2),
-                Vec3::new(0.5, 0.5, 0.5),
-                Vec3::new(0.0, 1.0, 0.0),
-                45.0,
-                width,
-                height,
-            ),
+            Setup::GapSeen | Setup::LightInside => Camera::room(width, height),
         };
         let light = match at {
             // Behind the camera's view of the ceiling (it sees z ≳ 0).

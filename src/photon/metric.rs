@@ -128,16 +128,22 @@ impl PointMetrics {
     pub fn reference_floor(&self) -> Errors {
         let n = self.r.len().max(1) as f64;
         let global = self.var.iter().sum::<f64>() / n / self.mean_all.powi(2);
-        let rel = self
-            .lit
-            .iter()
-            .map(|&j| self.var[j as usize] / self.r[j as usize].powi(2))
-            .sum::<f64>()
-            / self.lit.len().max(1) as f64;
+        let rel = self.point_floor().iter().sum::<f64>() / self.lit.len().max(1) as f64;
         let dim = self.dim.iter().map(|&j| self.var[j as usize]).sum::<f64>()
             / self.dim.len().max(1) as f64
             / self.mean_dim.powi(2);
         [global, rel, dim, rel]
+    }
+
+    /// The squared relative error the reference's own noise adds at each
+    /// point, Var(R_j)/R_j² (0 off the lit set).
+    pub fn point_floor(&self) -> Vec<f64> {
+        let mut out = vec![0.0; self.r.len()];
+        for &j in &self.lit {
+            let j = j as usize;
+            out[j] = self.var[j] / self.r[j].powi(2);
+        }
+        out
     }
 
     /// Each point's squared relative error ((Y_j − R_j)/R_j)², 0 off the lit set.

@@ -35,7 +35,7 @@ pub use mcmc::{
 pub use metric::PointMetrics;
 pub use portal::Aimed;
 pub use scene::{Emission, Opening, PhotonScene};
-pub use study::{ChainPoint, Method, RunOutcome, Study};
+pub use study::{ChainPoint, Method, RunCounts, RunOutcome, Study};
 pub use tracer::{Coords, Fresh, Lazy, MAX_BOUNCES, MAX_DIM, PathInfo, propagate, trace};
 
 use serde::{Deserialize, Serialize};
@@ -67,19 +67,6 @@ pub fn region_means(values: &[Vec3], regions: &[Region]) -> Vec<f64> {
                 / r.points.len().max(1) as f64
         })
         .collect()
-}
-
-/// Relative RMSE of the luminance at the measurement points:
-/// sqrt(mean_j (Y_j − Yref_j)²) / mean_j Yref_j.
-pub fn relative_rmse(estimate: &[Vec3], reference: &[Vec3]) -> f64 {
-    assert_eq!(estimate.len(), reference.len(), "point counts differ");
-    let mse = estimate
-        .iter()
-        .zip(reference)
-        .map(|(&a, &b)| (lum(a) - lum(b)).powi(2))
-        .sum::<f64>()
-        / reference.len().max(1) as f64;
-    mse.sqrt() / mean_luminance(reference)
 }
 
 /// How a reference was traced.
@@ -129,16 +116,6 @@ impl Reference {
             Sampler::Uniform => interval::proportion(self.visible, self.paths),
             Sampler::Aimed => interval::normal(self.vc_estimate, self.vc_se, self.paths as usize),
         }
-    }
-    /// The relative RMSE the reference itself is expected to have, and so
-    /// adds to every measured error: sqrt(mean_j Var(Y_j)) / mean_j Y_j.
-    pub fn noise_relative_rmse(&self) -> f64 {
-        let var = self.variance.iter().sum::<f64>() / self.variance.len().max(1) as f64;
-        var.sqrt() / mean_luminance(&self.values())
-    }
-    /// [`Reference::noise_relative_rmse`] with its [`batch_noise_interval`].
-    pub fn noise_relative_rmse_interval(&self) -> Estimate {
-        batch_noise_interval(self.noise_relative_rmse(), self.batches)
     }
 }
 
@@ -325,18 +302,6 @@ pub fn point_map(grid: &MeasurementGrid, values: &[f64]) -> Film {
     for (px, hit) in grid.pixels.iter().enumerate() {
         if let PixelHit::Point(j) = *hit {
             film.set(px % grid.width, px / grid.width, [values[j]; 3]);
-        }
-    }
-    film
-}
-
-/// |Y − Yref| per measurement point as an image (lights and void: 0).
-pub fn error_film(grid: &MeasurementGrid, values: &[Vec3], reference: &[Vec3]) -> Film {
-    let mut film = Film::new(grid.width, grid.height, Filter::Box);
-    for (px, hit) in grid.pixels.iter().enumerate() {
-        if let PixelHit::Point(j) = *hit {
-            let e = (lum(values[j]) - lum(reference[j])).abs();
-            film.set(px % grid.width, px / grid.width, [e; 3]);
         }
     }
     film

@@ -198,17 +198,10 @@ impl PhotonScene {
     fn empty(name: &str, width: usize, height: usize) -> PhotonScene {
         PhotonScene {
             name: name.to_string(),
-            camera: Camera::look_at(
-                // Slightly off the room's axis of symmetry, so that no pixel
-                // centre lands exactly on a corner edge of the room (where the
-                // hit could go to the chamber's coplanar wall behind it).
-                Vec3::new(0.5, 0.47, -1.2),
-                Vec3::new(0.5, 0.5, 0.5),
-                Vec3::new(0.0, 1.0, 0.0),
-                45.0,
-                width,
-                height,
-            ),
+            // Off the room's axis (Camera::room), so that no pixel centre
+            // lands on a corner edge, where the hit could go to a chamber's
+            // coplanar wall behind it.
+            camera: Camera::room(width, height),
             quads: Vec::new(),
             surfaces: Vec::new(),
             groups: Vec::new(),
@@ -348,13 +341,6 @@ impl PhotonScene {
     /// direction to its hole, so the beam lands on the same floor spot.
     fn spot_axis() -> Vec3 {
         Vec3::new(0.3, -0.5, 0.0).normalized()
-    }
-
-    /// The solid angle the `spot` hole subtends from the lamp's centre.
-    pub fn spot_hole_solid_angle() -> f64 {
-        let (_, hole) = PhotonScene::spot_hole();
-        let cos_h = hole.normal().dot(PhotonScene::spot_axis()).abs();
-        hole.area() * cos_h / (SPOT_DISTANCE * SPOT_DISTANCE)
     }
 
     /// The `spot` family member with emission cone cos θ ≥ `cos_max`: the

@@ -58,11 +58,23 @@ pub struct RunOutcome {
     /// The estimate at every checkpoint (only when asked for).
     pub estimates: Vec<Vec<Vec3>>,
     pub chain: Vec<ChainPoint>,
+    pub counts: RunCounts,
+    /// Per-point batch-means ESS over the run ([`super::batches`]); a
+    /// chain's is computed at [`Study::known_vc`] when given, so that it does
+    /// not track the luck of its own V̂_c.
+    pub ess: Option<PointEss>,
+    pub final_estimate: Vec<Vec3>,
+}
+
+/// What a run traced: the counts behind its V_c, its waste and its lights.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunCounts {
     /// The uniform samples behind the V_c estimate (uniform tracing: its
     /// paths; a chain: its replica's, the start search excluded) and how
     /// many were visible.
     pub uniform_samples: u64,
     pub uniform_visible: u64,
+    /// Paths traced (a chain's start search included) and how many were visible.
     pub paths_traced: u64,
     pub visible_traced: u64,
     /// Photons that reached a measurement point and were recorded.
@@ -71,23 +83,12 @@ pub struct RunOutcome {
     pub share_light0: f64,
     /// Times the chain's current path changed light.
     pub light_switches: u64,
-    /// Per-point batch-means ESS over the run ([`super::batches`]); a
-    /// chain's is computed at [`Study::known_vc`] when given, so that it does
-    /// not track the luck of its own V̂_c.
-    pub ess: Option<PointEss>,
-    pub final_estimate: Vec<Vec3>,
 }
 
-impl RunOutcome {
-    /// V_c = visible / all of the run's uniform samples.
-    pub fn vc(&self) -> f64 {
-        self.uniform_visible as f64 / self.uniform_samples.max(1) as f64
-    }
+impl RunCounts {
+    /// The share of traced paths that reached a measurement point.
     pub fn fraction_contributing(&self) -> f64 {
         self.visible_traced as f64 / self.paths_traced.max(1) as f64
-    }
-    pub fn paths_per_recorded_photon(&self) -> f64 {
-        self.paths_traced as f64 / self.recorded.max(1) as f64
     }
 }
 
@@ -164,13 +165,15 @@ impl Study<'_> {
                     point_errors: metrics.point_errors(&final_estimate),
                     estimates,
                     chain: Vec::new(),
-                    uniform_samples: u.paths,
-                    uniform_visible: u.visible,
-                    paths_traced: u.paths,
-                    visible_traced: u.visible,
-                    recorded: u.recorded,
-                    share_light0: u.visible_light0 as f64 / u.visible.max(1) as f64,
-                    light_switches: 0,
+                    counts: RunCounts {
+                        uniform_samples: u.paths,
+                        uniform_visible: u.visible,
+                        paths_traced: u.paths,
+                        visible_traced: u.visible,
+                        recorded: u.recorded,
+                        share_light0: u.visible_light0 as f64 / u.visible.max(1) as f64,
+                        light_switches: 0,
+                    },
                     ess: u.ess(),
                     final_estimate,
                 })
@@ -235,13 +238,15 @@ impl Study<'_> {
                     point_errors: metrics.point_errors(&final_estimate),
                     estimates,
                     chain,
-                    uniform_samples: c.uniform_samples,
-                    uniform_visible: c.uniform_visible,
-                    paths_traced: c.paths_traced(),
-                    visible_traced: c.visible_traced(),
-                    recorded: c.recorded,
-                    share_light0: c.on_light0 as f64 / c.iterations.max(1) as f64,
-                    light_switches: c.light_switches,
+                    counts: RunCounts {
+                        uniform_samples: c.uniform_samples,
+                        uniform_visible: c.uniform_visible,
+                        paths_traced: c.paths_traced(),
+                        visible_traced: c.visible_traced(),
+                        recorded: c.recorded,
+                        share_light0: c.on_light0 as f64 / c.iterations.max(1) as f64,
+                        light_switches: c.light_switches,
+                    },
                     ess,
                     final_estimate,
                 })

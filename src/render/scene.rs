@@ -65,6 +65,21 @@ pub struct Camera {
 }
 
 impl Camera {
+    /// The view into the unit room `[0,1]³` (open towards −z) that the
+    /// photon and light-transport scenes share: from `z = −1.2`, slightly
+    /// off the room's axis of symmetry so that no pixel centre lands
+    /// exactly on a corner edge, 45° vertical field of view.
+    pub fn room(width: usize, height: usize) -> Camera {
+        Camera::look_at(
+            Vec3::new(0.5, 0.47, -1.2),
+            Vec3::new(0.5, 0.5, 0.5),
+            Vec3::new(0.0, 1.0, 0.0),
+            45.0,
+            width,
+            height,
+        )
+    }
+
     /// Camera at `eye` looking at `target`, `up` roughly up, vertical field of
     /// view `vfov_deg` degrees; square pixels (aspect = width / height).
     pub fn look_at(
