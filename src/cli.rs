@@ -81,6 +81,10 @@ struct RunArgs {
     /// Check every parameter and print the resolved ones as TOML; run nothing.
     #[arg(long)]
     dry_run: bool,
+    /// PNG figures at this many device pixels per figure pixel (1–4; the same
+    /// layout, sharper, for slides).
+    #[arg(long, default_value_t = 1)]
+    scale: u32,
 }
 
 #[derive(Args, Debug)]
@@ -94,6 +98,16 @@ struct ReportArgs {
     /// Output folder (default: the folder they were read from).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// PNG figures at this many device pixels per figure pixel (1–4; the same
+    /// layout, sharper, for slides).
+    #[arg(long, default_value_t = 1)]
+    scale: u32,
+    /// Change how the figures are drawn, not what was measured: `exposure=F`
+    /// (every image's exposure × F), `error_range=F` (every error map's
+    /// saturation value × F). The page says what was changed. Histogram bins
+    /// are part of the measurement: changing them needs `metro run`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
 }
 
 #[derive(Args, Debug)]
@@ -282,8 +296,32 @@ fn find<'a>(
     })
 }
 
+/// Draw every figure of this process with `--scale` and the `--set` keys of
+/// [`crate::plot::Look`], each checked like an experiment's parameter.
+fn set_look(scale: u32, sets: &[String]) -> Result<()> {
+    let mut table = toml::Table::new();
+    for s in sets {
+        merge(&mut table, &parse_set(s)?);
+    }
+    use crate::params::ParamSet;
+    let keys: Vec<&str> = crate::plot::Look::fields().iter().map(|f| f.name).collect();
+    if let Some(k) = table.keys().find(|k| !keys.contains(&k.as_str())) {
+        return Err(Error::bad(format!(
+            "--set {k}: not a drawing parameter (those are {}); what was measured changes only with `metro run`",
+            keys.join(", ")
+        )));
+    }
+    if scale != 1 {
+        table.insert("scale".into(), toml::Value::Integer(scale.into()));
+    }
+    let look = crate::params::resolve::<crate::plot::Look>("figures", false, &table)?;
+    crate::plot::set_look(look);
+    Ok(())
+}
+
 fn run(args: RunArgs, all: &[Entry]) -> Result<()> {
     thread_count(args.threads)?;
+    set_look(args.scale, &[])?;
     let names: Vec<&str> = all.iter().map(|e| e.name).collect();
     let selected: Vec<&crate::experiment::Entry> = if args.names.iter().any(|n| n == "all") {
         if args.names.len() > 1 {
@@ -506,6 +544,7 @@ fn grade(args: GradeArgs, all: &[Assignment]) -> Result<()> {
 }
 
 fn report(args: ReportArgs, all: &[Entry]) -> Result<()> {
+    set_look(args.scale, &args.sets)?;
     let names: Vec<&str> = all.iter().map(|e| e.name).collect();
     let selected: Vec<&Entry> = if args.names.iter().any(|n| n == "all") {
         if args.names.len() > 1 {

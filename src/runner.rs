@@ -167,6 +167,9 @@ pub fn render<E: Experiment>(run: &RunOf<E>, dir: &Path) -> Result<Rendered> {
              hold. The committed full reports in `reports/` are the verdicts.",
         );
     }
+    if let Some(note) = crate::plot::look().note() {
+        meta.push_str(&format!("\n\n> **Re-drawn.** {note}"));
+    }
     for o in &outside {
         meta.push_str(&format!("\n>\n> - Outside the claim's regime: {o}"));
     }

@@ -340,18 +340,17 @@ impl Film {
     }
 
     /// Write the tone-mapped image as PNG (`exposure` multiplies radiance
-    /// before clamping to [0, 1] and sRGB encoding).
+    /// before clamping to [0, 1] and sRGB encoding), as the figures' look
+    /// draws it ([`crate::plot::Look`]: its exposure factor and scale).
     pub fn save_png(&self, path: impl AsRef<Path>, exposure: f64) -> ImageResult<()> {
-        self.to_rgb8(exposure)
-            .save_with_format(path, image::ImageFormat::Png)
+        self.save_png_scaled(path, exposure, 1)
     }
 
     /// Write the luminance as a false-colour PNG: `Y / max` clamped to [0, 1]
     /// through an inferno-like colour map (black → purple → red → orange →
     /// pale yellow). Meant for [`Film::error_map`].
     pub fn save_png_false_colour(&self, path: impl AsRef<Path>, max: f64) -> ImageResult<()> {
-        self.to_false_colour(max)
-            .save_with_format(path, image::ImageFormat::Png)
+        self.save_png_false_colour_scaled(path, max, 1)
     }
 
     /// [`Film::save_png`] enlarged `scale`× with nearest-neighbour pixels,
@@ -362,7 +361,9 @@ impl Film {
         exposure: f64,
         scale: u32,
     ) -> ImageResult<()> {
-        upscale(&self.to_rgb8(exposure), scale).save_with_format(path, image::ImageFormat::Png)
+        let look = crate::plot::look();
+        upscale(&self.to_rgb8(exposure * look.exposure), scale * look.scale)
+            .save_with_format(path, image::ImageFormat::Png)
     }
 
     /// [`Film::save_png_false_colour`] enlarged `scale`× (nearest neighbour).
@@ -372,7 +373,12 @@ impl Film {
         max: f64,
         scale: u32,
     ) -> ImageResult<()> {
-        upscale(&self.to_false_colour(max), scale).save_with_format(path, image::ImageFormat::Png)
+        let look = crate::plot::look();
+        upscale(
+            &self.to_false_colour(max * look.error_range),
+            scale * look.scale,
+        )
+        .save_with_format(path, image::ImageFormat::Png)
     }
 
     /// The false-colour image of [`Film::save_png_false_colour`].

@@ -11,6 +11,12 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::curve::CurvePoint;
 use crate::error::{Error, Result};
 
+mod canvas;
+mod look;
+use canvas::Canvas;
+pub use canvas::text_width;
+pub use look::{Look, error_range, look, set_look};
+
 const FONT: &str = "sans-serif";
 
 fn register_font() {
@@ -233,7 +239,7 @@ impl Figure for PairFigure<'_> {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), String> {
         let root = root
-            .titled(self.title, (FONT, 22).into_font().style(FontStyle::Bold))
+            .titled(self.title, title_font(self.title, 22, true, root)?)
             .map_err(err)?;
         let (left, right) = root.split_horizontally(700);
         let ymax = self
@@ -296,7 +302,7 @@ impl Figure for HistFigure<'_> {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), String> {
         let root = root
-            .titled(self.title, (FONT, 24).into_font().style(FontStyle::Bold))
+            .titled(self.title, title_font(self.title, 24, true, root)?)
             .map_err(err)?;
         let areas = root.split_evenly((self.rows, self.cols));
         let ymax = self
@@ -310,6 +316,35 @@ impl Figure for HistFigure<'_> {
         }
         Ok(())
     }
+}
+
+/// The smallest title size a figure may shrink its title to.
+pub const MIN_TITLE: u32 = 11;
+
+/// The font of a title: `size` px, or the largest size down to
+/// [`MIN_TITLE`] at which `text` fits inside `area` with a margin each
+/// side. A title that does not fit even then is a defect of the figure,
+/// reported, never cut at the canvas's edges.
+fn title_font<DB: DrawingBackend>(
+    text: &str,
+    size: u32,
+    bold: bool,
+    area: &DrawingArea<DB, Shift>,
+) -> std::result::Result<FontDesc<'static>, String> {
+    let room = area.dim_in_pixel().0 as f64 - 16.0;
+    let fits = |s: u32| canvas::text_width(text, s as f64, bold) <= room;
+    let fitted = (MIN_TITLE..=size).rev().find(|&s| fits(s)).ok_or_else(|| {
+        format!(
+            "the title {text:?} does not fit its {} px wide figure even at {MIN_TITLE} px",
+            area.dim_in_pixel().0
+        )
+    })?;
+    let font = (FONT, fitted).into_font();
+    Ok(if bold {
+        font.style(FontStyle::Bold)
+    } else {
+        font
+    })
 }
 
 fn err<E: std::fmt::Debug>(e: E) -> String {
@@ -330,14 +365,17 @@ fn save_both<F: Figure>(dir: &Path, stem: &str, size: (u32, u32), fig: &F) -> Re
 /// one PNG encoder of the workbench).
 fn save_png<F: Figure>(path: &Path, size: (u32, u32), fig: &F) -> Result<()> {
     register_font();
-    let mut buffer = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    let s = look().scale;
+    let device = (size.0 * s, size.1 * s);
+    let mut buffer = vec![0u8; device.0 as usize * device.1 as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut buffer, size).into_drawing_area();
+        let root =
+            Canvas::new(BitMapBackend::with_buffer(&mut buffer, device), s).into_drawing_area();
         root.fill(&WHITE).map_err(err).map_err(failed)?;
         fig.draw(&root).map_err(failed)?;
         root.present().map_err(err).map_err(failed)?;
     }
-    image::RgbImage::from_raw(size.0, size.1, buffer)
+    image::RgbImage::from_raw(device.0, device.1, buffer)
         .ok_or_else(|| Error::failed("plot buffer has the wrong size"))?
         .save(path)
         .map_err(|e| Error::failed(format!("cannot write {}: {e}", path.display())))
@@ -437,7 +475,7 @@ fn draw_line_chart<DB: DrawingBackend>(
     let (y0, y1) = span(ys);
 
     let mut chart = ChartBuilder::on(root)
-        .caption(&c.title, (FONT, 22).into_font().style(FontStyle::Bold))
+        .caption(&c.title, title_font(&c.title, 22, true, root)?)
         .margin(14)
         .x_label_area_size(48)
         .y_label_area_size(72)
@@ -562,7 +600,7 @@ fn draw_histogram<DB: DrawingBackend>(
 ) -> std::result::Result<(), String> {
     let (x0, x1) = (p.edges[0], *p.edges.last().unwrap());
     let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, (FONT, 17))
+        .caption(&p.title, title_font(&p.title, 17, false, area)?)
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(52)
@@ -728,10 +766,15 @@ impl Figure for ErrorMap {
         let s = self.scale.max(1) as i32;
         let (w, h) = (self.width as i32 * s, self.height as i32 * s);
         let top = MAP_TITLE as i32;
-        root.draw_text(&self.title, &(FONT, 15).into_font().color(&BLACK), (4, 6))
-            .map_err(err)?;
+        let max = error_range(self.max);
+        root.draw_text(
+            &self.title,
+            &title_font(&self.title, 15, false, root)?.color(&BLACK),
+            (4, 6),
+        )
+        .map_err(err)?;
         let colour = |x: f64| {
-            let [r, g, b] = false_colour(x / self.max);
+            let [r, g, b] = false_colour(x / max);
             RGBColor(r, g, b)
         };
         for (k, &v) in self.values.iter().enumerate() {
@@ -745,7 +788,7 @@ impl Figure for ErrorMap {
         // The bar: 0 at the bottom, max at the top, five labelled ticks.
         let x0 = w + 14;
         for y in 0..h {
-            let v = self.max * (1.0 - y as f64 / (h - 1).max(1) as f64);
+            let v = max * (1.0 - y as f64 / (h - 1).max(1) as f64);
             root.draw(&Rectangle::new(
                 [(x0, top + y), (x0 + 18, top + y + 1)],
                 colour(v).filled(),
@@ -761,9 +804,9 @@ impl Figure for ErrorMap {
             let f = t as f64 / 4.0;
             let y = top + ((1.0 - f) * (h - 1) as f64).round() as i32;
             let label = if t == 4 {
-                format!("≥ {}", format_number(self.max))
+                format!("≥ {}", format_number(max))
             } else {
-                format_number(self.max * f)
+                format_number(max * f)
             };
             root.draw(&PathElement::new(vec![(x0 + 18, y), (x0 + 23, y)], BLACK))
                 .map_err(err)?;
@@ -817,7 +860,7 @@ impl Figure for RatioMap {
     ) -> std::result::Result<(), String> {
         let (nx, ny) = (self.columns.len().max(1), self.rows.len().max(1));
         let mut chart = ChartBuilder::on(root)
-            .caption(&self.title, (FONT, 20).into_font().style(FontStyle::Bold))
+            .caption(&self.title, title_font(&self.title, 20, true, root)?)
             .margin(14)
             .margin_bottom(34)
             .x_label_area_size(52)
