@@ -37,7 +37,7 @@ use metro::stats::{
     Histogram, MIN_ESS_PER_CHAIN, RANK_RHAT_LIMIT, RHAT_LIMIT, l1_error, reference_masses,
 };
 use metro::targets::{f1, f1_mass, f1_pdf};
-use metro::verdict::Claim;
+use metro::verdict::{Claim, Test};
 
 metro::params! {
     /// Parameters of `mutate-mix`.
@@ -274,7 +274,7 @@ impl Experiment for MutateMix {
             f: f1,
         };
         let start = Start::Uniform { lo: 0.0, hi: 1.0 };
-        let bar = ctx.progress(3 + 3 + p.sweep.len() as u64 + 12, Self::NAME);
+        let bar = ctx.progress(3 + 3 + 3 + p.sweep.len() as u64 + 12, Self::NAME);
 
         // --- The slides' panels: one run of 10,000 mutations each.
         let exact_panel = f1_bins(p.panel_bins);
@@ -559,6 +559,26 @@ impl Experiment for MutateMix {
                     ),
                 ));
             }
+        } else {
+            // A sweep edited down to fewer points says so, rather than
+            // dropping the slide's claim from the page.
+            claims.push(Claim::new(
+                "Slide 22: the relative frequency of the mutations is \"not so important\" (P(mutate1) from 0.05 to 0.5)",
+                Test::fact(false, 0).unless(Some(format!(
+                    "the sweep has {} point(s) with P(mutate1) in [0.05, 0.5], fewer than the 2 this claim compares",
+                    middle.len()
+                ))),
+                "not measured at this run's `sweep`",
+            ));
+        }
+        if middle.len() < 2 || !m.sweep.iter().any(|(pu, _)| *pu == 0.0) {
+            claims.push(Claim::new(
+                "…but having both mutations matters: mutate2 alone (P(mutate1) = 0) is worse than every mix from 0.05 to 0.5",
+                Test::fact(false, 0).unless(Some(
+                    "the sweep needs P(mutate1) = 0 and at least 2 points in [0.05, 0.5]".into(),
+                )),
+                "not measured at this run's `sweep`",
+            ));
         }
 
         // The regime behind slide 27.

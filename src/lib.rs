@@ -33,6 +33,7 @@ pub mod expr;
 pub mod format;
 pub mod grade;
 pub mod nonfinite;
+pub mod panics;
 pub mod params;
 pub mod plot;
 pub mod report;

@@ -67,7 +67,17 @@ pub fn report_one(entry: &Entry, from: &Path, out: &Path) -> Result<Rendered> {
                 std::fs::copy(&path, tmp.join(name))?;
             }
         }
-        (entry.render)(&text, tmp)
+        // Well-formed JSON can still hold shapes no run writes (an edited
+        // list, a bin count of 0): whatever the checks of `parse` let
+        // through is the file's fault, said in one line, never a trace.
+        crate::panics::quietly(|| (entry.render)(&text, tmp)).unwrap_or_else(|panic| {
+            Err(Error::bad(format!(
+                "{}: {} cannot be drawn ({panic}): it does not hold what `metro run {}` writes",
+                entry.name,
+                path.display(),
+                entry.name
+            )))
+        })
     })
 }
 

@@ -458,10 +458,34 @@ fn report_refuses_edited_measurements() {
             good.replacen("\"runs\":", "\"runs\":2,\"was\":", 1),
             vec!["runs"],
         ),
+        // Shapes no run writes: the drawing's panic becomes one line.
+        (
+            {
+                let mut v: serde_json::Value = serde_json::from_str(&good).unwrap();
+                v["measurements"]["panels"] = serde_json::json!([]);
+                v.to_string()
+            },
+            vec!["measurements.json", "cannot be drawn"],
+        ),
     ] {
         assert_ne!(edit, good, "the edit must change the file");
         std::fs::write(&path, &edit).unwrap();
         rejects(&["report", "mutate-mix", "--from", d], &names);
     }
+    // Drawing parameters are checked like any other, and only they may be set.
+    std::fs::write(&path, &good).unwrap();
+    for (set, names) in [
+        ("exposure=-1", vec!["exposure"]),
+        (
+            "runs=3",
+            vec!["runs", "not a drawing parameter", "metro run"],
+        ),
+    ] {
+        rejects(&["report", "mutate-mix", "--from", d, "--set", set], &names);
+    }
+    rejects(
+        &["report", "mutate-mix", "--from", d, "--scale", "9"],
+        &["scale"],
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
