@@ -10,10 +10,9 @@
 //! `measurements.json`, so `metro report NAME` re-draws a report byte for byte
 //! without running a chain.
 
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
-use std::io::IsTerminal;
 use std::path::Path;
 
 use crate::curve::Seconds;
@@ -40,19 +39,9 @@ impl Ctx {
         crate::rng::derive_seed(self.seed, crate::rng::hash_label(label))
     }
 
-    /// A progress bar on stderr, hidden when stderr is not a terminal.
+    /// A progress bar on stderr ([`crate::progress::bar`]).
     pub fn progress(&self, len: u64, msg: &str) -> ProgressBar {
-        if !std::io::stderr().is_terminal() {
-            return ProgressBar::hidden();
-        }
-        let bar = ProgressBar::new(len);
-        bar.set_style(
-            ProgressStyle::with_template("{msg:>24} [{bar:40}] {pos}/{len} {elapsed}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> "),
-        );
-        bar.set_message(msg.to_string());
-        bar
+        crate::progress::bar(len, msg)
     }
 }
 

@@ -36,6 +36,7 @@ pub mod nonfinite;
 pub mod panics;
 pub mod params;
 pub mod plot;
+pub mod progress;
 pub mod report;
 pub mod runner;
 pub mod sample;
