@@ -6,6 +6,7 @@ use std::path::Path;
 
 use metro::error::{Error, Result};
 use metro::image_mlt::{MotionField, Mover};
+use metro::plot::{Corner, LineChart};
 use metro::render::{Film, Scene};
 use metro::report::pm;
 use metro::stats::interval;
@@ -107,6 +108,36 @@ pub fn streak_crop(scene: &Scene) -> Crop {
             .clamp(0.0, (full - size) as f64) as usize
     };
     (clamp(centre.0, w, fw), clamp(centre.1, h, fh), w, h)
+}
+
+/// The magnification of a streak crop: about 384 pixels wide on the page,
+/// at least ×2.
+pub fn zoom_of(crop: Crop) -> u32 {
+    (384 / crop.2.max(1)).max(2) as u32
+}
+
+/// The caption of the reference's zoom, which says where the crop is.
+pub fn reference_zoom_caption(crop: Crop, zoom: u32) -> String {
+    format!(
+        "reference, zoom ×{zoom} of {}×{} px at ({}, {})",
+        crop.2, crop.3, crop.0, crop.1
+    )
+}
+
+/// The x axis of every run-time chart.
+pub fn time_axis(threads: usize) -> String {
+    format!("wall-clock run time of one render on {threads} threads (s)")
+}
+
+/// Whole-image RMSE against run time, for one line a method.
+pub fn whole_rmse_vs_time(seeds: usize, time_axis: String) -> LineChart {
+    LineChart::new(
+        format!("Whole-image RMSE vs run time (mean of {seeds} seeds, 95% band)"),
+        time_axis,
+        "RMSE of pixel luminance",
+    )
+    .log_log()
+    .legend_at(Corner::LowerLeft)
 }
 
 /// `mean ± half-width` of the Student-t interval over replicates.

@@ -7,5 +7,5 @@ pub mod draw;
 pub mod setup;
 pub mod study;
 
-pub use setup::{ImageSetup, slide_time_step};
+pub use setup::{ImageSetup, height_for, slide_time_step};
 pub use study::{ImageStudy, MethodRuns, Region, RunRecord};

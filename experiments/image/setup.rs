@@ -65,6 +65,11 @@ impl ImageSetup {
     }
 }
 
+/// The film height that keeps the scene's 3:2 framing at `width`.
+pub fn height_for(width: usize) -> usize {
+    (width * 2 / 3).max(8)
+}
+
 /// The time step that goes with a pixel step on the path through the
 /// slides' three settings: (0.5 px, 0.001) and (80 px, 0.5) of slide 43 and
 /// (8 px, 0.01) of slide 41, geometric between them (beyond the ends, the

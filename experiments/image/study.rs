@@ -334,6 +334,15 @@ impl ImageStudy {
     }
 }
 
+/// The method measured under `key`; every key a report asks for was
+/// measured, so a missing one is a bug, not bad input.
+pub fn by_key<'a>(methods: &'a [MethodRuns], key: &str) -> &'a MethodRuns {
+    methods
+        .iter()
+        .find(|m| m.key == key)
+        .expect("method measured")
+}
+
 /// Mean luminance of an image.
 pub fn mean_luminance(img: &Image) -> f64 {
     img.rgb
