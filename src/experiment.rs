@@ -115,7 +115,8 @@ pub struct Entry {
     /// Default parameters as commented TOML.
     pub params_toml: fn(quick: bool) -> Result<String>,
     /// Resolve parameters (defaults, then overrides) without running; the
-    /// resolved parameters as TOML.
+    /// resolved parameters as TOML. What the user should know about the
+    /// overrides goes to stderr, one line each.
     pub resolve: fn(quick: bool, overrides: &toml::Table) -> Result<toml::Table>,
     /// Resolve, measure, and return the text of `measurements.json`; measured
     /// images go into `dir` beside it ([`crate::artefact`]).
@@ -156,7 +157,14 @@ pub fn entry<E: Experiment>() -> Entry {
             crate::params::commented_toml(&p, &E::Params::defaults(true), &header)
         },
         resolve: |quick, overrides| {
-            let p = crate::params::resolve::<E::Params>(E::NAME, quick, overrides)?;
+            let (p, notes) = crate::params::resolve_noting::<E::Params>(E::NAME, quick, overrides)?;
+            // Here and not in `measure`: the command resolves every
+            // experiment once before it runs any (or instead, on a dry run),
+            // so a note is said once; `measure` and `metro report` resolve
+            // again without a word.
+            for note in notes {
+                eprintln!("metro: {}: {note}", E::NAME);
+            }
             toml::Table::try_from(&p).map_err(|e| Error::failed(e.to_string()))
         },
         measure: |overrides, ctx, dir| {

@@ -38,7 +38,17 @@ pub trait ParamSet: Serialize + DeserializeOwned + Clone + PartialEq {
     fn validate(&self) -> Result<()> {
         self.validate_at("")
     }
+    /// Complete the overrides of this table before the defaults fill the
+    /// rest (a field that follows another the user set alone: a film height
+    /// that keeps the scene's aspect), nested tables first; what the user
+    /// should know about the overrides, one line each. `prefix` names the
+    /// table as the user sets it (`setup`). The `complete(o, at)` block of
+    /// [`params!`].
+    fn complete_at(overrides: &mut Overrides, prefix: &str) -> Result<Vec<String>>;
 }
+
+/// The `--set` and `--config` values of a parameter set, as typed.
+pub type Overrides = toml::Table;
 
 /// A field of a parameter set, for `metro params` and error hints.
 #[derive(Debug, Clone)]
@@ -78,6 +88,10 @@ pub trait Rule<T> {
     fn nested(&self) -> Option<fn() -> Vec<Field>> {
         None
     }
+    /// [`ParamSet::complete_at`] of a nested table's overrides.
+    fn complete(&self, _key: &str, _overrides: &mut Overrides) -> Result<Vec<String>> {
+        Ok(Vec::new())
+    }
 }
 
 /// `prefix.name`, or `name` at the top level.
@@ -92,6 +106,15 @@ pub fn key(prefix: &str, name: &str) -> String {
 /// Run `rule` on a field (what [`params!`] expands to).
 pub fn check_field<T, R: Rule<T>>(rule: &R, key: &str, v: &T) -> Result<()> {
     rule.check(key, v)
+}
+
+/// Complete a field's overrides through its rule (what [`params!`] expands to).
+pub fn complete_field<T, R: Rule<T>>(
+    rule: &R,
+    key: &str,
+    overrides: &mut Overrides,
+) -> Result<Vec<String>> {
+    rule.complete(key, overrides)
 }
 
 fn bad(key: &str, allowed: &str, got: impl Display) -> Error {
@@ -289,12 +312,17 @@ impl<T: ParamSet> Rule<T> for Table {
     fn nested(&self) -> Option<fn() -> Vec<Field>> {
         Some(T::fields)
     }
+    fn complete(&self, key: &str, overrides: &mut Overrides) -> Result<Vec<String>> {
+        T::complete_at(overrides, key)
+    }
 }
 
 /// Declare a parameter set: each field's doc, default (`quick` names the
 /// size flag inside the default expressions) and allowed values together;
 /// an optional `check(p) { … }` block returns `Result<(), String>` for
-/// relations between fields.
+/// relations between fields; an optional `complete(o, at) { … }` block
+/// completes the overrides `o` of the table the user calls `at`
+/// ([`ParamSet::complete_at`]) and returns `Result<Vec<String>, String>`.
 #[macro_export]
 macro_rules! params {
     (
@@ -306,6 +334,7 @@ macro_rules! params {
             )*
         }
         $( check ($p:ident) $check:block )?
+        $( complete ($o:ident, $at:ident) $complete:block )?
     ) => {
         $(#[$meta])*
         #[derive(Debug, Clone, PartialEq, ::serde::Serialize, ::serde::Deserialize)]
@@ -336,6 +365,24 @@ macro_rules! params {
                     ))?;
                 } )?
                 Ok(())
+            }
+            #[allow(unused_mut)]
+            fn complete_at(
+                overrides: &mut $crate::params::Overrides,
+                prefix: &str,
+            ) -> $crate::error::Result<Vec<String>> {
+                let mut notes = Vec::new();
+                $( if let Some(sub) = overrides.get_mut(stringify!($field)).and_then(|v| v.as_table_mut()) {
+                    notes.extend($crate::params::complete_field::<$ty, _>(
+                        &$rule, &$crate::params::key(prefix, stringify!($field)), sub,
+                    )?);
+                } )*
+                $( {
+                    let ($o, $at) = (&mut *overrides, prefix);
+                    let own: ::std::result::Result<Vec<String>, String> = (|| $complete)();
+                    notes.extend(own.map_err($crate::error::Error::bad)?);
+                } )?
+                Ok(notes)
             }
         }
     };
@@ -470,7 +517,21 @@ fn find_nested(fields: &[Field], prefix: &str, name: &str) -> Option<String> {
 /// Keys that name no parameter are refused first, with the full dotted key
 /// when the name belongs to a nested table.
 pub fn resolve<P: ParamSet>(name: &str, quick: bool, overrides: &toml::Table) -> Result<P> {
+    resolve_noting(name, quick, overrides).map(|(p, _)| p)
+}
+
+/// [`resolve`] with the overrides completed first ([`ParamSet::complete_at`]),
+/// and what the user should know about them, one line each.
+pub fn resolve_noting<P: ParamSet>(
+    name: &str,
+    quick: bool,
+    overrides: &toml::Table,
+) -> Result<(P, Vec<String>)> {
     check_keys(name, &P::fields(), overrides)?;
+    let mut completed = overrides.clone();
+    let notes =
+        P::complete_at(&mut completed, "").map_err(|e| Error::bad(format!("{name}: {e}")))?;
+    let overrides = &completed;
     let defaults =
         toml::Table::try_from(P::defaults(quick)).map_err(|e| Error::failed(e.to_string()))?;
     let parse = |t: toml::Table| -> std::result::Result<P, String> {
@@ -498,7 +559,7 @@ pub fn resolve<P: ParamSet>(name: &str, quick: bool, overrides: &toml::Table) ->
     };
     p.validate()
         .map_err(|e| Error::bad(format!("{name}: {e}")))?;
-    Ok(p)
+    Ok((p, notes))
 }
 
 /// The parameters of `value` that differ from `defaults`, as dotted keys

@@ -270,6 +270,30 @@ fn run_with_ref<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
     v
 }
 
+/// The image set-up's film sides: a bad value, or a height whose 3:2 width
+/// is out of range, is one line naming the key, before anything runs.
+#[test]
+fn bad_film_sides_are_rejected_naming_the_key() {
+    let d = tmp("film");
+    let o = d.join("out");
+    let o = o.to_str().unwrap();
+    for (set, names) in [
+        ("setup.width=abc", &["setup.width"][..]),
+        ("setup.width=0", &["setup.width", "8..=4096"][..]),
+        ("setup.height=-3", &["setup.height"][..]),
+        (
+            "setup.height=3000",
+            &["setup.height", "setup.width", "3:2"][..],
+        ),
+    ] {
+        rejects(
+            &["run", "motion-blur", "--quick", "--out", o, "--set", set],
+            names,
+        );
+        assert!(!d.join("out").exists());
+    }
+}
+
 #[test]
 fn good_input_still_works_and_dry_run_runs_nothing() {
     let d = tmp("good");

@@ -249,6 +249,102 @@ fn image_setup_keys_are_set_and_checked() {
     }
 }
 
+/// The film keeps the scene's 3:2 framing when one side is set (the other
+/// follows), at both sizes, in both experiments; both sides set are kept as
+/// given.
+#[test]
+fn one_film_side_set_keeps_the_framing() {
+    let all = metro_experiments::all();
+    for name in ["motion-blur", "exponential-mutation"] {
+        let e = all.iter().find(|e| e.name == name).unwrap();
+        for quick in [false, true] {
+            let film = |sets: &[&str]| {
+                let mut t = toml::Table::new();
+                for set in sets {
+                    metro::params::merge(&mut t, &metro::params::parse_set(set).unwrap());
+                }
+                let p = (e.resolve)(quick, &t).unwrap();
+                let side = |k: &str| p["setup"][k].as_integer().unwrap();
+                (side("width"), side("height"))
+            };
+            assert_eq!(film(&["setup.width=384"]), (384, 256), "{name} {quick}");
+            assert_eq!(film(&["setup.width=100"]), (100, 66), "{name} {quick}");
+            assert_eq!(film(&["setup.height=200"]), (300, 200), "{name} {quick}");
+            assert_eq!(
+                film(&["setup.width=384", "setup.height=384"]),
+                (384, 384),
+                "{name} {quick}"
+            );
+        }
+        // A side that breaks its own range is named, not its follower.
+        for (set, named) in [
+            ("setup.width=4", "setup.width"),
+            ("setup.height=5000", "setup.height"),
+            ("setup.height=3000", "setup.height"),
+        ] {
+            let t = metro::params::parse_set(set).unwrap();
+            let err = (e.resolve)(true, &t).unwrap_err().to_string();
+            assert!(err.contains(named), "{name} {set}: {err}");
+        }
+    }
+}
+
+/// Both sides set off 3:2: one line on stderr before the run says how the
+/// view changes, also on a dry run (which prints both sides as kept);
+/// `metro report` reads the saved sides and says nothing.
+#[test]
+fn a_film_off_its_framing_is_said_once() {
+    let metro = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_metro"))
+            .args(args)
+            .output()
+            .expect("metro runs")
+    };
+    let stderr = |o: &std::process::Output| String::from_utf8_lossy(&o.stderr).into_owned();
+    let warned = |err: &str| err.lines().filter(|l| l.contains("3:2")).count();
+    let sets = ["--set", "setup.width=48", "--set", "setup.height=48"];
+    let mut dry = vec!["run", "motion-blur", "--quick", "--dry-run"];
+    dry.extend(sets);
+    let out = metro(&dry);
+    let err = stderr(&out);
+    assert!(out.status.success(), "{err}");
+    assert_eq!(warned(&err), 1, "{err}");
+    assert!(
+        err.contains(
+            "metro: motion-blur: setup.width × setup.height = 48×48 is not the scene's 3:2 framing"
+        ) && err.contains("cropped at the left and right"),
+        "{err}"
+    );
+    let v: toml::Table = toml::from_str(&String::from_utf8_lossy(&out.stdout)).unwrap();
+    assert_eq!(v["motion-blur"]["setup"]["height"].as_integer(), Some(48));
+    // 3:2 given in full is no news.
+    let out = metro(&[
+        "run",
+        "exponential-mutation",
+        "--quick",
+        "--dry-run",
+        "--set",
+        "setup.width=300",
+        "--set",
+        "setup.height=200",
+    ]);
+    assert!(out.status.success());
+    assert_eq!(warned(&stderr(&out)), 0, "{}", stderr(&out));
+
+    let dir = std::env::temp_dir().join(format!("metro-image-framing-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    let mut run = vec!["run", "motion-blur", "--quick", "--out", d];
+    run.extend(sets);
+    let out = metro(&run);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(warned(&stderr(&out)), 1, "{}", stderr(&out));
+    let out = metro(&["report", "motion-blur", "--from", d]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(warned(&stderr(&out)), 0, "{}", stderr(&out));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A target that is 1 on Ω and 0 outside: every correct chain keeps the
 /// uniform distribution on Ω.
 fn flat(scene: &Scene) -> impl Fn(&Uvt) -> f64 + Copy {

@@ -1,17 +1,23 @@
 //! The `[setup]` table of both image experiments: film, filter, budgets,
 //! replicates, start-up, the "new sample" probability, region mask, exposure
-//! and checkpoints (`--set setup.width=384`), and the slides' time step for
-//! a pixel step.
+//! and checkpoints (`--set setup.width=384`, the height following), and the
+//! slides' time step for a pixel step.
 
-use metro::params::{in_range, positive, probability};
+use metro::params::{in_range, key, positive, probability};
+
+/// The smallest and largest film side in pixels.
+const SIDE: (usize, usize) = (8, 4096);
 
 metro::params! {
     /// The image set-up shared by `motion-blur` and `exponential-mutation`.
     pub struct ImageSetup (quick) {
-        /// Film width in pixels (the scene is framed for 3:2).
-        width: usize = if quick { 144 } else { 576 }, in_range(8, 4096);
-        /// Film height in pixels.
-        height: usize = if quick { 96 } else { 384 }, in_range(8, 4096);
+        /// Film width in pixels. The scene is framed for 3:2: set alone, the
+        /// height follows (width · 2/3).
+        width: usize = if quick { 144 } else { 576 }, in_range(SIDE.0, SIDE.1);
+        /// Film height in pixels; set alone, the width follows (height · 3/2).
+        /// Both set to another aspect: the camera keeps its vertical field of
+        /// view, so the view is cropped or widened at the left and right.
+        height: usize = if quick { 96 } else { 384 }, in_range(SIDE.0, SIDE.1);
         /// Pixel filter h_j: 0 = box, > 0 = tent of this radius in pixels.
         filter_radius: f64 = 1.0, in_range(0.0, 8.0);
         /// Samples per pixel of the stratified reference, rendered as two
@@ -56,6 +62,46 @@ metro::params! {
         }
         Ok(())
     }
+    complete(o, at) {
+        // A side outside the film's range is left as given, for its range
+        // check to name.
+        let side = |k: &str| {
+            o.get(k)
+                .and_then(|v| v.as_integer())
+                .and_then(|v| usize::try_from(v).ok())
+                .filter(|v| (SIDE.0..=SIDE.1).contains(v))
+        };
+        let (w, h) = (side("width"), side("height"));
+        let set = (o.contains_key("width"), o.contains_key("height"));
+        let (kw, kh) = (key(at, "width"), key(at, "height"));
+        match (set, w, h) {
+            ((true, false), Some(w), _) => {
+                o.insert("height".into(), (height_for(w) as i64).into());
+            }
+            ((false, true), _, Some(h)) => {
+                let w = width_for(h);
+                if w > SIDE.1 {
+                    return Err(format!(
+                        "{kh} = {h} alone needs {kw} = {w} for the scene's 3:2 framing, above {}; set {kw} too",
+                        SIDE.1
+                    ));
+                }
+                o.insert("width".into(), (w as i64).into());
+            }
+            ((true, true), Some(w), Some(h)) if h != height_for(w) && w != width_for(h) => {
+                let view = if 2 * w < 3 * h {
+                    "cropped at the left and right"
+                } else {
+                    "widened at the left and right"
+                };
+                return Ok(vec![format!(
+                    "{kw} × {kh} = {w}×{h} is not the scene's 3:2 framing; the camera keeps its vertical field of view, so the view is {view}"
+                )]);
+            }
+            _ => {}
+        }
+        Ok(Vec::new())
+    }
 }
 
 impl ImageSetup {
@@ -68,6 +114,11 @@ impl ImageSetup {
 /// The film height that keeps the scene's 3:2 framing at `width`.
 pub fn height_for(width: usize) -> usize {
     (width * 2 / 3).max(8)
+}
+
+/// The film width that keeps the scene's 3:2 framing at `height`.
+pub fn width_for(height: usize) -> usize {
+    height * 3 / 2
 }
 
 /// The time step that goes with a pixel step on the path through the
