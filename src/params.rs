@@ -515,13 +515,14 @@ fn find_nested(fields: &[Field], prefix: &str, name: &str) -> Option<String> {
 /// A value of the wrong type is reported with the key it was given for
 /// (`runs = -1: ...`), found by applying the overrides one at a time.
 /// Keys that name no parameter are refused first, with the full dotted key
-/// when the name belongs to a nested table.
+/// when the name belongs to a nested table; then the overrides are
+/// completed ([`ParamSet::complete_at`]).
 pub fn resolve<P: ParamSet>(name: &str, quick: bool, overrides: &toml::Table) -> Result<P> {
     resolve_noting(name, quick, overrides).map(|(p, _)| p)
 }
 
-/// [`resolve`] with the overrides completed first ([`ParamSet::complete_at`]),
-/// and what the user should know about them, one line each.
+/// [`resolve`], and the notes of [`ParamSet::complete_at`]: what the user
+/// should know about the overrides, one line each.
 pub fn resolve_noting<P: ParamSet>(
     name: &str,
     quick: bool,
