@@ -445,6 +445,16 @@ impl Experiment for Calibration {
     type Params = Params;
     type Measurements = Measurements;
 
+    fn work(p: &Params) -> Option<f64> {
+        let sizes: f64 = p.sizes.iter().map(|&n| n as f64).sum();
+        let trials: f64 = p.trials.iter().map(|&n| n as f64).sum();
+        Some(
+            p.experiments as f64
+                * (sizes * p.sigmas.len() as f64 + trials * p.probabilities.len() as f64 / 100.0)
+                + p.claim_experiments as f64 * p.claim_max_n as f64,
+        )
+    }
+
     fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         let replicates = replicates_in_use();
         let setup = ClaimSetup {

@@ -214,6 +214,16 @@ impl Experiment for Ergodicity {
     type Params = Params;
     type Measurements = Measurements;
 
+    fn work(p: &Params) -> Option<f64> {
+        let cases = 1.0 + p.sweep.len() as f64;
+        Some(
+            3.0 * p.panel_mutations as f64
+                + cases
+                    * (p.runs as f64 * p.mutations as f64
+                        + p.ess_chains as f64 * p.ess_mutations as f64),
+        )
+    }
+
     fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         let h = p.gap_half_width;
         let f1_target = Interval {

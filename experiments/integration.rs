@@ -249,6 +249,11 @@ impl Experiment for Integration {
     type Params = Params;
     type Measurements = Measurements;
 
+    fn work(p: &Params) -> Option<f64> {
+        // Two set-ups, three estimators each.
+        Some(6.0 * p.runs as f64 * p.samples as f64)
+    }
+
     fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         let marks = checkpoints(100, p.samples, 4);
         let bar = ctx.progress(2, Self::NAME);

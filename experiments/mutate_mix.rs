@@ -267,6 +267,17 @@ impl Experiment for MutateMix {
     type Params = Params;
     type Measurements = Measurements;
 
+    fn work(p: &Params) -> Option<f64> {
+        let f = |x: u64| x as f64;
+        Some(
+            3.0 * f(p.panel_mutations)
+                + 3.0 * p.runs as f64 * f(p.mutations)
+                + p.sweep.len() as f64 * p.sweep_runs as f64 * f(p.sweep_mutations)
+                + 3.0 * p.ess_chains as f64 * f(p.ess_mutations)
+                + 12.0 * p.regime_runs as f64 * f(p.panel_mutations),
+        )
+    }
+
     fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         let f1_target = Interval {
             lo: 0.0,

@@ -290,6 +290,15 @@ impl Experiment for StartupBias {
     type Params = Params;
     type Measurements = Measurements;
 
+    fn work(p: &Params) -> Option<f64> {
+        let strategies = p.burn_in.len() as f64 + 3.0;
+        let burn: f64 = p.burn_in.iter().map(|&b| b as f64).sum();
+        Some(
+            p.runs as f64 * (strategies * p.max_length as f64 + burn)
+                + p.candidate_sweep.len() as f64 * p.runs as f64 * p.sweep_length as f64,
+        )
+    }
+
     fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         let s = Setup::new(p);
         let lengths = checkpoints(1, p.max_length, 3);

@@ -78,9 +78,14 @@ struct RunArgs {
     /// Parameters from a TOML file (flat keys, or an [experiment-name] section per experiment).
     #[arg(long, value_name = "FILE.toml")]
     config: Option<PathBuf>,
-    /// Check every parameter and print the resolved ones as TOML; run nothing.
+    /// Check every parameter and print the resolved ones as TOML, each
+    /// experiment with its estimated run time; run nothing.
     #[arg(long)]
     dry_run: bool,
+    /// Run even when the estimated time is above an hour (a run that large
+    /// is refused without it, since a typo in a count is the likely cause).
+    #[arg(long)]
+    yes: bool,
     /// PNG figures at this many device pixels per figure pixel (1–4; the same
     /// layout, sharper, for slides).
     #[arg(long, default_value_t = 1)]
@@ -376,13 +381,38 @@ fn run(args: RunArgs, all: &[Entry]) -> Result<()> {
             (e.resolve)(args.quick, section)?;
         }
     }
+    // The estimate scales the time of a run measured on this machine (the
+    // previous report in --out, else the committed one) by the work counts.
+    let basis = [args.out.as_path(), std::path::Path::new("reports")];
+    let costs: Vec<Option<crate::experiment::Cost>> = selected
+        .iter()
+        .zip(&resolved)
+        .map(|(e, table)| (e.estimate)(table, &basis))
+        .collect();
     if args.dry_run {
-        for (e, table) in selected.iter().zip(resolved) {
+        for ((e, table), cost) in selected.iter().zip(resolved).zip(&costs) {
+            emit(&format!("# {}: {}\n", e.name, estimate_text(cost.as_ref())))?;
             let mut doc = toml::Table::new();
             doc.insert(e.name.to_string(), toml::Value::Table(table));
             emit(&toml::to_string(&doc).map_err(|err| Error::failed(err.to_string()))?)?;
         }
         return Ok(());
+    }
+    if !args.yes {
+        let long: Vec<String> = selected
+            .iter()
+            .zip(&costs)
+            .filter_map(|(e, c)| {
+                let c = c.as_ref()?;
+                (c.seconds > LONG_RUN_S).then(|| format!("{} ≈ {}", e.name, duration(c.seconds)))
+            })
+            .collect();
+        if !long.is_empty() {
+            return Err(Error::bad(format!(
+                "estimated above an hour: {}; check the counts (`--dry-run` shows the estimates) or pass --yes to run anyway",
+                long.join(", ")
+            )));
+        }
     }
     let targets: Vec<&str> = selected.iter().map(|e| e.name).collect();
     check_out(&args.out, &targets)?;
@@ -395,11 +425,12 @@ fn run(args: RunArgs, all: &[Entry]) -> Result<()> {
         // Every experiment runs even when one fails: a failure costs its
         // own report, never the others'.
         let mut failed: Vec<(&str, Error)> = Vec::new();
-        for e in &selected {
+        for (e, cost) in selected.iter().zip(&costs) {
             eprintln!(
-                "metro: running {} ({})",
+                "metro: running {} ({}), {}",
                 e.name,
-                if args.quick { "quick" } else { "full" }
+                if args.quick { "quick" } else { "full" },
+                estimate_text(cost.as_ref())
             );
             match run_one(
                 e,
@@ -473,6 +504,30 @@ fn check_out(out: &std::path::Path, names: &[&str]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Runs estimated above this need `--yes`.
+const LONG_RUN_S: f64 = 3600.0;
+
+/// `estimated 36 s (40.8 s measured in reports/x/measurements.json at 1.1× the work)`.
+fn estimate_text(cost: Option<&crate::experiment::Cost>) -> String {
+    match cost {
+        Some(c) => format!("estimated {} ({})", duration(c.seconds), c.basis),
+        None => "no estimate (no measured run of it to scale from)".into(),
+    }
+}
+
+/// `36 s`, `12 min`, `3.5 h`.
+fn duration(s: f64) -> String {
+    if s < 10.0 {
+        format!("{s:.1} s")
+    } else if s < 90.0 {
+        format!("{s:.0} s")
+    } else if s < 5400.0 {
+        format!("{:.0} min", s / 60.0)
+    } else {
+        format!("{} h", crate::format::num(s / 3600.0))
+    }
 }
 
 /// `3 hold, 1 fails, 2 unresolved`.

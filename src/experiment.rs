@@ -68,6 +68,21 @@ pub trait Experiment {
     fn outside_regime(_run: &RunOf<Self>) -> Vec<String> {
         Vec::new()
     }
+
+    /// The run's work in this experiment's own count (chain steps, camera
+    /// samples, paths), summed over its parts: what its run time is taken
+    /// to be proportional to. The cost estimate scales a measured run's time
+    /// by it ([`Entry::estimate`]); `None` makes no estimate.
+    fn work(_p: &Self::Params) -> Option<f64> {
+        None
+    }
+}
+
+/// A run's estimated time, and the measured run it was scaled from.
+#[derive(Debug, Clone)]
+pub struct Cost {
+    pub seconds: f64,
+    pub basis: String,
 }
 
 /// A finished run as saved in `measurements.json`: how it was run, and what
@@ -118,6 +133,10 @@ pub struct Entry {
     /// run time hidden: equal for two runs of the same seed, whatever the
     /// threads or the cache.
     pub without_clock: fn(measurements: &str, dir: &Path) -> Result<String>,
+    /// The estimated time of a run with these resolved parameters: a
+    /// measured run's time (the one in the first of `dirs` that holds one)
+    /// × the ratio of the two runs' [`Experiment::work`].
+    pub estimate: fn(params: &toml::Table, dirs: &[&Path]) -> Option<Cost>,
 }
 
 /// What [`Entry::render`] wrote, for the runner's summary line.
@@ -177,6 +196,26 @@ pub fn entry<E: Experiment>() -> Entry {
         render: |text, dir| {
             let run = parse::<E>(text, dir)?;
             crate::runner::render::<E>(&run, dir)
+        },
+        estimate: |table, dirs| {
+            let p: E::Params = toml::Value::Table(table.clone()).try_into().ok()?;
+            let work = E::work(&p)?;
+            dirs.iter().find_map(|dir| {
+                let path = dir.join(E::NAME).join(crate::runner::MEASUREMENTS);
+                let text = std::fs::read_to_string(&path).ok()?;
+                let then: Run<E::Params, serde::de::IgnoredAny> =
+                    serde_json::from_str(&text).ok()?;
+                let then_work = E::work(&then.params).filter(|w| *w > 0.0)?;
+                Some(Cost {
+                    seconds: then.elapsed.0 * work / then_work,
+                    basis: format!(
+                        "{:.1} s measured in {}, × {} the work",
+                        then.elapsed.0,
+                        path.display(),
+                        crate::format::num(work / then_work)
+                    ),
+                })
+            })
         },
         without_clock: |text, dir| {
             let run = parse::<E>(text, dir)?;

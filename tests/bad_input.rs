@@ -513,3 +513,35 @@ fn report_refuses_edited_measurements() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A run estimated above an hour is refused before it starts unless `--yes`
+/// says it is meant; the estimate scales the previous run in `--out`.
+#[test]
+fn a_run_estimated_above_an_hour_needs_yes() {
+    let dir = tmp("cost");
+    let d = dir.to_str().unwrap();
+    let previous = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../reports/mutate-mix/measurements.json"
+    );
+    std::fs::create_dir_all(dir.join("mutate-mix")).unwrap();
+    std::fs::copy(previous, dir.join("mutate-mix/measurements.json")).unwrap();
+    let args = run_with(
+        d,
+        &["--set", "runs=100000", "--set", "mutations=10000000000"],
+    );
+    let started = std::time::Instant::now();
+    rejects(&strs(&args), &["mutate-mix", "h", "--yes"]);
+    assert!(
+        started.elapsed().as_secs_f64() < 5.0,
+        "refused before any chain"
+    );
+    // The dry run shows the estimate as a TOML comment and still parses.
+    let mut dry = args.clone();
+    dry.push("--dry-run".into());
+    let out = metro(&strs(&dry));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.starts_with("# mutate-mix: estimated "), "{text}");
+    assert!(text.parse::<toml::Table>().is_ok(), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

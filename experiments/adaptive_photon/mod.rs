@@ -379,6 +379,17 @@ impl Experiment for AdaptivePhoton {
     type Params = Params;
     type Measurements = Measurements;
 
+    fn work(p: &Params) -> Option<f64> {
+        // Chain iterations (each several paths) and reference paths.
+        let members = p.sweep_vc.len() as f64 + 1.0;
+        Some(
+            members * p.runs as f64 * 3.0 * p.chain_iterations as f64
+                + p.runs as f64 * 3.0 * p.open_chain_iterations as f64
+                + members * p.reference_paths as f64
+                + p.open_reference_paths as f64,
+        )
+    }
+
     fn measure(p: &Params, ctx: &Ctx) -> metro::error::Result<Measurements> {
         measure::measure(p, ctx)
     }

@@ -124,6 +124,13 @@ impl Experiment for ExponentialMutation {
     type Params = Params;
     type Measurements = Measurements;
 
+    fn work(p: &Params) -> Option<f64> {
+        // Camera samples: the reference and every configuration's seeds.
+        let s = &p.setup;
+        let configs = 2.0 * p.sizes.len() as f64 + p.ratios.len() as f64 + 3.0;
+        Some(s.pixels() as f64 * (s.reference_spp as f64 + configs * s.seeds as f64 * s.spp as f64))
+    }
+
     fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         measure::measure(p, ctx)
     }

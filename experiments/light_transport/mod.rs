@@ -310,6 +310,24 @@ impl Experiment for LightTransport {
     type Params = Params;
     type Measurements = Measurements;
 
+    fn work(p: &Params) -> Option<f64> {
+        // Camera paths: each method's replicates at every budget, the map's
+        // cells and the open scene's film; films are 4:3.
+        let px = |w: usize| (w * w * 3 / 4) as f64;
+        let spp: f64 = p.pt_spp.iter().map(|&n| n as f64).sum();
+        let map_spp: f64 = p.map_spp.iter().map(|&n| n as f64).sum();
+        Some(
+            px(p.width) * p.replicates as f64 * spp * (1.0 + p.mutations_per_spp)
+                + px(p.map_width)
+                    * p.map_gaps.len() as f64
+                    * 2.0
+                    * p.sweep_replicates as f64
+                    * map_spp
+                    * (1.0 + p.mutations_per_spp)
+                + (px(p.open_width) + px(p.map_width)) * p.film_spp as f64,
+        )
+    }
+
     fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         let parts = p.plan();
         let total: usize = parts.iter().map(|x| x.methods.len() * x.replicates).sum();

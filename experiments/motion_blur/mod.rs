@@ -176,6 +176,22 @@ impl Experiment for MotionBlur {
     type Params = Params;
     type Measurements = Measurements;
 
+    fn work(p: &Params) -> Option<f64> {
+        // Camera samples: the reference, every method's seeds, the regime
+        // map's cells; mechanism chains are small beside them.
+        let s = &p.setup;
+        let renders = 6.0 * s.seeds as f64 * s.spp as f64;
+        let regime: f64 = p
+            .regime_widths
+            .iter()
+            .map(|&w| (w * crate::image::setup::height_for(w)) as f64)
+            .sum::<f64>()
+            * (1.0 + p.regime_dts.len() as f64)
+            * p.regime_seeds as f64
+            * s.spp as f64;
+        Some(s.pixels() as f64 * (s.reference_spp as f64 + renders) + regime)
+    }
+
     fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         measure::measure(p, ctx)
     }

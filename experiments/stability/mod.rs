@@ -270,6 +270,18 @@ impl Experiment for Stability {
     type Params = Params;
     type Measurements = Measurements;
 
+    fn work(p: &Params) -> Option<f64> {
+        let widths = (p.stiff_widths.len() + p.sweep_widths.len()) as f64;
+        // An image step costs about a hundred 1D steps.
+        Some(
+            p.mutations as f64
+                * (p.runs as f64 * p.scales.len() as f64 + p.stiff_runs as f64 * widths)
+                + p.long_mutations as f64
+                + p.extreme_proposals as f64
+                + 100.0 * p.image_chains as f64 * p.image_steps as f64,
+        )
+    }
+
     fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         let bar = ctx.progress(7, Self::NAME);
         let step = || bar.inc(1);
