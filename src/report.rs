@@ -47,6 +47,24 @@ impl Report {
         let _ = write!(self.body, "![{}]({file})\n\n", escape_alt(alt));
     }
 
+    /// A labelled strip of images with its colour key, written as
+    /// `stem.png` and shown at its native size; `singles` (file, caption)
+    /// are the same images one per file, linked under it.
+    pub fn strip(
+        &mut self,
+        stem: &str,
+        strip: &crate::plot::Strip,
+        singles: &[(String, String)],
+    ) -> crate::error::Result<()> {
+        let file = strip.save(&self.dir, stem)?;
+        self.figure(&file, &strip.title);
+        if !singles.is_empty() {
+            let links: Vec<String> = singles.iter().map(|(f, c)| format!("[{c}]({f})")).collect();
+            let _ = write!(self.body, "Each image alone: {}.\n\n", links.join(" · "));
+        }
+        Ok(())
+    }
+
     /// Images in one row, each with its caption below. `width` is the width of
     /// every image in pixels: images are shown at their native size (a wide
     /// row scrolls rather than shrink them).

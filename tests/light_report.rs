@@ -106,8 +106,19 @@ fn quick_run_writes_the_report_and_a_second_run_gives_the_same_measurements() {
             let png = dir.join(format!("{prefix}_{what}.png"));
             assert_eq!(png_size(&png), (w, w * 3 / 4), "{}", png.display());
             assert!(dir.join(format!("{prefix}_{what}.exr")).exists());
-            assert!(readme.contains(&format!("src=\"{prefix}_{what}.png\" width=\"{w}\"")));
+            assert!(readme.contains(&format!("({prefix}_{what}.png)")));
         }
+        // The row as one labelled figure, at native size: the panels, their
+        // gaps and the colour key.
+        let n = methods.len() as u32 + 1;
+        let strip = dir.join(format!("{prefix}_images.png"));
+        let (sw, sh) = png_size(&strip);
+        assert!(
+            sw == n * w + (n - 1) * 10 + metro::plot::ERROR_MAP_BAR && sh > w * 3 / 4,
+            "{}: {sw}×{sh}",
+            strip.display()
+        );
+        assert!(readme.contains(&format!("]({prefix}_images.png)")));
     }
     for prefix in ["door", "door_seen"] {
         for what in ["pt", "pssmlt"] {
@@ -122,6 +133,7 @@ fn quick_run_writes_the_report_and_a_second_run_gives_the_same_measurements() {
             );
             assert!(readme.contains(&format!("{prefix}_{what}_error.png")));
         }
+        assert!(readme.contains(&format!("]({prefix}_errors.png)")));
     }
     for metric in ["room", "pixel"] {
         assert!(readme.contains(&format!("door_{metric}_vs_time.png")));

@@ -38,9 +38,11 @@ pub(super) fn page(run: &RunOf<ExponentialMutation>, report: &mut Report) -> Res
         draw::reference_zoom_caption(crop, zoom),
     )];
     let mut errors = Vec::new();
+    let mut films = Vec::new();
     for x in [fix, exp] {
         let Some(img) = x.image() else { continue };
         let f = img.to_film(filter);
+        films.push((x.label.clone(), f.clone()));
         main.push((draw::png(&dir, &x.key, &f, s.exposure)?, x.label.clone()));
         zooms.push((
             draw::zoom_png(&dir, &format!("{}_zoom", x.key), &f, s.exposure, crop, zoom)?,
@@ -197,9 +199,17 @@ pub(super) fn page(run: &RunOf<ExponentialMutation>, report: &mut Report) -> Res
         ex = s.exposure,
     ));
     report.heading("Slide 45: slide 41's fixed box (left) vs the exponential mutation (right), same total number of samples");
-    report.images_side_by_side(&main, s.width);
+    draw::compared(
+        report,
+        "slide45",
+        &format!("Slide 45: the same {} samples per pixel", s.spp),
+        &films,
+        &reference,
+        None,
+        (s.exposure, emax),
+        (&main, &errors),
+    )?;
     report.images_side_by_side(&zooms, zw);
-    report.images_side_by_side(&errors, s.width);
     report.images_side_by_side(&others, s.width);
 
     report.heading("Error against run time");

@@ -6,9 +6,9 @@ use std::path::Path;
 
 use metro::error::{Error, Result};
 use metro::image_mlt::{MotionField, Mover};
-use metro::plot::{Corner, LineChart};
+use metro::plot::{Corner, LineChart, Strip, Tone};
 use metro::render::{Film, Scene};
-use metro::report::pm;
+use metro::report::{Report, pm};
 use metro::stats::interval;
 
 /// A rectangle of pixels: left, top, width, height.
@@ -28,7 +28,8 @@ pub fn png(dir: &Path, stem: &str, film: &Film, exposure: f64) -> Result<String>
     )
 }
 
-/// False-colour `|Y − Y_ref|`, black 0 → pale yellow ≥ `max`, native size.
+/// `|Y − Y_ref|` in false colour, black 0 → pale yellow ≥ `max`, at native
+/// size with its colour bar.
 pub fn error_png(
     dir: &Path,
     stem: &str,
@@ -36,10 +37,59 @@ pub fn error_png(
     reference: &Film,
     max: f64,
 ) -> Result<String> {
-    let map = film.error_map(reference);
-    written(
-        stem,
-        map.save_png_false_colour(dir.join(format!("{stem}.png")), max),
+    metro::plot::ErrorMap {
+        title: format!("{stem}: |Y − Y_ref|"),
+        width: film.width(),
+        height: film.height(),
+        values: film.error_map(reference).luminance_image(),
+        max,
+        scale: 1,
+        bar_label: "|Y − Y_ref| (luminance)".into(),
+    }
+    .save(dir, stem)
+}
+
+/// Films compared at one exposure, as one labelled strip (after `truth`'s
+/// own panel when `with_truth` names it), and their |Y − Y_ref| maps as one
+/// strip with a colour key saturating at `emax`; `singles` are the images
+/// and error maps one per file, linked under each strip.
+#[allow(clippy::too_many_arguments)]
+pub fn compared(
+    report: &mut Report,
+    stem: &str,
+    title: &str,
+    films: &[(String, Film)],
+    truth: &Film,
+    with_truth: Option<String>,
+    (exposure, emax): (f64, f64),
+    singles: (&[(String, String)], &[(String, String)]),
+) -> Result<()> {
+    let mut shown: Vec<(String, Film)> =
+        with_truth.map(|l| (l, truth.clone())).into_iter().collect();
+    shown.extend(films.iter().cloned());
+    report.strip(
+        &format!("{stem}_images"),
+        &Strip::new(
+            title,
+            &shown,
+            Tone::Exposure(exposure),
+            "radiance (white at 1 / exposure)",
+        ),
+        singles.0,
+    )?;
+    let errors: Vec<(String, Film)> = films
+        .iter()
+        .map(|(l, f)| (l.clone(), f.error_map(truth)))
+        .collect();
+    report.strip(
+        &format!("{stem}_errors"),
+        &Strip::new(
+            format!("{title}: |Y − Y_ref|"),
+            &errors,
+            Tone::FalseColour(emax),
+            "|Y − Y_ref| (luminance)",
+        ),
+        singles.1,
     )
 }
 

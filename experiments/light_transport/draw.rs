@@ -5,7 +5,7 @@ use metro::error::{Error, Result};
 use metro::experiment::RunOf;
 use metro::light::Spread;
 use metro::plot::{
-    Corner, ERROR_MAP_BAR, ErrorMap, Line, LineChart, RatioMap, format_number as short,
+    Corner, ErrorMap, Line, LineChart, RatioMap, Strip, Tone, format_number as short,
 };
 use metro::render::Film;
 use metro::report::{Report, num, pm};
@@ -203,6 +203,8 @@ fn images_and_maps(
         .unwrap_or(1.0);
     let mut maps = Vec::new();
     let mut rows = Vec::new();
+    let mut films = vec![(row[0].1.clone(), reference.clone())];
+    let mut errors = Vec::new();
     for &method in methods {
         let (Some(shown), Ok(film)) = (
             m.shown(setting, method),
@@ -234,6 +236,11 @@ fn images_and_maps(
         }
         .save(report.dir(), &format!("{stem}_error"))?;
         maps.push((file, format!("|Y − Y_ref| / room mean: {caption}")));
+        errors.push((
+            caption.clone(),
+            Film::grey(setting.width, setting.height, &rel(&film)),
+        ));
+        films.push((caption, film));
         if method.unbiased() {
             let own = reference_error(m, setting, PRIMARY);
             let var = spread(m, setting, method, PRIMARY).map(|s| s.mse_at(s.steps.len() - 1));
@@ -256,8 +263,32 @@ fn images_and_maps(
         setting.height,
         num(scale)
     ));
-    report.images_side_by_side(&row, setting.width);
-    report.images_side_by_side(&maps, setting.width + ERROR_MAP_BAR as usize);
+    report.strip(
+        &format!("{prefix}_images"),
+        &Strip::new(
+            format!(
+                "{}: the reference and each method at the same time",
+                setting.scene.name()
+            ),
+            &films,
+            Tone::Exposure(exposure),
+            "radiance (white at 1 / exposure)",
+        ),
+        &row,
+    )?;
+    report.strip(
+        &format!("{prefix}_errors"),
+        &Strip::new(
+            format!(
+                "{}: |Y − Y_ref| / the room's mean luminance",
+                setting.scene.name()
+            ),
+            &errors,
+            Tone::FalseColour(scale),
+            "|Y − Y_ref| / room mean",
+        ),
+        &maps,
+    )?;
     if !rows.is_empty() {
         report.table(
             &[
@@ -653,6 +684,7 @@ fn ergodicity(run: &Run, report: &mut Report) -> Result<()> {
     ));
     let exposure = MIDDLE_GREY / f.room_mean_y;
     let mut row = Vec::new();
+    let mut films = Vec::new();
     for (what, caption) in [
         (
             "reference",
@@ -671,10 +703,23 @@ fn ergodicity(run: &Run, report: &mut Report) -> Result<()> {
         let name = image_name(ERGODICITY_IMAGES, what);
         if let Ok(film) = film_of(m, &name) {
             save_png(&film, report, &format!("{name}.png"), exposure)?;
-            row.push((format!("{name}.png"), caption));
+            row.push((format!("{name}.png"), caption.clone()));
+            films.push((caption, film));
         }
     }
-    report.images_side_by_side(&row, hidden.width);
+    report.strip(
+        &format!("{ERGODICITY_IMAGES}_images"),
+        &Strip::new(
+            format!(
+                "{}: the pooled reference and one run of each method",
+                hidden.scene.name()
+            ),
+            &films,
+            Tone::Exposure(exposure),
+            "radiance (white at 1 / exposure)",
+        ),
+        &row,
+    )?;
     let mut rows = Vec::new();
     for method in [Method::Pt, Method::Pssmlt, Method::PssmltNoLarge] {
         let Some(s) = m.study(hidden, method) else {

@@ -308,20 +308,43 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
         }
         v
     };
-    report.images_side_by_side(
-        &pair(
-            "stratified",
-            "metropolis",
-            |x| x.1.clone(),
-            format!("stratified, {} spp", s.spp),
-            format!(
-                "Metropolis {}, {} spp-equivalent",
-                box_label(p.du, p.dt),
-                s.spp
-            ),
+    let films_of = |labelled: &[(&str, String)]| -> Vec<(String, metro::render::Film)> {
+        labelled
+            .iter()
+            .filter_map(|(k, l)| Some((l.clone(), img(m.method(k))?)))
+            .collect()
+    };
+    let (cs, cm) = (
+        format!("stratified, {} spp", s.spp),
+        format!(
+            "Metropolis {}, {} spp-equivalent",
+            box_label(p.du, p.dt),
+            s.spp
         ),
-        s.width,
     );
+    draw::compared(
+        report,
+        "equal_samples",
+        &format!("Slide 42: the same {} samples per pixel", s.spp),
+        &films_of(&[("stratified", cs.clone()), ("metropolis", cm.clone())]),
+        &reference,
+        Some(format!("reference, {} spp", s.reference_spp)),
+        (s.exposure, emax),
+        (
+            &[
+                vec![(img_ref, format!("reference, {} spp", s.reference_spp))],
+                pair(
+                    "stratified",
+                    "metropolis",
+                    |x| x.1.clone(),
+                    cs.clone(),
+                    cm.clone(),
+                ),
+            ]
+            .concat(),
+            &pair("stratified", "metropolis", |x| x.2.clone(), cs, cm),
+        ),
+    )?;
     let zw = crop.2 * zoom as usize;
     let mut zooms = vec![(zoom_ref, draw::reference_zoom_caption(crop, zoom))];
     zooms.extend(pair(
@@ -332,16 +355,6 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
         format!("Metropolis, zoom ×{zoom}"),
     ));
     report.images_side_by_side(&zooms, zw);
-    report.images_side_by_side(
-        &pair(
-            "stratified",
-            "metropolis",
-            |x| x.2.clone(),
-            format!("|error| stratified (0 … {emax})"),
-            format!("|error| Metropolis (0 … {emax})"),
-        ),
-        s.width,
-    );
     let mut dims = vec![(dim_ref, format!("reference, exposure {}", p.dim_exposure))];
     dims.extend(pair(
         "stratified",
@@ -352,10 +365,6 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
     ));
     report.text("The dim floor at a brighter exposure (Metropolis puts few samples there):");
     report.images_side_by_side(&dims, s.width);
-    report.images_side_by_side(
-        &[(img_ref, format!("reference, {} spp", s.reference_spp))],
-        s.width,
-    );
 
     report.heading("Error against run time and samples");
     report.figures_side_by_side(&[
@@ -452,8 +461,23 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
             })
             .collect()
     };
-    report.images_side_by_side(&studies(|x| x.1.clone(), false), s.width);
-    report.images_side_by_side(&studies(|x| x.2.clone(), true), s.width);
+    let labelled: Vec<(&str, String)> = ["big", "small"]
+        .iter()
+        .map(|&k| (k, m.method(k).label.clone()))
+        .collect();
+    draw::compared(
+        report,
+        "studies",
+        "Slide 43: a large and a small step at the same samples",
+        &films_of(&labelled),
+        &reference,
+        None,
+        (s.exposure, emax),
+        (
+            &studies(|x| x.1.clone(), false),
+            &studies(|x| x.2.clone(), true),
+        ),
+    )?;
 
     report.heading("Where slide 42 holds: the regime map");
     report.text(&format!(
@@ -655,16 +679,29 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
         fdu = short(p.follow_du),
         spp = s.spp
     ));
-    report.images_side_by_side(
-        &pair(
-            "metropolis",
-            "follow",
-            |x| x.1.clone(),
-            format!("slide 41, {}", box_label(p.du, p.dt)),
-            m.method("follow").label.clone(),
-        ),
-        s.width,
+    let (c41, cf) = (
+        format!("slide 41, {}", box_label(p.du, p.dt)),
+        m.method("follow").label.clone(),
     );
+    draw::compared(
+        report,
+        "follow",
+        "Slide 41's box and the motion-following step at the same samples",
+        &films_of(&[("metropolis", c41.clone()), ("follow", cf.clone())]),
+        &reference,
+        None,
+        (s.exposure, emax),
+        (
+            &pair(
+                "metropolis",
+                "follow",
+                |x| x.1.clone(),
+                c41.clone(),
+                cf.clone(),
+            ),
+            &pair("metropolis", "follow", |x| x.2.clone(), c41, cf),
+        ),
+    )?;
     report.images_side_by_side(
         &pair(
             "metropolis",
@@ -674,16 +711,6 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
             format!("following the motion, zoom ×{zoom}"),
         ),
         zw,
-    );
-    report.images_side_by_side(
-        &pair(
-            "metropolis",
-            "follow",
-            |x| x.2.clone(),
-            format!("|error| slide 41 (0 … {emax})"),
-            format!("|error| following the motion (0 … {emax})"),
-        ),
-        s.width,
     );
     Ok(())
 }

@@ -13,9 +13,11 @@ use crate::error::{Error, Result};
 
 mod canvas;
 mod look;
+mod strip;
 use canvas::Canvas;
 pub use canvas::text_width;
 pub use look::{Look, error_range, look, set_look};
+pub use strip::{Strip, Tone};
 
 const FONT: &str = "sans-serif";
 
@@ -785,49 +787,61 @@ impl Figure for ErrorMap {
             ))
             .map_err(err)?;
         }
-        // The bar: 0 at the bottom, max at the top, five labelled ticks.
-        let x0 = w + 14;
-        for y in 0..h {
-            let v = max * (1.0 - y as f64 / (h - 1).max(1) as f64);
-            root.draw(&Rectangle::new(
-                [(x0, top + y), (x0 + 18, top + y + 1)],
-                colour(v).filled(),
-            ))
-            .map_err(err)?;
-        }
+        draw_key(root, (w + 14, top), h, &colour, max, &self.bar_label)
+    }
+}
+
+/// A colour key: a vertical bar from 0 (bottom) to `max` (top) at `at`,
+/// `h` px tall, five labelled ticks (the top one "≥ max", since colours
+/// saturate there), and `label` under it.
+fn draw_key<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    (x0, top): (i32, i32),
+    h: i32,
+    colour: &dyn Fn(f64) -> RGBColor,
+    max: f64,
+    label: &str,
+) -> std::result::Result<(), String> {
+    for y in 0..h {
+        let v = max * (1.0 - y as f64 / (h - 1).max(1) as f64);
         root.draw(&Rectangle::new(
-            [(x0, top), (x0 + 18, top + h)],
-            BLACK.stroke_width(1),
+            [(x0, top + y), (x0 + 18, top + y + 1)],
+            colour(v).filled(),
         ))
         .map_err(err)?;
-        for t in 0..=4 {
-            let f = t as f64 / 4.0;
-            let y = top + ((1.0 - f) * (h - 1) as f64).round() as i32;
-            let label = if t == 4 {
-                format!("≥ {}", format_number(max))
-            } else {
-                format_number(max * f)
-            };
-            root.draw(&PathElement::new(vec![(x0 + 18, y), (x0 + 23, y)], BLACK))
-                .map_err(err)?;
-            root.draw_text(
-                &label,
-                &(FONT, 12)
-                    .into_font()
-                    .color(&BLACK)
-                    .pos(Pos::new(HPos::Left, VPos::Center)),
-                (x0 + 26, y),
-            )
+    }
+    root.draw(&Rectangle::new(
+        [(x0, top), (x0 + 18, top + h)],
+        BLACK.stroke_width(1),
+    ))
+    .map_err(err)?;
+    for t in 0..=4 {
+        let f = t as f64 / 4.0;
+        let y = top + ((1.0 - f) * (h - 1) as f64).round() as i32;
+        let text = if t == 4 {
+            format!("≥ {}", format_number(max))
+        } else {
+            format_number(max * f)
+        };
+        root.draw(&PathElement::new(vec![(x0 + 18, y), (x0 + 23, y)], BLACK))
             .map_err(err)?;
-        }
         root.draw_text(
-            &self.bar_label,
-            &(FONT, 12).into_font().color(&BLACK),
-            (4, top + h + 6),
+            &text,
+            &(FONT, 12)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Left, VPos::Center)),
+            (x0 + 26, y),
         )
         .map_err(err)?;
-        Ok(())
     }
+    root.draw_text(
+        label,
+        &(FONT, 12).into_font().color(&BLACK),
+        (4, top + h + 6),
+    )
+    .map_err(err)?;
+    Ok(())
 }
 
 /// Text of `size` in `colour`, centred horizontally at its point.

@@ -136,6 +136,16 @@ pub struct Film {
 }
 
 impl Film {
+    /// A grey film of `values` (row-major from the top-left), for showing a
+    /// per-pixel quantity (an error map) as a film: luminance = the value.
+    pub fn grey(width: usize, height: usize, values: &[f64]) -> Film {
+        let mut f = Film::new(width, height, Filter::Box);
+        for (k, &v) in values.iter().enumerate().take(width * height) {
+            f.set(k % width.max(1), k / width.max(1), [v; 3]);
+        }
+        f
+    }
+
     /// An all-black film.
     pub fn new(width: usize, height: usize, filter: Filter) -> Film {
         assert!(width > 0 && height > 0, "empty film {width}×{height}");
@@ -332,9 +342,7 @@ impl Film {
     pub fn to_rgb8(&self, exposure: f64) -> RgbImage {
         let mut img = RgbImage::new(self.width as u32, self.height as u32);
         for (px, p) in img.pixels_mut().zip(&self.data) {
-            *px = PixRgb(
-                p.map(|c| (srgb_oetf((c * exposure).clamp(0.0, 1.0)) * 255.0).round() as u8),
-            );
+            *px = PixRgb(p.map(|c| to_display(c * exposure)));
         }
         img
     }
@@ -416,6 +424,12 @@ pub fn upscale(img: &RgbImage, scale: u32) -> RgbImage {
     RgbImage::from_fn(img.width() * s, img.height() * s, |x, y| {
         *img.get_pixel(x / s, y / s)
     })
+}
+
+/// A linear value as its 8-bit sRGB code: clamped to [0, 1], encoded,
+/// rounded (NaN → 0).
+pub fn to_display(c: f64) -> u8 {
+    (srgb_oetf(c.clamp(0.0, 1.0)) * 255.0).round() as u8
 }
 
 /// The sRGB transfer function on [0, 1] (NaN stays NaN → 0 after `as u8`).
