@@ -6,7 +6,7 @@ use metro::curve::{efficiency_ratio, vs_time};
 use metro::error::{Error, Result};
 use metro::experiment::RunOf;
 use metro::photon::metric::{BRIGHT_EXCLUDED, GLOBAL, PER_POINT, SCALE_FITTED};
-use metro::plot::{Corner, ERROR_MAP_BAR, ErrorMap, Line, LineChart};
+use metro::plot::{Corner, ERROR_MAP_BAR, ErrorMap, Line, LineChart, Strip, Tone};
 use metro::render::{Film, Filter};
 use metro::report::{Report, num};
 use metro::stats::interval::{self, Estimate};
@@ -663,19 +663,35 @@ fn scene_images(report: &mut Report, s: &SceneRuns, p: &Params, keys: &[&str]) -
         save_png(&reference, &dir, &s.reference_image.name, exposure, scale)?,
         "reference".to_string(),
     )];
+    let mut films = vec![("reference".to_string(), reference.clone())];
     for x in s.shown.iter().filter(|x| keys.contains(&x.key.as_str())) {
         let film = x.image.to_film(Filter::Box);
+        let caption = format!(
+            "{} — run 0, {} s, per-point rRMSE {}",
+            s.get(&x.key).label,
+            num(x.seconds.0),
+            num(x.error)
+        );
         images.push((
             save_png(&film, &dir, &x.image.name, exposure, scale)?,
-            format!(
-                "{} — run 0, {} s, per-point rRMSE {}",
-                s.get(&x.key).label,
-                num(x.seconds.0),
-                num(x.error)
-            ),
+            caption.clone(),
         ));
+        films.push((caption, film));
     }
-    report.images_side_by_side(&images, width);
+    report.strip(
+        &format!("{}_images", s.tag),
+        &Strip::new(
+            format!(
+                "Scene {}: the reference and run 0 of each method",
+                s.label()
+            ),
+            &films,
+            Tone::Exposure(exposure),
+            "radiance (white at 1 / exposure)",
+        )
+        .zoomed(scale as u32),
+        &images,
+    )?;
     // Per-point relative RMSE over runs, the reference's own error out.
     let rmse = |mr: &MethodRuns| -> Vec<f64> {
         s.point_mse(mr)
