@@ -1,4 +1,4 @@
-//! The `metro` command: the machinery's command line over this crate's
+//! The `metro` command: the machinery's command line over the
 //! experiments and the coursework's assignments.
 
 fn main() {
