@@ -1,9 +1,101 @@
 //! What the graders share: the figure of a histogram against the density it
-//! should match.
+//! should match, the finiteness guard every measured quantity passes before
+//! it is compared, and the two statistical bounds with their error rates.
+//!
+//! **The false-failure budget.** A correct solution must pass at every seed,
+//! so each statistical check is set for a false-failure rate of about 1e-6
+//! (χ²: p > [`P_MIN`]; a mean: |mean − truth| ≤ [`Z`] standard errors,
+//! two-sided 5.7e-7). `metro grade all` runs about 20 statistical checks, so
+//! a correct solution fails somewhere with probability about 2e-5 per seed,
+//! 1e-3 over the 50 seeds CI's sweep uses. The wrong answers these checks
+//! catch miss by tens to thousands of standard errors (χ² p below 1e-30), so
+//! the wide bound costs no power that matters; each check's own comment says
+//! what its statistic's spread is.
 
 use metro::error::Result;
-use metro::grade::Grading;
+use metro::grade::{Check, Grading};
 use metro::plot::{HistPanel, save_histograms};
+use metro::report::num;
+
+/// χ² checks pass at p > 1e-6. Pearson's approximation is good to that tail
+/// here: every bin expects hundreds of counts.
+pub const P_MIN: f64 = 1e-6;
+
+/// Mean checks pass within 5 standard errors (normal two-sided 5.7e-7; the
+/// means are of 200 to 200,000 independent runs, normal to that tail).
+pub const Z: f64 = 5.0;
+
+/// `what` as the student reads it: "NaN", "inf" or "-inf".
+pub fn show_non_finite(v: f64) -> &'static str {
+    if v.is_nan() {
+        "NaN"
+    } else if v > 0.0 {
+        "inf"
+    } else {
+        "-inf"
+    }
+}
+
+/// A failed check for a non-finite value: "your `what` returned NaN at `at`".
+pub fn non_finite(name: impl Into<String>, what: &str, v: f64, at: &str) -> Check {
+    Check::new(
+        name,
+        false,
+        format!("your {what} returned {} at {at}", show_non_finite(v)),
+    )
+    .diagnose(format!(
+        "your {what} returned {} at {at}: a non-finite number poisons every sum it enters, so nothing after it can be judged",
+        show_non_finite(v)
+    ))
+}
+
+/// The mean of independent runs and its standard error, with the first
+/// non-finite run, if any.
+#[derive(Debug, Clone, Copy)]
+pub struct MeanSe {
+    pub mean: f64,
+    pub se: f64,
+    pub n: usize,
+}
+
+impl MeanSe {
+    /// `Err(index)` of the first non-finite value.
+    pub fn of(values: &[f64]) -> std::result::Result<MeanSe, usize> {
+        if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+            return Err(k);
+        }
+        let n = values.len();
+        let mean = values.iter().sum::<f64>() / n as f64;
+        let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n as f64 - 1.0);
+        Ok(MeanSe {
+            mean,
+            se: (var / n as f64).sqrt(),
+            n,
+        })
+    }
+
+    /// Whether the mean covers `truth` within [`Z`] standard errors.
+    pub fn covers(&self, truth: f64) -> bool {
+        (self.mean - truth).abs() <= Z * self.se
+    }
+
+    /// How many standard errors from `truth`.
+    pub fn z(&self, truth: f64) -> f64 {
+        (self.mean - truth) / self.se
+    }
+
+    /// "0.1251 ± 0.0004 (1 se) vs exact 0.125, z = 0.3".
+    pub fn show(&self, truth: f64) -> String {
+        format!(
+            "{} ± {} (1 s.e., {} runs) vs exact {}, z = {:.1}",
+            num(self.mean),
+            num(self.se),
+            self.n,
+            num(truth),
+            self.z(truth)
+        )
+    }
+}
 
 /// `masses` of the bins between `edges` drawn as a density against `pdf`
 /// (normalised on the edges' range), as `<stem>.png` in the report folder.

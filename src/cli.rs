@@ -109,9 +109,12 @@ struct GradeArgs {
     /// Folder of the grading reports: DIR/NN-…/README.md.
     #[arg(long, default_value = "grades")]
     out: PathBuf,
-    /// Seed of the checks (the default is the one the thresholds were set for).
+    /// Seed of the checks (the reference solutions pass at every seed).
     #[arg(long, default_value_t = DEFAULT_SEED, allow_hyphen_values = true)]
     seed: u64,
+    /// Seconds an assignment may take before grading stops with "did not finish".
+    #[arg(long, default_value_t = 60.0, value_name = "SECONDS", allow_hyphen_values = true)]
+    timeout: f64,
 }
 
 #[derive(Args, Debug)]
@@ -481,6 +484,13 @@ fn grade(args: GradeArgs, all: &[Assignment]) -> Result<()> {
             })
             .collect::<Result<_>>()?
     };
+    if !(args.timeout.is_finite() && args.timeout > 0.0 && args.timeout <= 1e6) {
+        return Err(Error::bad(format!(
+            "--timeout must be a number of seconds in (0, 1e6], got {}",
+            args.timeout
+        )));
+    }
+    let timeout = std::time::Duration::from_secs_f64(args.timeout);
     let solution = if args.reference {
         Solution::Reference
     } else {
@@ -488,9 +498,18 @@ fn grade(args: GradeArgs, all: &[Assignment]) -> Result<()> {
     };
     let mut failed = Vec::new();
     for a in selected {
-        let (outcome, dir) = crate::grade::grade(a, solution, &args.out, args.seed)?;
+        let (outcome, dir) = crate::grade::grade(a, solution, &args.out, args.seed, timeout)?;
         emit(&crate::grade::summary(a, solution, &outcome))?;
         emit(&format!("  report: {}\n", dir.join("README.md").display()))?;
+        if let crate::grade::Outcome::TimedOut(d) = outcome {
+            // Its thread still runs and holds the workers: grading on would
+            // be slowed or stalled by it, so the process ends here.
+            return Err(Error::failed(format!(
+                "{} did not finish in {}; grading stopped",
+                a.id,
+                crate::grade::seconds(d)
+            )));
+        }
         if !outcome.passed() {
             failed.push(a.id);
         }

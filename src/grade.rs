@@ -6,12 +6,16 @@
 //! it sees. This module runs it, turns a skeleton's `todo!()` into "not
 //! implemented yet", and any other panic into one line, prints one line per
 //! check, and writes a small report (the checks and the figures the
-//! assignment drew) into the output folder.
+//! assignment drew) into the output folder. A solution that never returns is
+//! stopped waiting for after a deadline: a thread cannot be killed, so the
+//! grading runs on a worker thread and the caller, told it timed out, ends
+//! the process.
 
 use std::fmt::Write as _;
 use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+use std::time::Duration;
 
 use crate::error::{Error, Result};
 
@@ -85,6 +89,9 @@ pub enum Outcome {
     NotImplemented(String),
     /// The solution panicked otherwise: the message and where.
     Panicked(String),
+    /// The grading did not finish within the deadline (its worker thread is
+    /// still running: the caller must not wait for it).
+    TimedOut(Duration),
 }
 
 impl Outcome {
@@ -97,9 +104,18 @@ static LAST_PANIC: Mutex<Option<String>> = Mutex::new(None);
 /// The panic hook is one per process: gradings take turns with it.
 static HOOK: Mutex<()> = Mutex::new(());
 
-/// Run `f`, catching a panic as its one-line message (with its location),
-/// without the default hook's trace on stderr.
-fn quietly<T>(f: impl FnOnce() -> T) -> std::result::Result<T, String> {
+/// Run `f` on a worker thread and wait at most `timeout` for it, catching a
+/// panic as its one-line message (with its location), without the default
+/// hook's trace on stderr. `None`: it did not finish in time.
+///
+/// The turn and the quiet hook are held by the waiting thread, not by the
+/// worker: a worker that never finishes must not keep every later grading
+/// waiting for its turn.
+fn quietly<T: Send + 'static>(
+    name: String,
+    timeout: Duration,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> Result<Option<std::result::Result<T, String>>> {
     let _turn = HOOK.lock().unwrap_or_else(|e| e.into_inner());
     let before = std::panic::take_hook();
     std::panic::set_hook(Box::new(|info| {
@@ -120,23 +136,44 @@ fn quietly<T>(f: impl FnOnce() -> T) -> std::result::Result<T, String> {
     if let Ok(mut last) = LAST_PANIC.lock() {
         *last = None;
     }
-    let out = std::panic::catch_unwind(AssertUnwindSafe(f));
+    let (tx, rx) = std::sync::mpsc::channel();
+    // The main thread's stack size: a grader may recurse as deep there.
+    let spawned = std::thread::Builder::new()
+        .name(name)
+        .stack_size(8 << 20)
+        .spawn(move || {
+            // The receiver is gone only after a timeout: nobody is listening.
+            let _ = tx.send(std::panic::catch_unwind(AssertUnwindSafe(f)));
+        });
+    let out = match spawned {
+        Ok(_) => rx.recv_timeout(timeout).ok(),
+        Err(e) => {
+            std::panic::set_hook(before);
+            return Err(Error::failed(format!(
+                "cannot start the grading thread: {e}"
+            )));
+        }
+    };
     std::panic::set_hook(before);
-    out.map_err(|_| {
-        LAST_PANIC
-            .lock()
-            .ok()
-            .and_then(|mut l| l.take())
-            .unwrap_or_else(|| "a panic".into())
-    })
+    Ok(out.map(|r| {
+        r.map_err(|_| {
+            LAST_PANIC
+                .lock()
+                .ok()
+                .and_then(|mut l| l.take())
+                .unwrap_or_else(|| "a panic".into())
+        })
+    }))
 }
 
-/// Grade one assignment into `out/<folder>/` (replaced as a whole).
+/// Grade one assignment into `out/<folder>/` (replaced as a whole), waiting
+/// at most `timeout` for it.
 pub fn grade(
     a: &Assignment,
     solution: Solution,
     out: &Path,
     seed: u64,
+    timeout: Duration,
 ) -> Result<(Outcome, PathBuf)> {
     let dir = out.join(a.folder);
     if dir.exists() {
@@ -144,15 +181,19 @@ pub fn grade(
     }
     std::fs::create_dir_all(&dir)
         .map_err(|e| Error::bad(format!("--out {}: {e}", out.display())))?;
-    let grading = Grading {
-        solution,
-        dir: &dir,
-        seed,
-    };
-    let (outcome, figures) = match quietly(|| (a.grade)(&grading)) {
-        Ok(Ok((checks, figures))) => (Outcome::Graded(checks), figures),
-        Ok(Err(e)) => return Err(e),
-        Err(msg) if msg.starts_with("not yet implemented") => (
+    let (grader, worker_dir) = (a.grade, dir.clone());
+    let done = quietly(format!("grade {}", a.id), timeout, move || {
+        grader(&Grading {
+            solution,
+            dir: &worker_dir,
+            seed,
+        })
+    })?;
+    let (outcome, figures) = match done {
+        None => (Outcome::TimedOut(timeout), Vec::new()),
+        Some(Ok(Ok((checks, figures)))) => (Outcome::Graded(checks), figures),
+        Some(Ok(Err(e))) => return Err(e),
+        Some(Err(msg)) if msg.starts_with("not yet implemented") => (
             Outcome::NotImplemented(
                 msg.trim_start_matches("not yet implemented")
                     .trim_start_matches(':')
@@ -164,13 +205,18 @@ pub fn grade(
             ),
             Vec::new(),
         ),
-        Err(msg) => (Outcome::Panicked(msg), Vec::new()),
+        Some(Err(msg)) => (Outcome::Panicked(msg), Vec::new()),
     };
     std::fs::write(
         dir.join("README.md"),
         markdown(a, solution, &outcome, &figures),
     )?;
     Ok((outcome, dir))
+}
+
+/// "30 s", "1.5 s": a deadline as the student gave it.
+pub fn seconds(d: Duration) -> String {
+    format!("{} s", d.as_secs_f64())
 }
 
 /// Lines for the terminal: the verdict, then one line per check.
@@ -195,6 +241,15 @@ pub fn summary(a: &Assignment, solution: Solution, outcome: &Outcome) -> String 
         }
         Outcome::Panicked(msg) => {
             let _ = writeln!(s, "{} {}: {whose} panicked: {msg}", a.id, a.title);
+        }
+        Outcome::TimedOut(d) => {
+            let _ = writeln!(
+                s,
+                "{} {}: your solution did not finish in {} ({whose}): does a loop never end? (`--timeout SECONDS` allows longer)",
+                a.id,
+                a.title,
+                seconds(*d)
+            );
         }
         Outcome::Graded(checks) => {
             let passed = checks.iter().filter(|c| c.passed).count();
@@ -246,6 +301,13 @@ fn markdown(a: &Assignment, solution: Solution, outcome: &Outcome, figures: &[St
         Outcome::Panicked(msg) => {
             let _ = writeln!(s, "**The solution panicked**: `{msg}`.");
         }
+        Outcome::TimedOut(d) => {
+            let _ = writeln!(
+                s,
+                "**The solution did not finish in {}**: grading stopped there.",
+                seconds(*d)
+            );
+        }
         Outcome::Graded(checks) => {
             s.push_str("| check | measured | verdict |\n|---|---|---|\n");
             for c in checks {
@@ -284,6 +346,33 @@ mod tests {
         unreachable!()
     }
 
+    fn endless_grader(_: &Grading) -> Result<(Vec<Check>, Vec<String>)> {
+        loop {
+            std::thread::sleep(Duration::from_secs(1));
+        }
+    }
+
+    #[test]
+    fn a_solution_that_never_returns_times_out() {
+        let out = std::env::temp_dir().join(format!("metro-grade-t-{}", std::process::id()));
+        let a = Assignment {
+            id: "98",
+            folder: "98-test",
+            title: "test",
+            slides: "0",
+            grade: endless_grader,
+        };
+        let t = Duration::from_millis(300);
+        let (o, dir) = grade(&a, Solution::Student, &out, 1, t).unwrap();
+        assert_eq!(o, Outcome::TimedOut(t));
+        assert!(!o.passed());
+        assert!(
+            summary(&a, Solution::Student, &o).contains("your solution did not finish in 0.3 s")
+        );
+        assert!(dir.join("README.md").exists());
+        let _ = std::fs::remove_dir_all(&out);
+    }
+
     #[test]
     fn a_skeleton_is_not_implemented_and_a_panic_is_one_line() {
         let out = std::env::temp_dir().join(format!("metro-grade-{}", std::process::id()));
@@ -294,7 +383,7 @@ mod tests {
             slides: "0",
             grade: todo_grader,
         };
-        let (o, dir) = grade(&a, Solution::Student, &out, 1).unwrap();
+        let (o, dir) = grade(&a, Solution::Student, &out, 1, Duration::from_secs(60)).unwrap();
         assert_eq!(o, Outcome::NotImplemented("fill in `step`".into()));
         assert!(
             summary(&a, Solution::Student, &o)
@@ -305,7 +394,7 @@ mod tests {
             grade: panicking_grader,
             ..a
         };
-        let (o, _) = grade(&b, Solution::Student, &out, 1).unwrap();
+        let (o, _) = grade(&b, Solution::Student, &out, 1, Duration::from_secs(60)).unwrap();
         match o {
             Outcome::Panicked(m) => assert!(
                 m.contains("index out of bounds") && !m.contains('\n'),
