@@ -4,6 +4,6 @@
 fn main() {
     std::process::exit(metro::cli::main(
         metro_experiments::all,
-        metro_coursework::all,
+        metro_assignments::all,
     ));
 }

@@ -12,10 +12,14 @@
 //! the wide bound costs no power that matters; each check's own comment says
 //! what its statistic's spread is.
 
+use std::sync::Arc;
+
+use metro::engine::{Mutation, Proposal};
 use metro::error::Result;
 use metro::grade::{Check, Grading};
 use metro::plot::{HistPanel, save_histograms};
 use metro::report::num;
+use metro::rng::Rng;
 
 /// χ² checks pass at p > 1e-6. Pearson's approximation is good to that tail
 /// here: every bin expects hundreds of counts.
@@ -125,4 +129,66 @@ pub fn histogram_figure(
         reference_name: pdf_name.to_string(),
     };
     save_histograms(g.dir, stem, title, &[panel], 1)
+}
+
+/// What the checks ask of a student's mutation, as an object: the checks and
+/// the engine code they run are compiled once, here, for [`Erased`], instead
+/// of again for each solution's type in the crate that names it (which an
+/// edit of a `solution.rs` recompiles).
+pub trait ObjectMutation: Send + Sync {
+    /// `M::SYMMETRIC`.
+    fn declared_symmetric(&self) -> bool;
+    fn is_symmetric(&self) -> bool;
+    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64>;
+    fn ln_density(&self, x: &f64, y: &f64) -> f64;
+    fn kind_names(&self) -> Vec<String>;
+}
+
+impl<M: Mutation<f64> + Send + Sync> ObjectMutation for M {
+    fn declared_symmetric(&self) -> bool {
+        M::SYMMETRIC
+    }
+    fn is_symmetric(&self) -> bool {
+        Mutation::is_symmetric(self)
+    }
+    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        Mutation::propose(self, x, rng)
+    }
+    fn ln_density(&self, x: &f64, y: &f64) -> f64 {
+        Mutation::ln_density(self, x, y)
+    }
+    fn kind_names(&self) -> Vec<String> {
+        Mutation::kind_names(self)
+    }
+}
+
+/// A student's mutation behind one type. `SYMMETRIC` is false so that the
+/// engine decides by `is_symmetric`, which is the student's own answer.
+#[derive(Clone)]
+pub struct Erased(Arc<dyn ObjectMutation>);
+
+impl Erased {
+    pub fn new<M: Mutation<f64> + Send + Sync + 'static>(m: M) -> Erased {
+        Erased(Arc::new(m))
+    }
+    /// The student's `SYMMETRIC`.
+    pub fn declared_symmetric(&self) -> bool {
+        self.0.declared_symmetric()
+    }
+}
+
+impl Mutation<f64> for Erased {
+    const SYMMETRIC: bool = false;
+    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        self.0.propose(x, rng)
+    }
+    fn ln_density(&self, x: &f64, y: &f64) -> f64 {
+        self.0.ln_density(x, y)
+    }
+    fn is_symmetric(&self) -> bool {
+        self.0.is_symmetric()
+    }
+    fn kind_names(&self) -> Vec<String> {
+        self.0.kind_names()
+    }
 }

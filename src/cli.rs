@@ -113,7 +113,12 @@ struct GradeArgs {
     #[arg(long, default_value_t = DEFAULT_SEED, allow_hyphen_values = true)]
     seed: u64,
     /// Seconds an assignment may take before grading stops with "did not finish".
-    #[arg(long, default_value_t = 60.0, value_name = "SECONDS", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        default_value_t = 60.0,
+        value_name = "SECONDS",
+        allow_hyphen_values = true
+    )]
     timeout: f64,
 }
 

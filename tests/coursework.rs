@@ -10,6 +10,7 @@ use std::time::Duration;
 use metro::error::Result;
 use metro::experiment::DEFAULT_SEED;
 use metro::grade::{Check, Grading, Outcome, Solution, grade};
+use metro_assignments::all;
 use metro_coursework::checks;
 use metro_coursework::wrong;
 
@@ -25,7 +26,7 @@ fn tmp(name: &str) -> PathBuf {
 #[test]
 fn every_reference_solution_passes() {
     let out = tmp("reference");
-    for a in metro_coursework::all() {
+    for a in all() {
         let (o, dir) = grade(&a, Solution::Reference, &out, DEFAULT_SEED, TIMEOUT).unwrap();
         assert!(o.passed(), "{}: {o:?}", a.id);
         assert!(dir.join("README.md").exists());
@@ -40,7 +41,7 @@ fn every_reference_solution_passes() {
 fn every_reference_solution_passes_at_other_seeds() {
     let out = tmp("seeds");
     for seed in [3, 17, 31, 45] {
-        for a in metro_coursework::all() {
+        for a in all() {
             let (o, _) = grade(&a, Solution::Reference, &out, seed, TIMEOUT).unwrap();
             assert!(o.passed(), "{} at seed {seed}: {o:?}", a.id);
         }
@@ -65,6 +66,15 @@ fn graded(name: &str, run: impl Fn(&Grading) -> Result<(Vec<Check>, Vec<String>)
 fn rejected_with(name: &str, says: &str, checks: &[Check]) {
     let fails: Vec<&Check> = checks.iter().filter(|c| !c.passed).collect();
     assert!(!fails.is_empty(), "{name} passed every check: {checks:#?}");
+    // Shown with --nocapture: what a student who made this mistake reads.
+    for c in &fails {
+        println!(
+            "{name}: ❌ {}: {} → {}",
+            c.name,
+            c.measured,
+            c.diagnosis.as_deref().unwrap_or("")
+        );
+    }
     assert!(
         fails
             .iter()
@@ -178,16 +188,8 @@ fn resampled_starts() {
     rejected_with("unweighted start", "a weight of 1", &g("03b", unweighted));
     rejected_with("Σ w_i", "w̄ is Σ w_i", &g("03c", sum_of_weights));
     rejected_with("÷ (n − 1)", "divides by n − 1", &g("03d", n_minus_one));
-    rejected_with(
-        "uniform pick",
-        "x0 looks uniform",
-        &g("03e", uniform_pick),
-    );
-    rejected_with(
-        "the largest w_i",
-        "largest w_i",
-        &g("03f", largest_weight),
-    );
+    rejected_with("uniform pick", "x0 looks uniform", &g("03e", uniform_pick));
+    rejected_with("the largest w_i", "largest w_i", &g("03f", largest_weight));
     rejected_with("one off", "one off", &g("03g", off_by_one));
     rejected_with(
         "0/0 in a black run",
@@ -200,7 +202,7 @@ fn resampled_starts() {
 #[test]
 fn exponential_mutations() {
     use wrong::exponential::*;
-    fn g<M: metro::engine::Mutation<f64> + Clone + Sync>(
+    fn g<M: metro::engine::Mutation<f64> + Send + Sync + 'static>(
         name: &str,
         new: fn(f64, f64) -> M,
     ) -> Vec<Check> {
@@ -291,11 +293,7 @@ fn estimators() {
         "only the proposals' records",
         &met("05i", proposals_only),
     );
-    rejected_with(
-        "1.5·I(f)",
-        "not a constant",
-        &met("05j", fixed_multiple),
-    );
+    rejected_with("1.5·I(f)", "not a constant", &met("05j", fixed_multiple));
     accepted("Σ w as the number of steps", &met("05k", per_step));
 }
 
@@ -336,7 +334,7 @@ fn adaptations() {
 #[test]
 fn an_untouched_skeleton_is_not_implemented_not_a_panic() {
     let out = tmp("skeleton");
-    for a in metro_coursework::all() {
+    for a in all() {
         let (o, _) = grade(&a, Solution::Student, &out, DEFAULT_SEED, TIMEOUT).unwrap();
         assert!(matches!(o, Outcome::NotImplemented(_)), "{}: {o:?}", a.id);
     }
@@ -378,7 +376,11 @@ fn a_bad_timeout_is_one_line_and_exit_2() {
             .unwrap();
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "--timeout {bad}: {stderr}");
-        assert_eq!(stderr.trim().lines().count(), 1, "--timeout {bad}: {stderr}");
+        assert_eq!(
+            stderr.trim().lines().count(),
+            1,
+            "--timeout {bad}: {stderr}"
+        );
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
 }

@@ -11,9 +11,10 @@
 /// symmetric mutation drew, so T(x → y) = T(y → x) cancels (slide 20):
 ///
 /// 1. the acceptance a = min(1, f(y) / f(x)) (slide 18); where f(x) = 0 the
-///    chain accepts (a = 1);
+///    chain accepts (a = 1), also where f(y) = 0 too;
 /// 2. expected-values recording (slide 15): `record(x, 1 − a)` and
-///    `record(y, a)`;
+///    `record(y, a)`, before the decision (a record of weight 0 may be
+///    left out);
 /// 3. the next state: `y` if `xi < a`, else `x` (slide 13), where `xi` is a
 ///    uniform random number in [0, 1).
 pub fn step(

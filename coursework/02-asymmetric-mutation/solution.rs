@@ -20,14 +20,15 @@ impl Mutation<f64> for Ramp {
     /// A ramp is not symmetric: the engine must use `ln_density`.
     const SYMMETRIC: bool = false;
 
-    /// Draw x′ with density 2x′ on [0, 1] from one uniform number.
+    /// Draw x′ with density 2x′ on [0, 1] from one uniform number. `kind`
+    /// is the index in `kind_names()` of the kind that proposed: 0 here.
     fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
         let _ = (x, uniform(rng));
         todo!("fill in `Ramp::propose`")
     }
 
     /// ln T(x → y): the log of the density of proposing y from x; −∞ where
-    /// y cannot be proposed.
+    /// y cannot be proposed (every y outside [0, 1]), never NaN.
     fn ln_density(&self, x: &f64, y: &f64) -> f64 {
         let _ = (x, y);
         todo!("fill in `Ramp::ln_density`")

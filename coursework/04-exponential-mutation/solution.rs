@@ -31,7 +31,9 @@ impl Mutation<f64> for ExpMutation {
     /// T(x → x′) depends only on |x′ − x|: symmetric.
     const SYMMETRIC: bool = true;
 
-    /// x ± r: one uniform number for r, another for the sign.
+    /// x ± r: one uniform number for r, another for the sign. Near the edge
+    /// of [0, 1] leave x′ outside (the engine rejects it) or wrap it around
+    /// (x′ mod 1); never clamp it onto the edge (README.md).
     fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
         let _ = (x, uniform(rng));
         todo!("fill in `ExpMutation::propose`")

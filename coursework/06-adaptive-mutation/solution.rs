@@ -13,6 +13,8 @@
 /// θ ← θ + (A − target) / i, kept at least `floor`. A rate above the target
 /// grows θ (the steps are too timid), below it shrinks θ; the 1/i makes the
 /// corrections die out, so θ settles and the chain stays a valid sampler.
+/// `accepted` and `i` are integers: `accepted / i` would be integer
+/// division, so convert them to f64 first.
 pub fn adapt(theta: f64, accepted: u64, i: u64, target: f64, floor: f64) -> f64 {
     let _ = (theta, accepted, i, target, floor);
     todo!("fill in `adapt`")

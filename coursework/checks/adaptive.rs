@@ -165,11 +165,15 @@ const RULES: [Rule; 7] = [
     ),
     (
         |t, a, i, target, floor| (t - (a as f64 / i as f64 - target) / i as f64).max(floor),
-        Some("θ moves the wrong way: when the acceptance is above the target θ must grow (timid steps), below it shrink — θ ← θ + (A − target)/i"),
+        Some(
+            "θ moves the wrong way: when the acceptance is above the target θ must grow (timid steps), below it shrink — θ ← θ + (A − target)/i",
+        ),
     ),
     (
         |t, a, i, target, floor| (t + ((a / i) as f64 - target) / i as f64).max(floor),
-        Some("`accepted / i` on u64 is integer division, 0 until every mutation is accepted: convert first, A = accepted as f64 / i as f64"),
+        Some(
+            "`accepted / i` on u64 is integer division, 0 until every mutation is accepted: convert first, A = accepted as f64 / i as f64",
+        ),
     ),
     (
         |t, a, i, target, floor| (t + (1.0 - a as f64 / i as f64 - target) / i as f64).max(floor),
@@ -177,11 +181,15 @@ const RULES: [Rule; 7] = [
     ),
     (
         |t, a, i, target, floor| t.max(floor) + (a as f64 / i as f64 - target) / i as f64,
-        Some("the floor is applied before the correction, so the result can fall below it: θ ← max(floor, θ + (A − target)/i), the max last"),
+        Some(
+            "the floor is applied before the correction, so the result can fall below it: θ ← max(floor, θ + (A − target)/i), the max last",
+        ),
     ),
     (
         |t, a, i, target, _| t + (a as f64 / i as f64 - target) / i as f64,
-        Some("θ is not kept at least `floor`: θ ← max(floor, θ + (A − target)/i); a θ of 0 or below never moves"),
+        Some(
+            "θ is not kept at least `floor`: θ ← max(floor, θ + (A − target)/i); a θ of 0 or below never moves",
+        ),
     ),
     (
         |t, a, i, target, floor| (t + (a as f64 / i as f64 - target) / i as f64).min(floor),
@@ -257,14 +265,25 @@ pub fn grade(adapt: AdaptFn, g: &Grading) -> Result<(Vec<Check>, Vec<String>)> {
     let marks = metro::curve::checkpoints(10, 200_000, 6);
     let mut checks = vec![rule];
     let mut traces = Vec::new();
-    let follows = |d: &'static str| if rule_ok { d } else { "follows from the rule at the probe inputs above" };
+    let follows = |d: &'static str| {
+        if rule_ok {
+            d
+        } else {
+            "follows from the rule at the probe inputs above"
+        }
+    };
     for (k, target) in [0.234, 0.5].into_iter().enumerate() {
         let t = run(adapt, target, &marks, 16, g.seed ^ k as u64)?;
         let name = format!("the acceptance rate A settles at its target {target}");
         let cumulative: Vec<f64> = t.iter().map(|c| c.cumulative).collect();
         let thetas: Vec<f64> = t.iter().map(|c| *c.theta.last().expect("marks")).collect();
         if let Some(bad) = thetas.iter().find(|v| !v.is_finite()) {
-            checks.push(non_finite(name, "adapt", *bad, &format!("the end of a chain with target {target}")));
+            checks.push(non_finite(
+                name,
+                "adapt",
+                *bad,
+                &format!("the end of a chain with target {target}"),
+            ));
             continue;
         }
         let e = interval::mean(&cumulative);
@@ -317,8 +336,13 @@ pub fn grade(adapt: AdaptFn, g: &Grading) -> Result<(Vec<Check>, Vec<String>)> {
     // A target the walk cannot reach (0.95) drives θ onto the floor within
     // a few mutations and keeps it pressed there.
     let pressed = run(adapt, 0.95, &[2_000], 16, g.seed ^ 3)?;
-    let lowest = pressed.iter().map(|c| c.lowest).fold(f64::INFINITY, |a, b| if b >= a { a } else { b });
-    let name = format!("θ stays at or above its floor {FLOOR}, in a run that presses it there (target 0.95)");
+    let lowest = pressed
+        .iter()
+        .map(|c| c.lowest)
+        .fold(f64::INFINITY, |a, b| if b >= a { a } else { b });
+    let name = format!(
+        "θ stays at or above its floor {FLOOR}, in a run that presses it there (target 0.95)"
+    );
     checks.push(if !lowest.is_finite() {
         non_finite(name, "adapt", lowest, "a chain with target 0.95")
     } else {

@@ -22,13 +22,13 @@
 //! (`OneDraw`), both accepted.
 
 use metro::engine::Mutation;
-use metro::error::Result;
-use metro::grade::{Check, Grading};
+
+use metro::grade::{Check, Graded, Grading};
 use metro::report::num;
 use metro::stats::{Histogram, chi_square};
 use metro::testing::{density_1d, gof_1d};
 
-use crate::common::{P_MIN, Z, histogram_figure, non_finite};
+use crate::common::{Erased, P_MIN, Z, histogram_figure, non_finite};
 
 const RMIN: f64 = 1e-4;
 const RMAX: f64 = 0.5;
@@ -40,11 +40,18 @@ fn target(x: f64) -> f64 {
 /// ∫₀¹ (x − 0.3)² dx.
 const TARGET_INTEGRAL: f64 = (0.7 * 0.7 * 0.7 + 0.3 * 0.3 * 0.3) / 3.0;
 
-pub fn grade<M: Mutation<f64> + Clone + Sync>(
+/// Grade an exponential mutation made by `new(rmin, rmax)` (the wrapper
+/// that a solution's crate compiles).
+pub fn grade<M: Mutation<f64> + Send + Sync + 'static>(
     new: fn(f64, f64) -> M,
     g: &Grading,
-) -> Result<(Vec<Check>, Vec<String>)> {
-    let m = new(RMIN, RMAX);
+) -> Graded {
+    grade_erased(Erased::new(new(RMIN, RMAX)), g)
+}
+
+/// Grade an exponential mutation with rmin = 1e-4 and rmax = 0.5 behind
+/// [`Erased`]: compiled once, here.
+pub fn grade_erased(m: Erased, g: &Grading) -> Graded {
     let mut rng = metro::rng::stream(g.seed, 4);
     let n = 200_000;
     let decades = (RMAX / RMIN).log10();
@@ -156,8 +163,7 @@ pub fn grade<M: Mutation<f64> + Clone + Sync>(
 
     // The density on the ball |y − x| ≤ rmax around three states, where
     // every edge rule agrees (the grader asks for no other y).
-    let name_density =
-        "ln_density is a symmetric density: ∫ T(x → y) dy = 1 over |y − x| ≤ rmax, and T(x → y) = T(y → x)";
+    let name_density = "ln_density is a symmetric density: ∫ T(x → y) dy = 1 over |y − x| ≤ rmax, and T(x → y) = T(y → x)";
     let xs = [0.3, 0.5, 0.6];
     let mut bad = None;
     for &x in &xs {
@@ -221,10 +227,9 @@ pub fn grade<M: Mutation<f64> + Clone + Sync>(
     let gof = match gof_1d(target, (0.0, 1.0), &m, 2_000, 20_000, 40, g.seed) {
         Ok(gof) => gof,
         Err(e) => {
-            checks.push(
-                Check::new(name_chain, false, e.to_string())
-                    .diagnose("the chain met a state where f is not finite: your propose returned NaN or ∞"),
-            );
+            checks.push(Check::new(name_chain, false, e.to_string()).diagnose(
+                "the chain met a state where f is not finite: your propose returned NaN or ∞",
+            ));
             return Ok((checks, Vec::new()));
         }
     };

@@ -126,7 +126,9 @@ const METROPOLIS: &[Formula<Recs>] = &[
     },
     Formula {
         compute: |r| weighted(r, |_| true) / I_F,
-        mistake: Some("divides by I(f): the chain's mean of g is ∫ f·g / I(f), so multiply by I(f)"),
+        mistake: Some(
+            "divides by I(f): the chain's mean of g is ∫ f·g / I(f), so multiply by I(f)",
+        ),
     },
     Formula {
         compute: |r| r.iter().map(|&(x, w)| w * g(x)).sum::<f64>() / r.len() as f64 * I_F,
@@ -168,15 +170,23 @@ fn matched<D: ?Sized>(formulas: &[Formula<D>], runs: &[(f64, Vec<f64>)]) -> Opti
 }
 
 /// The check of one estimator from its runs.
-fn judge(name: &str, what: &str, estimates: &[f64], truth: f64, mistake: Option<&str>, formula: &str) -> Check {
+fn judge(
+    name: &str,
+    what: &str,
+    estimates: &[f64],
+    truth: f64,
+    mistake: Option<&str>,
+    formula: &str,
+) -> Check {
     let e = match MeanSe::of(estimates) {
         Ok(e) => e,
         Err(k) => return non_finite(name, what, estimates[k], &format!("run {k}")),
     };
     let same = estimates.iter().all(|&v| v == estimates[0]);
-    // The mean of 400 runs: its standard error is 0.1–0.3% of the truth for
-    // the right estimators, so Z of them is ±0.5–1.5%; a check that could
-    // not resolve 2% says so rather than pass.
+    // The mean of 400 runs: its standard error is 0.06% (standard MC) and
+    // 0.1% (Metropolis) of the truth for the right estimators, so Z of them
+    // is ±0.3% and ±0.5%; a run set four times noisier than that could not
+    // resolve 2%, and says so rather than pass.
     let precise = e.se <= 0.004 * truth.abs();
     let ok = e.covers(truth) && precise && mistake.is_none() && !same;
     let ratio = e.mean / truth;
@@ -215,7 +225,10 @@ pub fn grade(
     // Each run keeps its estimate and the known formulas' values on its data.
     let runs: Vec<(f64, Vec<f64>)> = run_parallel(RUNS, g_.seed, |_, mut rng| {
         let samples: Vec<(f64, f64)> = (0..N).map(|_| p_sample(uniform(&mut rng))).collect();
-        (standard(&f, &g, &samples), evaluate(STANDARD, samples.as_slice()))
+        (
+            standard(&f, &g, &samples),
+            evaluate(STANDARD, samples.as_slice()),
+        )
     });
     let target = Interval {
         lo: 0.0,
@@ -229,7 +242,10 @@ pub fn grade(
         chain.run(1_000, &mut ()).map_err(Error::from)?;
         let mut rec = Records(Vec::with_capacity(2 * N));
         chain.run(N as u64, &mut rec).map_err(Error::from)?;
-        Ok((metropolis(&g, &rec.0, I_F), evaluate(METROPOLIS, rec.0.as_slice())))
+        Ok((
+            metropolis(&g, &rec.0, I_F),
+            evaluate(METROPOLIS, rec.0.as_slice()),
+        ))
     })
     .into_iter()
     .collect();
@@ -239,7 +255,9 @@ pub fn grade(
     let (mc_mistake, met_mistake) = (matched(STANDARD, &runs), matched(METROPOLIS, &chains));
     let checks = vec![
         judge(
-            &format!("standard MC is unbiased: the mean of {RUNS} runs covers ∫ f·g within {Z} s.e."),
+            &format!(
+                "standard MC is unbiased: the mean of {RUNS} runs covers ∫ f·g within {Z} s.e."
+            ),
             "standard_mc",
             &mc,
             truth,
@@ -247,7 +265,9 @@ pub fn grade(
             "(1/N) Σ f(x_i)·g(x_i)/p(x_i)",
         ),
         judge(
-            &format!("the Metropolis estimator is unbiased: the mean of {RUNS} chains covers ∫ f·g within {Z} s.e."),
+            &format!(
+                "the Metropolis estimator is unbiased: the mean of {RUNS} chains covers ∫ f·g within {Z} s.e."
+            ),
             "metropolis",
             &met,
             truth,
@@ -333,7 +353,15 @@ pub mod wrong {
 
     /// Only the records of the proposals, x′ with a.
     pub fn proposals_only(g: Fx, records: &[(f64, f64)], i_f: f64) -> f64 {
-        weighted(g, &records.iter().skip(1).step_by(2).copied().collect::<Vec<_>>()) * i_f
+        weighted(
+            g,
+            &records
+                .iter()
+                .skip(1)
+                .step_by(2)
+                .copied()
+                .collect::<Vec<_>>(),
+        ) * i_f
     }
 
     /// The answer a symmetric f and a linear g let through: 1.5·I(f).

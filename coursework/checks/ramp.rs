@@ -14,13 +14,13 @@
 //!   f·p that a missing T ratio gives.
 
 use metro::engine::Mutation;
-use metro::error::{Error, Result};
-use metro::grade::{Check, Grading};
+use metro::error::Error;
+use metro::grade::{Check, Graded, Grading};
 use metro::report::num;
 use metro::stats::{Histogram, chi_square};
 use metro::testing::{density_1d, gof_1d};
 
-use crate::common::{P_MIN, histogram_figure, non_finite};
+use crate::common::{Erased, P_MIN, histogram_figure, non_finite};
 
 /// The target the chain samples: f(x) = x², pdf 3x², whose ratio to the
 /// proposal density 2x is bounded, so the sampler mixes at once.
@@ -28,7 +28,7 @@ fn f(x: f64) -> f64 {
     x * x
 }
 
-fn proposals<M: Mutation<f64>>(m: &M, g: &Grading) -> Check {
+fn proposals(m: &Erased, g: &Grading) -> Check {
     let name = "proposals have density p(x′) = 2x′ on [0, 1]";
     let kinds = m.kind_names().len();
     let mut rng = metro::rng::stream(g.seed, 2);
@@ -86,7 +86,7 @@ fn proposals<M: Mutation<f64>>(m: &M, g: &Grading) -> Check {
     })
 }
 
-fn density<M: Mutation<f64>>(m: &M) -> Check {
+fn density(m: &Erased) -> Check {
     let name = "ln_density(x, y) = ln(2y) on [0, 1], −∞ outside, the same from every x";
     let xs = [0.2, 0.7];
     let probes: Vec<f64> = (1..40).map(|k| k as f64 / 40.0).collect();
@@ -159,15 +159,18 @@ fn density<M: Mutation<f64>>(m: &M) -> Check {
     })
 }
 
-pub fn grade<M: Mutation<f64> + Clone + Sync>(
-    m: M,
-    g: &Grading,
-) -> Result<(Vec<Check>, Vec<String>)> {
+/// Grade a ramp mutation (the wrapper that a solution's crate compiles).
+pub fn grade<M: Mutation<f64> + Send + Sync + 'static>(m: M, g: &Grading) -> Graded {
+    grade_erased(Erased::new(m), g)
+}
+
+/// Grade a ramp mutation behind [`Erased`]: compiled once, here.
+pub fn grade_erased(m: Erased, g: &Grading) -> Graded {
     let mut checks = vec![
         Check::new(
             "declared asymmetric (SYMMETRIC = false)",
-            !M::SYMMETRIC && !m.is_symmetric(),
-            format!("SYMMETRIC = {}", M::SYMMETRIC),
+            !m.declared_symmetric() && !m.is_symmetric(),
+            format!("SYMMETRIC = {}", m.declared_symmetric()),
         )
         .diagnose("a ramp is not symmetric — T(x → x′) = 2x′ but T(x′ → x) = 2x — so the engine must use ln_density: set SYMMETRIC = false"),
         proposals(&m, g),
@@ -179,11 +182,9 @@ pub fn grade<M: Mutation<f64> + Clone + Sync>(
         Ok(gof) => gof,
         // The engine refuses a NaN state: said as the other NaNs are.
         Err(e) => {
-            checks.push(
-                Check::new(name, false, e.to_string()).diagnose(
-                    "the chain met a state where f is not finite: your propose returned NaN or ∞",
-                ),
-            );
+            checks.push(Check::new(name, false, e.to_string()).diagnose(
+                "the chain met a state where f is not finite: your propose returned NaN or ∞",
+            ));
             return Ok((checks, Vec::new()));
         }
     };

@@ -46,13 +46,7 @@ fn truth_x2() -> f64 {
 }
 
 /// `runs` starts with `n` candidates: each run's (x0, w̄).
-fn starts(
-    start: StartFn,
-    f: fn(f64) -> f64,
-    n: usize,
-    runs: usize,
-    seed: u64,
-) -> Vec<(f64, f64)> {
+fn starts(start: StartFn, f: fn(f64) -> f64, n: usize, runs: usize, seed: u64) -> Vec<(f64, f64)> {
     let per = 1000;
     run_parallel(runs.div_ceil(per), seed, |_, mut rng| {
         (0..per).map(|_| start(&f, n, &mut rng)).collect::<Vec<_>>()
@@ -139,9 +133,10 @@ pub fn grade(start: StartFn, g: &Grading) -> Result<(Vec<Check>, Vec<String>)> {
     let (norm, norm_ok) = normalisation(start, g.seed);
     let black = black_run(start, g.seed);
     let mut checks = vec![norm];
-    // 200,000 independent starts: the standard error of each mean is about
-    // 0.15% of it, so the Z bound is ±0.8%; the mistakes caught miss by 10%
-    // or more (the chosen candidate's w_J by 37% here).
+    // 200,000 independent starts: the standard error of the mean of w̄ is
+    // 0.1% of it and that of w̄·x0² 0.3% (0.4% with n = 1), so the Z bound is
+    // ±0.5% to ±2%; the mistakes caught by these means miss by far more (a
+    // uniform pick moves w̄·x0² by a third, the chosen w_J moves w̄ by half).
     let runs = 200_000;
     let four = starts(start, f, 4, runs, g.seed);
     if let Some(&(x0, w)) = four.iter().find(|r| !r.0.is_finite() || !r.1.is_finite()) {
@@ -201,11 +196,8 @@ pub fn grade(start: StartFn, g: &Grading) -> Result<(Vec<Check>, Vec<String>)> {
     let c = chi_square(&h.weights(), &exact);
     let picked_ok = c.p_value > P_MIN && h.outside() == 0.0;
     let uniform = vec![1.0 / 20.0; 20];
-    let at_edges = big
-        .iter()
-        .filter(|r| r.0 < 0.01 || r.0 > 0.99)
-        .count() as f64
-        / big.len() as f64;
+    let at_edges =
+        big.iter().filter(|r| r.0 < 0.01 || r.0 > 0.99).count() as f64 / big.len() as f64;
     let pick_mistake = if at_edges > 0.5 {
         "x0 is nearly always at the largest w_i (f1 peaks at 0 and 1): J must be random, P(J = j) = w_j / Σ w_i, not the best candidate"
     } else if l1_error(&masses, &uniform) < l1_error(&masses, &exact) {
@@ -232,12 +224,8 @@ pub fn grade(start: StartFn, g: &Grading) -> Result<(Vec<Check>, Vec<String>)> {
     let name1 = "with n = 1 it is slide 36's start x0 ~ p weighted by f(x0)/p(x0)";
     checks.push(match MeanSe::of(&wh1) {
         Err(k) => non_finite(name1, "resampled_start", one[k].1, "n = 1"),
-        Ok(e) => Check::new(
-            name1,
-            e.covers(t2),
-            format!("mean of w̄·x0² {}", e.show(t2)),
-        )
-        .diagnose("with one candidate, x0 = y_1 and w̄ = f(y_1)/p(y_1)"),
+        Ok(e) => Check::new(name1, e.covers(t2), format!("mean of w̄·x0² {}", e.show(t2)))
+            .diagnose("with one candidate, x0 = y_1 and w̄ = f(y_1)/p(y_1)"),
     });
     checks.push(
         Check::new(

@@ -175,9 +175,8 @@ fn recording(step: StepFn) -> Check {
                 return non_finite(name, "step", v, &at);
             }
         }
-        let ok = |c: &Call| {
-            near(c.at(x), 1.0 - a) && near(c.at(y), a) && near(c.elsewhere(x, y), 0.0)
-        };
+        let ok =
+            |c: &Call| near(c.at(x), 1.0 - a) && near(c.at(y), a) && near(c.elsewhere(x, y), 0.0);
         if ok(&acc) && ok(&rej) {
             continue;
         }
