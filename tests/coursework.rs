@@ -244,6 +244,11 @@ fn exponential_mutations() {
         "∫ T dy = 2",
         &g("04g", MissingHalf::new),
     );
+    rejected_with(
+        "no cutoff at rmin",
+        "your ln_density returned inf at x = 0.3, y = 0.3000",
+        &g("04k", NoLowerCutoff::new),
+    );
     accepted("wrap-around", &g("04h", WrapAround::new));
     accepted("r drawn from rmin up", &g("04i", FromRmin::new));
     accepted("ξ and sign from one draw", &g("04j", OneDraw::new));
@@ -324,6 +329,11 @@ fn adaptations() {
         &g("06e", floor_first),
     );
     rejected_with("no floor", "not kept at least", &g("06f", no_floor));
+    rejected_with(
+        "÷ the rejections",
+        "your adapt returned inf at θ = 0.3, accepted = 7, i = 7",
+        &g("06h", per_rejection),
+    );
     rejected_with(
         "a multiplicative rule",
         "cannot tell which",

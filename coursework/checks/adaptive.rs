@@ -10,8 +10,8 @@
 //!   arithmetic (`integer_division`); the rejection rate 1 − A for A
 //!   (`rejection_rate`); the floor applied before the correction
 //!   (`floor_first`); no floor (`no_floor`); a multiplicative update
-//!   (`multiplicative`), said honestly as "another rule". NaN is named with
-//!   its inputs.
+//!   (`multiplicative`), said honestly as "another rule". A NaN or ∞ θ is
+//!   named with its inputs (`per_rejection`).
 //! - **the chains**: the acceptance settles at 0.234 and 0.5, θ settles,
 //!   θ stays at its floor in a run that reaches it (target 0.95), and the
 //!   adapted chain samples the peak (χ²): what a rule the probes missed
@@ -76,7 +76,7 @@ impl Mutation<f64> for Adapted {
             FLOOR,
         );
         // Not f64::min, which drops a NaN: a NaN θ must show as the lowest.
-        if !(self.theta >= self.lowest) {
+        if self.theta.is_nan() || self.theta < self.lowest {
             self.lowest = self.theta;
         }
     }
@@ -339,7 +339,10 @@ pub fn grade(adapt: AdaptFn, g: &Grading) -> Result<(Vec<Check>, Vec<String>)> {
     let lowest = pressed
         .iter()
         .map(|c| c.lowest)
-        .fold(f64::INFINITY, |a, b| if b >= a { a } else { b });
+        .fold(
+            f64::INFINITY,
+            |a, b| if a.is_nan() || b >= a { a } else { b },
+        );
     let name = format!(
         "θ stays at or above its floor {FLOOR}, in a run that presses it there (target 0.95)"
     );
@@ -448,6 +451,12 @@ pub mod wrong {
     /// No floor at all.
     pub fn no_floor(theta: f64, accepted: u64, i: u64, target: f64, _floor: f64) -> f64 {
         theta + (rate(accepted, i) - target) / i as f64
+    }
+
+    /// The correction divided by the rejections so far: ∞ while every
+    /// mutation was accepted.
+    pub fn per_rejection(theta: f64, accepted: u64, i: u64, target: f64, floor: f64) -> f64 {
+        (theta + (rate(accepted, i) - target) / (i - accepted) as f64).max(floor)
     }
 
     /// θ scaled by 1 + (A − target)/i: a rule the grader does not know.

@@ -14,7 +14,8 @@
 //!   and 1). Leaving x′ outside (the target is 0 there) or wrapping it
 //!   around (`WrapAround`, accepted) both keep T symmetric.
 //! - **density**: the sign's ½ missing (`MissingHalf`); T not symmetric
-//!   (`OneWay`); NaN anywhere, named with where.
+//!   (`OneWay`); the cutoff at rmin forgotten, +∞ at y = x
+//!   (`NoLowerCutoff`), and any NaN, named with where.
 //! - **the chain** on the asymmetric f(x) = (x − 0.3)² (χ² of 20,000 chains).
 //!
 //! Any valid use of the generator passes: r drawn up from rmin
@@ -170,7 +171,7 @@ pub fn grade_erased(m: Erased, g: &Grading) -> Graded {
         for k in 0..=64 {
             let y = x - RMAX + 2.0 * RMAX * k as f64 / 64.0;
             let l = m.ln_density(&x, &y);
-            if l.is_nan() || l == f64::INFINITY {
+            if bad.is_none() && (l.is_nan() || l == f64::INFINITY) {
                 bad = Some(non_finite(
                     name_density,
                     "ln_density",
@@ -385,6 +386,15 @@ pub mod wrong {
         |m, x, y| {
             let r = (y - x).abs();
             if r >= m.rmin && r <= m.rmax { -(r * (m.rmax / m.rmin).ln()).ln() } else { f64::NEG_INFINITY }
+        }
+    );
+    variant!(
+        /// The density without its lower cutoff: +∞ at y = x.
+        NoLowerCutoff,
+        |m, x, rng| signed(*x, size(m.rmin, m.rmax, uniform(rng)), uniform(rng) < 0.5),
+        |m, x, y| {
+            let r = (y - x).abs();
+            if r <= m.rmax { -(2.0 * r * (m.rmax / m.rmin).ln()).ln() } else { f64::NEG_INFINITY }
         }
     );
     variant!(

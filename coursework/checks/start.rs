@@ -135,8 +135,9 @@ pub fn grade(start: StartFn, g: &Grading) -> Result<(Vec<Check>, Vec<String>)> {
     let mut checks = vec![norm];
     // 200,000 independent starts: the standard error of the mean of w̄ is
     // 0.1% of it and that of w̄·x0² 0.3% (0.4% with n = 1), so the Z bound is
-    // ±0.5% to ±2%; the mistakes caught by these means miss by far more (a
-    // uniform pick moves w̄·x0² by a third, the chosen w_J moves w̄ by half).
+    // ±0.5% to ±2%; the mistakes caught by these means miss by 30 to 340
+    // standard errors (the chosen w_J moves w̄ by 63%, a uniform pick
+    // w̄·x0² by 12%, the largest w_i by 9%).
     let runs = 200_000;
     let four = starts(start, f, 4, runs, g.seed);
     if let Some(&(x0, w)) = four.iter().find(|r| !r.0.is_finite() || !r.1.is_finite()) {
@@ -347,7 +348,9 @@ pub mod wrong {
         let (y, w) = candidates(f, n, rng);
         let total: f64 = w.iter().sum();
         let j = pick(&w, rng);
-        (y[j], total / n as f64 * (w[j] / w[j]))
+        // The weight's share among the picked: 0/0 where every w_i = 0.
+        let share = w[j] / (total * w[j] / total);
+        (y[j], total / n as f64 * share)
     }
 
     /// Correct: a weighted reservoir, keeping candidate j with probability

@@ -206,6 +206,16 @@ fn decision_mistake(step: StepFn) -> String {
         .find(|&(x, y)| (0.05..0.95).contains(&acceptance(&f1, x, y)))
         .expect("a probe with 0 < a < 1");
     let a = acceptance(&f1, x, y);
+    // A step whose own acceptance is another one decides by that one: its
+    // decision cannot be judged against slide 18's a.
+    let own = Call::of(step, &f1, x, y, 0.5).at(y);
+    if !near(own, a) {
+        return format!(
+            "the step decides by its own acceptance {} where slide 18's is {}: see the recording check above",
+            num(own),
+            num(a)
+        );
+    }
     let below = Call::of(step, &f1, x, y, a * 0.999).next == y;
     let above = Call::of(step, &f1, x, y, a + (1.0 - a) * 0.001).next == y;
     match (below, above) {
@@ -271,8 +281,8 @@ fn deciding(step: StepFn) -> Check {
 
 fn zero_start(step: StepFn) -> Check {
     let name = "where f(x) = 0 the step accepts (a = 1), also where f(x′) = 0 too";
-    let cases: [(&dyn Fn(f64) -> f64, &str, f64, f64); 2] =
-        [(&f1, "f1", 0.5, 0.8), (&gap, "f1 with a gap", 0.45, 0.55)];
+    type Case<'a> = (&'a dyn Fn(f64) -> f64, &'a str, f64, f64);
+    let cases: [Case; 2] = [(&f1, "f1", 0.5, 0.8), (&gap, "f1 with a gap", 0.45, 0.55)];
     let mut seen = Vec::new();
     for (f, fname, x, y) in cases {
         let c = Call::of(step, f, x, y, 0.99);
@@ -301,8 +311,11 @@ fn zero_start(step: StepFn) -> Check {
         let ok = near(c.at(y), 1.0) && near(c.at(x), 0.0) && c.next == y;
         seen.push(format!("{at}: recorded {}, next {}", c.show(), num(c.next)));
         if !ok {
+            let records_right = near(c.at(y), 1.0) && near(c.at(x), 0.0);
             return Check::new(name, false, seen.pop().unwrap_or_default()).diagnose(
-                if c.next == x {
+                if records_right {
+                    "the step records a = 1 but stays at x: the decision is wrong, see the check of ξ < a above"
+                } else if c.next == x {
                     "the chain stays where f(x) = 0: the acceptance is 1 there, so a start where f vanishes leaves at once"
                 } else {
                     "where f(x) = 0, a = 1: record x with 0 (or not at all) and x′ with 1, and move to x′"
