@@ -1,9 +1,9 @@
-//! The `metro` command: the machinery's command line over this crate's
+//! The `metro` command: the machinery's command line over the
 //! experiments and the coursework's assignments.
 
 fn main() {
     std::process::exit(metro::cli::main(
         metro_experiments::all,
-        metro_coursework::all,
+        metro_assignments::all,
     ));
 }
