@@ -12,9 +12,7 @@
 //! the process.
 
 use std::fmt::Write as _;
-use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::time::Duration;
 
 use crate::error::{Error, Result};
@@ -100,72 +98,6 @@ impl Outcome {
     }
 }
 
-static LAST_PANIC: Mutex<Option<String>> = Mutex::new(None);
-/// The panic hook is one per process: gradings take turns with it.
-static HOOK: Mutex<()> = Mutex::new(());
-
-/// Run `f` on a worker thread and wait at most `timeout` for it, catching a
-/// panic as its one-line message (with its location), without the default
-/// hook's trace on stderr. `None`: it did not finish in time.
-///
-/// The turn and the quiet hook are held by the waiting thread, not by the
-/// worker: a worker that never finishes must not keep every later grading
-/// waiting for its turn.
-fn quietly<T: Send + 'static>(
-    name: String,
-    timeout: Duration,
-    f: impl FnOnce() -> T + Send + 'static,
-) -> Result<Option<std::result::Result<T, String>>> {
-    let _turn = HOOK.lock().unwrap_or_else(|e| e.into_inner());
-    let before = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|info| {
-        let msg = info
-            .payload()
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| info.payload().downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "a panic".into());
-        let at = info
-            .location()
-            .map(|l| format!(" at {}:{}", l.file(), l.line()))
-            .unwrap_or_default();
-        if let Ok(mut last) = LAST_PANIC.lock() {
-            last.get_or_insert(format!("{}{at}", msg.lines().next().unwrap_or("")));
-        }
-    }));
-    if let Ok(mut last) = LAST_PANIC.lock() {
-        *last = None;
-    }
-    let (tx, rx) = std::sync::mpsc::channel();
-    // The main thread's stack size: a grader may recurse as deep there.
-    let spawned = std::thread::Builder::new()
-        .name(name)
-        .stack_size(8 << 20)
-        .spawn(move || {
-            // The receiver is gone only after a timeout: nobody is listening.
-            let _ = tx.send(std::panic::catch_unwind(AssertUnwindSafe(f)));
-        });
-    let out = match spawned {
-        Ok(_) => rx.recv_timeout(timeout).ok(),
-        Err(e) => {
-            std::panic::set_hook(before);
-            return Err(Error::failed(format!(
-                "cannot start the grading thread: {e}"
-            )));
-        }
-    };
-    std::panic::set_hook(before);
-    Ok(out.map(|r| {
-        r.map_err(|_| {
-            LAST_PANIC
-                .lock()
-                .ok()
-                .and_then(|mut l| l.take())
-                .unwrap_or_else(|| "a panic".into())
-        })
-    }))
-}
-
 /// Grade one assignment into `out/<folder>/` (replaced as a whole), waiting
 /// at most `timeout` for it.
 pub fn grade(
@@ -182,7 +114,7 @@ pub fn grade(
     std::fs::create_dir_all(&dir)
         .map_err(|e| Error::bad(format!("--out {}: {e}", out.display())))?;
     let (grader, worker_dir) = (a.grade, dir.clone());
-    let done = quietly(format!("grade {}", a.id), timeout, move || {
+    let done = crate::panics::quietly_within(format!("grade {}", a.id), timeout, move || {
         grader(&Grading {
             solution,
             dir: &worker_dir,
