@@ -153,10 +153,11 @@ struct BenchArgs {
     /// (0 skips the image benchmarks).
     #[arg(long, default_value_t = 20_000_000)]
     camera_samples: u64,
-    /// Measure the f1 chain this many times, alternating the thread counts,
-    /// then print one more line per thread count with the best run and the
-    /// median rate (`best_of`, `median_mutations_per_s`): on a shared
-    /// machine one run can be a quarter off.
+    /// Measure the f1 chain this many times, alternating the thread counts;
+    /// after every round from the second, one more line per thread count
+    /// with the best run and the median rate so far (`best_of`,
+    /// `median_mutations_per_s`), so a run cut short keeps its summary: on
+    /// a shared machine one run can be a quarter off.
     #[arg(long, default_value_t = 1)]
     repeat: usize,
 }
@@ -262,7 +263,7 @@ fn dispatch(
                 return Err(Error::bad("--repeat must be >= 1, got 0"));
             }
             let mut runs: Vec<Vec<crate::bench::BenchResult>> = vec![Vec::new(); counts.len()];
-            for _ in 0..args.repeat {
+            for round in 1..=args.repeat {
                 for (i, &t) in counts.iter().enumerate() {
                     let r = with_threads(Some(t), |t| {
                         crate::bench::bench_f1(args.mutations, t, args.seed)
@@ -270,11 +271,13 @@ fn dispatch(
                     emit_json(&r)?;
                     runs[i].push(r);
                 }
-            }
-            if args.repeat > 1 {
-                for r in &runs {
-                    if let Some(s) = crate::bench::BenchSummary::of(r) {
-                        emit_json(&s)?;
+                // The summary so far after every round: a run cut short
+                // keeps the best and median of the rounds it finished.
+                if round > 1 {
+                    for r in &runs {
+                        if let Some(s) = crate::bench::BenchSummary::of(r) {
+                            emit_json(&s)?;
+                        }
                     }
                 }
             }

@@ -345,7 +345,7 @@ fn good_input_still_works_and_dry_run_runs_nothing() {
 }
 
 #[test]
-fn bench_repeat_prints_every_run_then_the_best_and_median() {
+fn bench_repeat_prints_every_run_and_the_best_and_median_so_far() {
     let r = metro(&[
         "bench",
         "--mutations",
@@ -365,16 +365,23 @@ fn bench_repeat_prints_every_run_then_the_best_and_median() {
     } else {
         1
     };
-    assert_eq!(lines.len(), 3 * counts + counts);
-    let (runs, summaries) = lines.split_at(3 * counts);
-    for s in summaries {
-        assert_eq!(s["best_of"], 3);
+    // Rounds 2 and 3 each end with the summary so far.
+    assert_eq!(lines.len(), 3 * counts + 2 * counts);
+    for (k, s) in lines
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.get("best_of").is_some())
+    {
         let threads = &s["threads"];
-        let rates: Vec<f64> = runs
+        let rates: Vec<f64> = lines[..k]
             .iter()
-            .filter(|r| &r["threads"] == threads)
+            .filter(|r| r.get("best_of").is_none() && &r["threads"] == threads)
             .map(|r| r["mutations_per_s"].as_f64().unwrap())
             .collect();
+        assert_eq!(s["best_of"], rates.len(), "{s}");
+        if rates.len() < 3 {
+            continue;
+        }
         let best = rates.iter().cloned().fold(f64::MIN, f64::max);
         assert_eq!(s["mutations_per_s"].as_f64(), Some(best));
         let median = s["median_mutations_per_s"].as_f64().unwrap();

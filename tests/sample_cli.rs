@@ -463,3 +463,61 @@ fn every_bad_input_exits_2_with_one_line() {
         }
     }
 }
+
+/// The README's playground example states numbers of its two commands:
+/// they are run here, as the README writes them, and must say the same
+/// (each stated figure within its own rounding, 5%).
+#[test]
+fn the_readme_playground_numbers_are_what_its_commands_print() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md"))
+        .expect("README.md");
+    let commands: Vec<Vec<String>> = readme
+        .lines()
+        .filter(|l| l.starts_with("metro sample --target 'exp(-(x-0.25)^2/0.0008)"))
+        .map(|l| {
+            l.trim_start_matches("metro ")
+                .split_whitespace()
+                .map(|w| w.trim_matches('\'').to_string())
+                .collect()
+        })
+        .collect();
+    assert_eq!(commands.len(), 2, "the README's two-bump example");
+    let run = |args: &[String]| -> serde_json::Value {
+        let mut a: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+        a.extend(["--json", "-"]);
+        let out = metro(&a);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).expect("JSON")
+    };
+    let (stuck, mixed) = (run(&commands[0]), run(&commands[1]));
+    let r = |v: &serde_json::Value, key: &str| v["repeated"][key]["value"].as_f64().unwrap();
+    let crossings = |v: &serde_json::Value| {
+        v["repeated"]["mode_crossings"][0]["value"]
+            .as_f64()
+            .unwrap()
+    };
+    for (text, value, stated) in [
+        ("rank R̂ ≈ 1.73", r(&stuck, "rank_rhat"), 1.73),
+        ("bulk ESS ≈ 6,", r(&stuck, "bulk_ess"), 6.0),
+        ("tail ESS ≈ 75", r(&stuck, "tail_ess"), 75.0),
+        ("histogram R̂ ≈ 6.4", r(&stuck, "rhat"), 6.4),
+        ("about 6,400 times per chain", crossings(&mixed), 6400.0),
+        ("R̂ ≈ 1.000", r(&mixed, "rank_rhat"), 1.0),
+        ("bulk ESS of about 37,000", r(&mixed, "bulk_ess"), 37_000.0),
+    ] {
+        assert!(readme.contains(text), "the README no longer says {text:?}");
+        assert!(
+            (value / stated - 1.0).abs() < 0.05,
+            "README says {text:?}, the command gives {value}"
+        );
+    }
+    assert_eq!(crossings(&stuck), 0.0, "README: no crossings");
+    assert_eq!(
+        stuck["repeated"]["flagged"], 5,
+        "README: flagged in every repeat"
+    );
+}
