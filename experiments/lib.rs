@@ -1,7 +1,7 @@
 //! Pharr's cs348b lecture "Metropolis Sampling", one module per slide result.
 //! Each reads like a lab notebook: parameters, measure, judge, draw.
 
-use metro::experiment::{Entry, entry};
+use metro::entry::{Entry, entry};
 
 pub mod adaptive_photon;
 pub mod calibration;

@@ -4,8 +4,9 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
+use crate::entry::Entry;
 use crate::error::{Error, Result};
-use crate::experiment::{Ctx, DEFAULT_SEED, Entry};
+use crate::experiment::{Ctx, DEFAULT_SEED};
 use crate::grade::{Assignment, Solution};
 use crate::params::{merge, parse_set, read_config};
 use crate::runner::{overrides_for, report_one, run_one, write_index};
@@ -299,10 +300,7 @@ fn dispatch(
     }
 }
 
-fn find<'a>(
-    all: &'a [crate::experiment::Entry],
-    name: &str,
-) -> Result<&'a crate::experiment::Entry> {
+fn find<'a>(all: &'a [crate::entry::Entry], name: &str) -> Result<&'a crate::entry::Entry> {
     all.iter().find(|e| e.name == name).ok_or_else(|| {
         let names: Vec<&str> = all.iter().map(|e| e.name).collect();
         Error::bad(format!(
@@ -339,7 +337,7 @@ fn run(args: RunArgs, all: &[Entry]) -> Result<()> {
     thread_count(args.threads)?;
     set_look(args.scale, &[])?;
     let names: Vec<&str> = all.iter().map(|e| e.name).collect();
-    let selected: Vec<&crate::experiment::Entry> = if args.names.iter().any(|n| n == "all") {
+    let selected: Vec<&crate::entry::Entry> = if args.names.iter().any(|n| n == "all") {
         if args.names.len() > 1 {
             return Err(Error::bad(
                 "`all` runs every experiment; name no others with it",
@@ -350,10 +348,7 @@ fn run(args: RunArgs, all: &[Entry]) -> Result<()> {
         let mut v = Vec::new();
         for n in &args.names {
             let e = find(all, n)?;
-            if !v
-                .iter()
-                .any(|x: &&crate::experiment::Entry| x.name == e.name)
-            {
+            if !v.iter().any(|x: &&crate::entry::Entry| x.name == e.name) {
                 v.push(e);
             }
         }
@@ -395,7 +390,7 @@ fn run(args: RunArgs, all: &[Entry]) -> Result<()> {
     // The estimate scales the time of a run measured on this machine (the
     // previous report in --out, else the committed one) by the work counts.
     let basis = [args.out.as_path(), std::path::Path::new("reports")];
-    let costs: Vec<Option<crate::experiment::Cost>> = selected
+    let costs: Vec<Option<crate::entry::Cost>> = selected
         .iter()
         .zip(&resolved)
         .map(|(e, table)| (e.estimate)(table, &basis))
@@ -521,7 +516,7 @@ fn check_out(out: &std::path::Path, names: &[&str]) -> Result<()> {
 const LONG_RUN_S: f64 = 3600.0;
 
 /// `estimated 36 s (40.8 s measured in reports/x/measurements.json at 1.1× the work)`.
-fn estimate_text(cost: Option<&crate::experiment::Cost>) -> String {
+fn estimate_text(cost: Option<&crate::entry::Cost>) -> String {
     match cost {
         Some(c) => format!("estimated {} ({})", duration(c.seconds), c.basis),
         None => "no estimate (no measured run of it to scale from)".into(),

@@ -49,6 +49,9 @@ pub fn error_png(
     .save(dir, stem)
 }
 
+/// An image file and its caption.
+type Captioned = (String, String);
+
 /// Films compared at one exposure, as one labelled strip (after `truth`'s
 /// own panel when `with_truth` names it), and their |Y − Y_ref| maps as one
 /// strip with a colour key saturating at `emax`; `singles` are the images
@@ -62,7 +65,7 @@ pub fn compared(
     truth: &Film,
     with_truth: Option<String>,
     (exposure, emax): (f64, f64),
-    singles: (&[(String, String)], &[(String, String)]),
+    singles: (&[Captioned], &[Captioned]),
 ) -> Result<()> {
     let mut shown: Vec<(String, Film)> =
         with_truth.map(|l| (l, truth.clone())).into_iter().collect();
