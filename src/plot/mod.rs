@@ -999,3 +999,27 @@ mod ratio_map_tests {
         assert!((x0 - 0.5).abs() < 1e-12 && (x1 - 0.5).abs() < 1e-12);
     }
 }
+
+#[cfg(test)]
+mod title_tests {
+    use super::*;
+
+    fn chart(title: &str) -> LineChart {
+        LineChart::new(title, "x", "y").line(Line::new("a", vec![(1.0, 1.0), (2.0, 3.0)]))
+    }
+
+    #[test]
+    fn a_long_title_shrinks_to_fit_and_one_that_cannot_is_an_error() {
+        let dir = std::env::temp_dir().join(format!("metro-title-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // Wider than the canvas at 22 px, narrower at 11 px: drawn, smaller.
+        let long = "a title that is much too long for its canvas at the default size of twenty-two pixels, really";
+        assert!(text_width(long, 22.0, true) > 900.0);
+        chart(long).save(&dir, "long").expect("shrunk to fit");
+        // Too long at any allowed size: reported, never clipped.
+        let absurd = long.repeat(3);
+        let e = chart(&absurd).save(&dir, "absurd").unwrap_err();
+        assert!(e.to_string().contains("does not fit"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
