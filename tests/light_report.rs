@@ -111,6 +111,8 @@ fn quick_run_writes_the_report_and_a_second_run_gives_the_same_measurements() {
         // The row as one labelled figure, at native size: the panels, their
         // gaps and the colour key.
         let n = methods.len() as u32 + 1;
+        // Small films are enlarged until their labels fit over them.
+        let w = w * metro::plot::MIN_PANEL.div_ceil(w).max(1);
         let strip = dir.join(format!("{prefix}_images.png"));
         let (sw, sh) = png_size(&strip);
         assert!(

@@ -38,7 +38,10 @@ pub fn error_png(
     max: f64,
 ) -> Result<String> {
     metro::plot::ErrorMap {
-        title: format!("{stem}: |Y − Y_ref|"),
+        title: format!(
+            "{}: |Y − Y_ref| against the reference",
+            stem.trim_start_matches("error_")
+        ),
         width: film.width(),
         height: film.height(),
         values: film.error_map(reference).luminance_image(),

@@ -17,7 +17,7 @@ mod strip;
 use canvas::Canvas;
 pub use canvas::text_width;
 pub use look::{Look, error_range, look, set_look};
-pub use strip::{Strip, Tone};
+pub use strip::{MIN_PANEL, Strip, Tone};
 
 const FONT: &str = "sans-serif";
 
@@ -347,6 +347,68 @@ fn title_font<DB: DrawingBackend>(
     } else {
         font
     })
+}
+
+/// Text set in lines that fit a width: at the largest size from `largest`
+/// down to 12 px in at most two lines, else down to 10 px in at most four
+/// (words are never split).
+struct Block {
+    size: u32,
+    bold: bool,
+    lines: Vec<String>,
+}
+
+impl Block {
+    fn set(text: &str, width: f64, largest: u32, bold: bool) -> std::result::Result<Block, String> {
+        let fits = |l: &str, size: u32| canvas::text_width(l, size as f64, bold) <= width;
+        for (smallest, most) in [(12, 2), (10, 4)] {
+            for size in (smallest..=largest.max(smallest)).rev() {
+                let mut lines: Vec<String> = Vec::new();
+                for word in text.split(' ') {
+                    match lines.last_mut() {
+                        Some(l) if fits(&format!("{l} {word}"), size) => {
+                            l.push(' ');
+                            l.push_str(word);
+                        }
+                        _ => lines.push(word.to_string()),
+                    }
+                }
+                if lines.len() <= most && lines.iter().all(|l| fits(l, size)) {
+                    return Ok(Block { size, bold, lines });
+                }
+            }
+        }
+        Err(format!(
+            "the text {text:?} does not fit four lines of its {width} px wide space"
+        ))
+    }
+
+    /// Height in pixels, with a margin below.
+    fn height(&self) -> u32 {
+        self.lines.len() as u32 * (self.size + 3) + 6
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        (x, y): (i32, i32),
+    ) -> std::result::Result<(), String> {
+        let font = (FONT, self.size).into_font();
+        let font = if self.bold {
+            font.style(FontStyle::Bold)
+        } else {
+            font
+        };
+        for (j, line) in self.lines.iter().enumerate() {
+            root.draw_text(
+                line,
+                &font.color(&BLACK),
+                (x, y + j as i32 * (self.size as i32 + 3)),
+            )
+            .map_err(err)?;
+        }
+        Ok(())
+    }
 }
 
 fn err<E: std::fmt::Debug>(e: E) -> String {
@@ -737,7 +799,6 @@ pub struct ErrorMap {
     pub bar_label: String,
 }
 
-const MAP_TITLE: u32 = 30;
 /// Width of the colour bar's column to the right of an [`ErrorMap`] (the
 /// PNG is this much wider than the map at its scale).
 pub const ERROR_MAP_BAR: u32 = 150;
@@ -750,12 +811,18 @@ impl ErrorMap {
             self.height as u32 * self.scale,
         );
         let name = format!("{stem}.png");
+        let title = self.title_block().map_err(failed)?;
         save_png(
             &dir.join(&name),
-            (w + ERROR_MAP_BAR, h + MAP_TITLE + 24),
+            (w + ERROR_MAP_BAR, h + 6 + title.height() + 24),
             self,
         )?;
         Ok(name)
+    }
+
+    fn title_block(&self) -> std::result::Result<Block, String> {
+        let width = self.width as u32 * self.scale.max(1) + ERROR_MAP_BAR;
+        Block::set(&self.title, width as f64 - 8.0, 15, false)
     }
 }
 
@@ -767,14 +834,10 @@ impl Figure for ErrorMap {
         use crate::render::film::false_colour;
         let s = self.scale.max(1) as i32;
         let (w, h) = (self.width as i32 * s, self.height as i32 * s);
-        let top = MAP_TITLE as i32;
+        let title = self.title_block()?;
+        let top = 6 + title.height() as i32;
         let max = error_range(self.max);
-        root.draw_text(
-            &self.title,
-            &title_font(&self.title, 15, false, root)?.color(&BLACK),
-            (4, 6),
-        )
-        .map_err(err)?;
+        title.draw(root, (4, 6))?;
         let colour = |x: f64| {
             let [r, g, b] = false_colour(x / max);
             RGBColor(r, g, b)

@@ -7,7 +7,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{ERROR_MAP_BAR, FONT, Figure, draw_key, err, look, save_png, text_width, title_font};
+use super::{Block, ERROR_MAP_BAR, Figure, draw_key, err, look, save_png};
 use crate::error::Result;
 use crate::render::film::{Film, false_colour, to_display};
 
@@ -34,10 +34,9 @@ pub struct Strip<'a> {
     pub zoom: u32,
 }
 
-const TITLE: u32 = 30;
-/// Room for a panel's label: two lines.
-const LABEL: u32 = 34;
 const GAP: u32 = 10;
+/// The narrowest panel shown, in pixels (a label needs the room).
+pub const MIN_PANEL: u32 = 150;
 
 impl<'a> Strip<'a> {
     /// The films `panels` (label, film) with one tone and key, at native size.
@@ -66,9 +65,10 @@ impl<'a> Strip<'a> {
     pub fn save(&self, dir: &Path, stem: &str) -> Result<String> {
         let (w, h) = self.panel_size();
         let n = self.panels.len().max(1) as u32;
+        let (title, labels) = self.blocks().map_err(crate::error::Error::failed)?;
         let size = (
             n * w + (n - 1) * GAP + ERROR_MAP_BAR,
-            TITLE + LABEL + h + 26,
+            6 + title.height() + label_height(&labels) + h + 26,
         );
         let name = format!("{stem}.png");
         save_png(&dir.join(&name), size, self)?;
@@ -76,10 +76,41 @@ impl<'a> Strip<'a> {
     }
 
     fn panel_size(&self) -> (u32, u32) {
-        let z = self.zoom.max(1);
+        let z = self.zoom();
         self.panels.first().map_or((0, 0), |(_, f)| {
             (f.width() as u32 * z, f.height() as u32 * z)
         })
+    }
+
+    /// The enlargement shown: the one asked for, or more for a film so
+    /// small that its label would not fit over it.
+    fn zoom(&self) -> u32 {
+        let w = self
+            .panels
+            .first()
+            .map_or(1, |(_, f)| f.width() as u32)
+            .max(1);
+        self.zoom.max(MIN_PANEL.div_ceil(w)).max(1)
+    }
+
+    /// The title over the whole strip and each panel's label over its panel.
+    fn blocks(&self) -> std::result::Result<(Block, Vec<Block>), String> {
+        let (w, _) = self.panel_size();
+        let n = self.panels.len().max(1) as u32;
+        let width = n * w + (n - 1) * GAP + ERROR_MAP_BAR;
+        let z = self.zoom();
+        let title = if z > 1 {
+            format!("{} (each pixel shown {z}×{z})", self.title)
+        } else {
+            self.title.clone()
+        };
+        let title = Block::set(&title, width as f64 - 8.0, 16, true)?;
+        let labels = self
+            .panels
+            .iter()
+            .map(|(l, _)| Block::set(l, w as f64 - 4.0, 14, false))
+            .collect::<std::result::Result<_, _>>()?;
+        Ok((title, labels))
     }
 
     /// The tone as the figures' look draws it.
@@ -99,25 +130,14 @@ impl Figure for Strip<'_> {
     ) -> std::result::Result<(), String> {
         let (w, h) = self.panel_size();
         let tone = self.tone();
-        root.draw_text(
-            &self.title,
-            &title_font(&self.title, 16, true, root)?.color(&BLACK),
-            (4, 6),
-        )
-        .map_err(err)?;
-        let top = (TITLE + LABEL) as i32;
-        let z = self.zoom.max(1);
-        for (k, (label, film)) in self.panels.iter().enumerate() {
+        let (title, labels) = self.blocks()?;
+        title.draw(root, (4, 6))?;
+        let label_top = 6 + title.height() as i32;
+        let top = label_top + label_height(&labels) as i32;
+        let z = self.zoom();
+        for (k, ((_, film), label)) in self.panels.iter().zip(&labels).enumerate() {
             let x = (k as u32 * (w + GAP)) as i32;
-            let (size, lines) = wrap(label, w as f64 - 4.0)?;
-            for (j, line) in lines.iter().enumerate() {
-                root.draw_text(
-                    line,
-                    &(FONT, size).into_font().color(&BLACK),
-                    (x + 2, TITLE as i32 + 1 + j as i32 * (size as i32 + 3)),
-                )
-                .map_err(err)?;
-            }
+            label.draw(root, (x + 2, label_top))?;
             let rgb = match tone {
                 Tone::Exposure(e) => film.to_rgb8(e),
                 Tone::FalseColour(m) => film.to_false_colour(m),
@@ -162,29 +182,7 @@ impl Figure for Strip<'_> {
     }
 }
 
-/// `text` in at most two lines of at most `width` px, at the largest size
-/// from 14 px down to 10 px that allows it (words are not split).
-fn wrap(text: &str, width: f64) -> std::result::Result<(u32, Vec<String>), String> {
-    for size in (10..=14).rev() {
-        let mut lines: Vec<String> = Vec::new();
-        for word in text.split(' ') {
-            match lines.last_mut() {
-                Some(l) if text_width(&format!("{l} {word}"), size as f64, false) <= width => {
-                    l.push(' ');
-                    l.push_str(word);
-                }
-                _ => lines.push(word.to_string()),
-            }
-        }
-        if lines.len() <= 2
-            && lines
-                .iter()
-                .all(|l| text_width(l, size as f64, false) <= width)
-        {
-            return Ok((size, lines));
-        }
-    }
-    Err(format!(
-        "the label {text:?} does not fit two lines of its {width} px wide panel"
-    ))
+/// The height of the tallest label: the panels start below it.
+fn label_height(labels: &[Block]) -> u32 {
+    labels.iter().map(Block::height).max().unwrap_or(0)
 }
