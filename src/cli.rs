@@ -167,20 +167,7 @@ struct BenchArgs {
 /// `assignments`: returns the process exit code.
 pub fn main(registry: fn() -> Vec<Entry>, assignments: fn() -> Vec<Assignment>) -> i32 {
     std::panic::set_hook(Box::new(|info| {
-        let msg = info
-            .payload()
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| info.payload().downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "unknown panic".into());
-        let at = info
-            .location()
-            .map(|l| format!(" at {}:{}", l.file(), l.line()))
-            .unwrap_or_default();
-        eprintln!(
-            "metro: internal error: {}{at}",
-            msg.lines().next().unwrap_or("")
-        );
+        eprintln!("metro: internal error: {}", crate::panics::message(info));
     }));
     let cli = match Cli::try_parse() {
         Ok(c) => c,

@@ -27,18 +27,8 @@ fn hush() -> Hushed {
     let turn = HOOK.lock().unwrap_or_else(|e| e.into_inner());
     let before = std::panic::take_hook();
     std::panic::set_hook(Box::new(|info| {
-        let msg = info
-            .payload()
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| info.payload().downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "a panic".into());
-        let at = info
-            .location()
-            .map(|l| format!(" at {}:{}", l.file(), l.line()))
-            .unwrap_or_default();
         if let Ok(mut last) = LAST_PANIC.lock() {
-            last.get_or_insert(format!("{}{at}", msg.lines().next().unwrap_or("")));
+            last.get_or_insert(message(info));
         }
     }));
     if let Ok(mut last) = LAST_PANIC.lock() {
@@ -56,6 +46,21 @@ impl Drop for Hushed {
             std::panic::set_hook(before);
         }
     }
+}
+
+/// A panic as one line: the first line of its message and where it was.
+pub fn message(info: &PanicHookInfo<'_>) -> String {
+    let msg = info
+        .payload()
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| info.payload().downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic".into());
+    let at = info
+        .location()
+        .map(|l| format!(" at {}:{}", l.file(), l.line()))
+        .unwrap_or_default();
+    format!("{}{at}", msg.lines().next().unwrap_or(""))
 }
 
 /// The message of the panic caught last.
