@@ -23,6 +23,13 @@ pub struct BenchResult {
     /// Mutations per CPU second and thread.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mutations_per_cpu_s: Option<f64>,
+    /// The chain's limits, measured beside it with the same thread count:
+    /// steps/s of its random numbers alone (three uniforms a step: the
+    /// mixture's choice, the proposal, the acceptance) and of its recorder
+    /// alone (an expected-values pair into the 100-bin histogram a step). A
+    /// chain cannot be faster than either.
+    pub rng_alone_steps_per_s: f64,
+    pub recorder_alone_steps_per_s: f64,
 }
 
 /// CPU time of this process so far (Linux: /proc/self/stat, 10 ms ticks).
@@ -49,6 +56,49 @@ pub fn f1_chain(steps: u64, rng: crate::rng::Rng) -> Histogram {
     let mut chain = Chain::new(&target, slide_mix(), 0.25, rng).expect("f1(0.25) is valid");
     chain.run(steps, &mut hist).expect("f1 is finite");
     hist
+}
+
+/// Steps/s of `steps` steps of `job` on each of `threads` parallel chains.
+fn steps_per_s(
+    steps: u64,
+    threads: usize,
+    seed: u64,
+    job: impl Fn(u64, crate::rng::Rng) -> f64 + Sync + Send,
+) -> f64 {
+    let per = steps / threads as u64;
+    let start = Instant::now();
+    let sums = run_parallel(threads, seed, |_, rng| job(per, rng));
+    let seconds = start.elapsed().as_secs_f64();
+    std::hint::black_box(sums);
+    (per * threads as u64) as f64 / seconds
+}
+
+/// The chain's three uniforms a step, and nothing else.
+fn rng_alone(steps: u64, mut rng: crate::rng::Rng) -> f64 {
+    use crate::rng::uniform;
+    let mut acc = 0.0;
+    for _ in 0..steps {
+        acc += uniform(&mut rng) + uniform(&mut rng) + uniform(&mut rng);
+    }
+    acc
+}
+
+/// The chain's recording alone: an expected-values pair a step into the same
+/// 100-bin histogram, at states and weights from a table drawn beforehand
+/// (a table of 4096, so the bins are hit as irregularly as by the chain).
+fn recorder_alone(steps: u64, mut rng: crate::rng::Rng) -> f64 {
+    use crate::engine::Recorder;
+    use crate::rng::uniform;
+    let table: Vec<(f64, f64, f64)> = (0..4096)
+        .map(|_| (uniform(&mut rng), uniform(&mut rng), uniform(&mut rng)))
+        .collect();
+    let mut hist = Histogram::new(0.0, 1.0, 100);
+    for k in 0..steps as usize {
+        let (x, y, a) = table[k & 4095];
+        let (kx, ky) = (hist.key(&x), hist.key(&y));
+        hist.record_pair_keyed(&x, kx, 1.0 - a, &y, ky, a);
+    }
+    hist.total_weight()
 }
 
 /// The best and the median of repeated measurements of one configuration.
@@ -98,6 +148,9 @@ pub fn bench_f1(mutations: u64, threads: usize, seed: u64) -> BenchResult {
     let total: f64 = hists.iter().map(|h| h.total_weight()).sum();
     assert!(total > 0.0);
     let done = per_chain * threads as u64;
+    // A quarter of the chain's steps each: enough for a rate, a fraction of
+    // the time.
+    let limit_steps = (mutations / 4).max(1000);
     BenchResult {
         mutations: done,
         threads,
@@ -105,6 +158,8 @@ pub fn bench_f1(mutations: u64, threads: usize, seed: u64) -> BenchResult {
         mutations_per_s: done as f64 / seconds,
         cpu_seconds: cpu,
         mutations_per_cpu_s: cpu.filter(|&c| c > 0.0).map(|c| done as f64 / c),
+        rng_alone_steps_per_s: steps_per_s(limit_steps, threads, seed, rng_alone),
+        recorder_alone_steps_per_s: steps_per_s(limit_steps, threads, seed, recorder_alone),
     }
 }
 
@@ -126,7 +181,8 @@ pub struct CameraBench {
 /// The scene `metro bench` times: the default motion-blur scene at its
 /// default size.
 pub fn bench_scene() -> (crate::render::Scene, String) {
-    let (w, h) = (192, 128);
+    // The motion-blur experiment's default film (`experiments/image/setup.rs`).
+    let (w, h) = (576, 384);
     (
         crate::render::Scene::default_motion_blur(w, h),
         format!("default_motion_blur {w}x{h}"),
@@ -173,8 +229,8 @@ pub fn bench_metropolis_image(samples: u64, threads: usize, seed: u64) -> Camera
         let x0 = Shaded::trace(
             &scene,
             Uvt {
-                u: 96.0,
-                v: 64.0,
+                u: scene.width() as f64 / 2.0,
+                v: scene.height() as f64 / 2.0,
                 t: 0.5,
             },
         );
@@ -214,6 +270,8 @@ mod tests {
             mutations_per_s: rate,
             cpu_seconds: None,
             mutations_per_cpu_s: None,
+            rng_alone_steps_per_s: 0.0,
+            recorder_alone_steps_per_s: 0.0,
         }
     }
 

@@ -150,7 +150,7 @@ struct BenchArgs {
     /// Seed of the chains.
     #[arg(long, default_value_t = DEFAULT_SEED, allow_hyphen_values = true)]
     seed: u64,
-    /// Camera samples per measurement on the default motion-blur scene
+    /// Camera samples per measurement on the motion-blur experiment's default scene (576×384)
     /// (0 skips the image benchmarks).
     #[arg(long, default_value_t = 20_000_000)]
     camera_samples: u64,
