@@ -199,13 +199,14 @@ pub(super) fn page(run: &RunOf<ExponentialMutation>, report: &mut Report) -> Res
         ex = s.exposure,
     ));
     report.heading("Slide 45: slide 41's fixed box (left) vs the exponential mutation (right), same total number of samples");
-    report.text(
+    report.text(&format!(
         "The fixed box here is the configuration of motion-blur's Metropolis (± 8 px, ± 0.01 of the \
          shutter at the default set-up), but each experiment derives its replicates' seeds from its \
          own method names (`fixed #i` here, `metropolis #i` there), so the two are independent \
-         replicates of one estimator: their RMSEs differ by replicate noise (in the committed full \
-         runs, 0.1081 ± 0.0122 here against 0.1067 ± 0.0065 there, each inside the other's interval).",
-    );
+         replicates of one estimator, and their whole-image RMSEs (here {}; motion-blur's page gives \
+         its own with its interval) differ by replicate noise alone.",
+        mean_cell(&fix.rmse(Region::Whole))
+    ));
     draw::compared(
         report,
         "slide45",

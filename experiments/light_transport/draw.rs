@@ -225,21 +225,22 @@ fn images_and_maps(
         let caption = format!("{}, {work} in {} s", method.label(), num(shown.seconds.0));
         row.push((format!("{stem}.png"), caption.clone()));
         let file = format!("{stem}_error.png");
+        let error = rel(&film);
+        errors.push((
+            caption.clone(),
+            Film::grey(setting.width, setting.height, &error),
+        ));
         ErrorMap {
             title: caption.clone(),
             width: setting.width,
             height: setting.height,
-            values: rel(&film),
+            values: error,
             max: scale,
             scale: 1,
             bar_label: "|Y − Y_ref|, × the room's mean luminance".into(),
         }
         .save(report.dir(), &format!("{stem}_error"))?;
         maps.push((file, format!("|Y − Y_ref| / room mean: {caption}")));
-        errors.push((
-            caption.clone(),
-            Film::grey(setting.width, setting.height, &rel(&film)),
-        ));
         films.push((caption, film));
         if method.unbiased() {
             let own = reference_error(m, setting, PRIMARY);

@@ -38,12 +38,17 @@ pub fn look() -> Look {
         .unwrap_or_else(|| Look::defaults(false))
 }
 
-/// An error map's chosen saturation value, as the look draws it.
-pub fn error_range(max: f64) -> f64 {
-    max * look().error_range
-}
-
 impl Look {
+    /// An experiment's chosen exposure, as this look draws it.
+    pub fn exposure_of(&self, exposure: f64) -> f64 {
+        exposure * self.exposure
+    }
+
+    /// An error map's chosen saturation value, as this look draws it.
+    pub fn range_of(&self, max: f64) -> f64 {
+        max * self.error_range
+    }
+
     /// What this look changes in the figures of a report, for its page;
     /// `None` for the defaults (a report re-drawn with them is byte for byte
     /// the one `run` wrote).

@@ -16,7 +16,7 @@ mod look;
 mod strip;
 use canvas::Canvas;
 pub use canvas::text_width;
-pub use look::{Look, error_range, look, set_look};
+pub use look::{Look, look, set_look};
 pub use strip::{MIN_PANEL, Strip, Tone};
 
 const FONT: &str = "sans-serif";
@@ -836,7 +836,7 @@ impl Figure for ErrorMap {
         let (w, h) = (self.width as i32 * s, self.height as i32 * s);
         let title = self.title_block()?;
         let top = 6 + title.height() as i32;
-        let max = error_range(self.max);
+        let max = look().range_of(self.max);
         title.draw(root, (4, 6))?;
         let colour = |x: f64| {
             let [r, g, b] = false_colour(x / max);

@@ -117,8 +117,8 @@ impl<'a> Strip<'a> {
     fn tone(&self) -> Tone {
         let l = look();
         match self.tone {
-            Tone::Exposure(e) => Tone::Exposure(e * l.exposure),
-            Tone::FalseColour(m) => Tone::FalseColour(m * l.error_range),
+            Tone::Exposure(e) => Tone::Exposure(l.exposure_of(e)),
+            Tone::FalseColour(m) => Tone::FalseColour(l.range_of(m)),
         }
     }
 }

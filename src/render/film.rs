@@ -370,8 +370,11 @@ impl Film {
         scale: u32,
     ) -> ImageResult<()> {
         let look = crate::plot::look();
-        upscale(&self.to_rgb8(exposure * look.exposure), scale * look.scale)
-            .save_with_format(path, image::ImageFormat::Png)
+        upscale(
+            &self.to_rgb8(look.exposure_of(exposure)),
+            scale * look.scale,
+        )
+        .save_with_format(path, image::ImageFormat::Png)
     }
 
     /// [`Film::save_png_false_colour`] enlarged `scale`× (nearest neighbour).
@@ -383,7 +386,7 @@ impl Film {
     ) -> ImageResult<()> {
         let look = crate::plot::look();
         upscale(
-            &self.to_false_colour(max * look.error_range),
+            &self.to_false_colour(look.range_of(max)),
             scale * look.scale,
         )
         .save_with_format(path, image::ImageFormat::Png)
