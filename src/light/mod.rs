@@ -27,6 +27,7 @@
 //! [`scene::DEFAULT_GAP`] = 0.02 (door width 0.4), [`path::MAX_VERTICES`] = 16,
 //! [`path::ROULETTE_FROM`] = 3.
 
+pub mod bdpt;
 pub mod mutation;
 pub mod path;
 pub mod pssmlt;
@@ -34,6 +35,7 @@ pub mod pt;
 pub mod scene;
 pub mod spread;
 
+pub use bdpt::{Bdpt, BdptRun, bdpt_curve, render_bdpt};
 pub use mutation::{Kelemen, SmallStep};
 pub use path::{Lighting, MAX_DIM, MAX_VERTICES, PathValue, trace};
 pub use pssmlt::{

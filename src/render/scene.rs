@@ -150,6 +150,32 @@ impl Camera {
     pub fn pixel_size(&self) -> f64 {
         self.du.length()
     }
+
+    /// The viewing axis (unit): `du × dv` points along it.
+    #[inline(always)]
+    pub fn forward(&self) -> Vec3 {
+        self.du.cross(self.dv).normalized()
+    }
+
+    /// Area of the film on the plane at depth 1.
+    #[inline(always)]
+    pub fn film_area(&self) -> f64 {
+        self.width as f64 * self.height as f64 * self.du.length() * self.dv.length()
+    }
+
+    /// Density per solid angle of the direction `d` (any length) of a ray
+    /// through a film point uniform on the film: `1 / (A · cos³θ)`, `A` the
+    /// film's area at depth 1 and θ the angle to the viewing axis (a solid
+    /// angle `dω` spans `cos³θ dA` of that plane). Zero behind the eye; a
+    /// direction outside the film is the caller's to exclude.
+    #[inline(always)]
+    pub fn direction_pdf(&self, d: Vec3) -> f64 {
+        let cos = self.forward().dot(d) / d.length();
+        if cos <= 0.0 {
+            return 0.0;
+        }
+        1.0 / (self.film_area() * cos * cos * cos)
+    }
 }
 
 /// Surface material.
