@@ -196,3 +196,38 @@ fn bdpt_agrees_with_path_tracing_on_the_door_and_open_scenes() {
         }
     }
 }
+
+/// PSSMLT over bidirectional samples on the tiny scene, `mutations` per pixel.
+fn pssmlt_bdpt(bdpt: Bdpt, mutations: u64, seed: u64) -> Film {
+    let scene = LightScene::tiny();
+    let space = bdpt::primary::Bidirectional {
+        scene: &scene,
+        bdpt,
+    };
+    let params = PssmltParams {
+        bootstrap: 20_000,
+        chains: 16,
+        ..PssmltParams::default()
+    };
+    let px = (scene.width() * scene.height()) as u64;
+    render_pssmlt_in(&space, &params, &[20_000 + mutations * px], seed, |_| ())
+        .unwrap()
+        .film
+}
+
+/// PSSMLT over BDPT converges to the path-traced image; over a BDPT with
+/// a missing cosine, or with the chains' b̂ doubled, it does not.
+#[test]
+fn pssmlt_over_bdpt_converges_to_path_tracing_and_broken_ones_do_not() {
+    let r = reference();
+    let film = pssmlt_bdpt(Bdpt::default(), 2000, 21);
+    let good = film.relative_mse(r);
+    let mut twice = film.clone();
+    twice.scale(2.0);
+    let twice = twice.relative_mse(r);
+    let cosine = pssmlt_bdpt(flawed(Flaw::MissingCosine), 500, 22).relative_mse(r);
+    println!("PSSMLT over BDPT against path tracing: {good}; b̂×2 {twice}; missing cosine {cosine}");
+    assert!(good < BOUND, "PSSMLT over BDPT: {good}");
+    assert!(twice > BROKEN, "b̂×2: {twice}");
+    assert!(cosine > BROKEN, "missing cosine: {cosine}");
+}

@@ -52,15 +52,18 @@ fn pssmlt_films<T: Target<PathSample> + Sync>(
     chains: usize,
     steps: u64,
 ) -> (f64, Film, Film) {
-    let start = Bootstrap::new(scene, Lighting::NextEvent, 20_000, 11);
+    let space = CameraPaths {
+        scene,
+        lighting: Lighting::NextEvent,
+    };
+    let start = Bootstrap::new(&space, 20_000, 11);
     let blank = || Film::new(scene.width(), scene.height(), FILTER);
     let (mut good, mut no_1ma) = (blank(), blank());
     for c in 0..chains {
         let mut rng = stream(12, c as u64);
-        let x0 = start.draw(scene, &mut rng);
+        let x0 = start.draw(&space, &mut rng);
         let traced = Traced {
-            scene,
-            lighting: Lighting::NextEvent,
+            space: &space,
             m: mutation,
         };
         let mut chain = Chain::new(target, traced, x0, rng).unwrap();

@@ -4,7 +4,7 @@
 use crate::engine::Target;
 use crate::render::scene::Rgb;
 use crate::render::splatting::Splattable;
-use crate::render::{Scene, luminance};
+use crate::render::{Film, Scene, luminance};
 
 /// A film sample: `u ∈ [0, W]`, `v ∈ [0, H]` in pixels, shutter time `t ∈ [0, 1]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -25,16 +25,12 @@ pub struct Shaded {
 /// Image-space MLT targets the luminance of the radiance at (u, v, t).
 impl Splattable for Shaded {
     #[inline(always)]
-    fn film_point(&self) -> (f64, f64) {
-        (self.x.u, self.x.v)
-    }
-    #[inline(always)]
-    fn radiance(&self) -> Rgb {
-        self.l
-    }
-    #[inline(always)]
     fn target_value(&self) -> f64 {
         luminance(self.l)
+    }
+    #[inline(always)]
+    fn splat(&self, film: &mut Film, weight: f64) {
+        film.splat(self.x.u, self.x.v, self.l, weight);
     }
 }
 

@@ -39,7 +39,8 @@ pub use bdpt::{Bdpt, BdptRun, bdpt_curve, render_bdpt};
 pub use mutation::{Kelemen, SmallStep};
 pub use path::{Lighting, MAX_DIM, MAX_VERTICES, PathValue, trace};
 pub use pssmlt::{
-    Bootstrap, PathLuminance, PathSample, PssmltParams, PssmltRun, Splat, Traced, render_pssmlt,
+    Bootstrap, CameraPaths, PathLuminance, PathSample, PathSpace, PssmltParams, PssmltRun, Splat,
+    Traced, render_pssmlt, render_pssmlt_in,
 };
 pub use pt::{PtRun, pt_curve, render_pt};
 pub use scene::{DEFAULT_GAP, LightScene};

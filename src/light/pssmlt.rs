@@ -24,9 +24,10 @@ use std::time::Instant;
 use crate::curve::{ErrorPoint, since};
 use crate::engine::{Acceptance, Chain, Mutation, Proposal, Target};
 use crate::error::{Error, Result, ensure};
-use crate::photon::tracer::{Fresh, Lazy};
+#[cfg(test)]
+use crate::photon::tracer::Fresh;
+use crate::photon::tracer::Lazy;
 use crate::render::geometry::Vec3;
-use crate::render::scene::Rgb;
 pub use crate::render::splatting::Splat;
 use crate::render::splatting::{Splattable, run_to_marks};
 use crate::render::{Film, Filter};
@@ -122,39 +123,75 @@ impl PathSample {
     }
 }
 
+/// A path function of primary sample space that the chains sample: a
+/// prefix u in, its traced state out. Path tracing's camera paths
+/// ([`CameraPaths`]) and bidirectional samples
+/// ([`crate::light::bdpt::primary::Bidirectional`]) are the two.
+pub trait PathSpace: Sync {
+    type State: Splattable + Clone + std::fmt::Debug + Send;
+    fn scene(&self) -> &LightScene;
+    /// Trace prefix `u`, creating the coordinates the path reads beyond it
+    /// from `rng`, and keep only those the path read (an exact Gibbs
+    /// refresh of the unread tail, as [`PathSample::trace`]).
+    fn trace(&self, u: Vec<f64>, rng: &mut Rng) -> Self::State;
+    /// The state's prefix u, which the mutations move.
+    fn prefix(s: &Self::State) -> &Vec<f64>;
+}
+
+/// Path tracing's camera paths of u ([`trace`]): slide 56's PSSMLT.
+#[derive(Clone, Copy, Debug)]
+pub struct CameraPaths<'s> {
+    pub scene: &'s LightScene,
+    pub lighting: Lighting,
+}
+
+impl PathSpace for CameraPaths<'_> {
+    type State = PathSample;
+    fn scene(&self) -> &LightScene {
+        self.scene
+    }
+    #[inline]
+    fn trace(&self, u: Vec<f64>, rng: &mut Rng) -> PathSample {
+        PathSample::trace(self.scene, self.lighting, u, rng)
+    }
+    #[inline(always)]
+    fn prefix(s: &PathSample) -> &Vec<f64> {
+        &s.u
+    }
+}
+
 /// The target `I(u)`, the luminance of the cached contribution.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct PathLuminance;
 
-impl Target<PathSample> for PathLuminance {
+impl<S: Splattable> Target<S> for PathLuminance {
     #[inline(always)]
-    fn f(&self, s: &PathSample) -> f64 {
-        s.y
+    fn f(&self, s: &S) -> f64 {
+        s.target_value()
     }
 }
 
 /// Lifts a mutation of u to the traced state: the proposal is traced once,
 /// here, its new coordinates drawn from the chain's generator.
-#[derive(Clone, Copy, Debug)]
-pub struct Traced<'s, M> {
-    pub scene: &'s LightScene,
-    pub lighting: Lighting,
+#[derive(Debug)]
+pub struct Traced<'s, P, M> {
+    pub space: &'s P,
     pub m: M,
 }
 
-impl<M: Mutation<Vec<f64>>> Mutation<PathSample> for Traced<'_, M> {
+impl<P: PathSpace, M: Mutation<Vec<f64>>> Mutation<P::State> for Traced<'_, P, M> {
     const SYMMETRIC: bool = M::SYMMETRIC;
 
     #[inline]
-    fn propose(&self, s: &PathSample, rng: &mut Rng) -> Proposal<PathSample> {
-        let p = self.m.propose(&s.u, rng);
+    fn propose(&self, s: &P::State, rng: &mut Rng) -> Proposal<P::State> {
+        let p = self.m.propose(P::prefix(s), rng);
         Proposal {
-            state: PathSample::trace(self.scene, self.lighting, p.state, rng),
+            state: self.space.trace(p.state, rng),
             kind: p.kind,
         }
     }
-    fn ln_density(&self, a: &PathSample, b: &PathSample) -> f64 {
-        self.m.ln_density(&a.u, &b.u)
+    fn ln_density(&self, a: &P::State, b: &P::State) -> f64 {
+        self.m.ln_density(P::prefix(a), P::prefix(b))
     }
     fn is_symmetric(&self) -> bool {
         self.m.is_symmetric()
@@ -171,16 +208,12 @@ impl<M: Mutation<Vec<f64>>> Mutation<PathSample> for Traced<'_, M> {
 /// PSSMLT targets `I(u) = Y(F(u))`, splatted where the path's film point lands.
 impl Splattable for PathSample {
     #[inline(always)]
-    fn film_point(&self) -> (f64, f64) {
-        self.film
-    }
-    #[inline(always)]
-    fn radiance(&self) -> Rgb {
-        self.l.to_array()
-    }
-    #[inline(always)]
     fn target_value(&self) -> f64 {
         self.y
+    }
+    #[inline(always)]
+    fn splat(&self, film: &mut Film, weight: f64) {
+        film.splat(self.film.0, self.film.1, self.l.to_array(), weight);
     }
 }
 
@@ -196,20 +229,21 @@ pub struct Bootstrap {
     /// Bootstrap paths with `I > 0`.
     pub nonzero: u64,
     seed: u64,
-    lighting: Lighting,
     cdf: Vec<f64>,
 }
 
 impl Bootstrap {
-    /// Trace `n ≥ 1` uniform paths in parallel (deterministic for any
-    /// thread count: each path has its own stream, sums are in index order).
-    pub fn new(scene: &LightScene, lighting: Lighting, n: usize, seed: u64) -> Bootstrap {
+    /// Trace `n ≥ 1` uniform paths of `space` in parallel (deterministic
+    /// for any thread count: each path has its own stream, sums are in
+    /// index order).
+    pub fn new<P: PathSpace>(space: &P, n: usize, seed: u64) -> Bootstrap {
         assert!(n > 0, "the bootstrap needs at least one path");
         let y: Vec<f64> = (0..n)
             .into_par_iter()
             .map(|i| {
-                let mut rng = stream(seed, i as u64);
-                trace(scene, lighting, &mut Fresh(&mut rng)).luminance()
+                space
+                    .trace(Vec::new(), &mut stream(seed, i as u64))
+                    .target_value()
             })
             .collect();
         let mut cdf = Vec::with_capacity(n);
@@ -218,37 +252,32 @@ impl Bootstrap {
             acc += yi;
             cdf.push(acc);
         }
+        let scene = space.scene();
         let px = (scene.width() * scene.height()) as f64;
         Bootstrap {
             b: px * acc / n as f64,
             paths: n as u64,
             nonzero: y.iter().filter(|&&yi| yi > 0.0).count() as u64,
             seed,
-            lighting,
             cdf,
         }
     }
 
     /// Bootstrap path `i` traced again.
-    pub fn path(&self, scene: &LightScene, i: usize) -> PathSample {
-        PathSample::trace(
-            scene,
-            self.lighting,
-            Vec::new(),
-            &mut stream(self.seed, i as u64),
-        )
+    pub fn path<P: PathSpace>(&self, space: &P, i: usize) -> P::State {
+        space.trace(Vec::new(), &mut stream(self.seed, i as u64))
     }
 
     /// A start state drawn ∝ `I(u_i)`; path 0 when every path was black
     /// (b̂ = 0: the image is black whatever the chain does).
-    pub fn draw(&self, scene: &LightScene, rng: &mut Rng) -> PathSample {
+    pub fn draw<P: PathSpace>(&self, space: &P, rng: &mut Rng) -> P::State {
         let total = *self.cdf.last().expect("non-empty bootstrap");
         if total <= 0.0 {
-            return self.path(scene, 0);
+            return self.path(space, 0);
         }
         let target = uniform(rng) * total;
         let i = self.cdf.partition_point(|&c| c <= target);
-        self.path(scene, i.min(self.cdf.len() - 1))
+        self.path(space, i.min(self.cdf.len() - 1))
     }
 }
 
@@ -270,11 +299,28 @@ pub struct PssmltRun<R> {
     pub points: Vec<(ErrorPoint, R)>,
 }
 
-/// Render `scene` by PSSMLT, stopping at each entry of `samples` (total
-/// camera samples, bootstrap included, ascending; each rounded down to a
-/// whole number of mutations per chain) to `measure` the image so far.
+/// Render `scene` by PSSMLT over path tracing, stopping at each entry of
+/// `samples` (total camera samples, bootstrap included, ascending; each
+/// rounded down to a whole number of mutations per chain) to `measure` the
+/// image so far.
 pub fn render_pssmlt<R, E: FnMut(&Film) -> R>(
     scene: &LightScene,
+    params: &PssmltParams,
+    samples: &[u64],
+    seed: u64,
+    measure: E,
+) -> Result<PssmltRun<R>> {
+    let space = CameraPaths {
+        scene,
+        lighting: params.lighting,
+    };
+    render_pssmlt_in(&space, params, samples, seed, measure)
+}
+
+/// PSSMLT over any path function of primary sample space (`params.lighting`
+/// is [`CameraPaths`]' own and unused here).
+pub fn render_pssmlt_in<P: PathSpace, R, E: FnMut(&Film) -> R>(
+    space: &P,
     params: &PssmltParams,
     samples: &[u64],
     seed: u64,
@@ -287,25 +333,17 @@ pub fn render_pssmlt<R, E: FnMut(&Film) -> R>(
     if samples.is_empty() || samples.windows(2).any(|w| w[0] > w[1]) {
         return Err(Error::bad("checkpoints must be a non-empty ascending list"));
     }
+    let scene = space.scene();
     let (w, h) = (scene.width(), scene.height());
     let clock = Instant::now();
-    let start = Bootstrap::new(
-        scene,
-        params.lighting,
-        params.bootstrap,
-        derive_seed(seed, 0),
-    );
+    let start = Bootstrap::new(space, params.bootstrap, derive_seed(seed, 0));
     let chain_seed = derive_seed(seed, 1);
-    let traced = Traced {
-        scene,
-        lighting: params.lighting,
-        m: mutation,
-    };
     let mut chains = (0..k)
         .into_par_iter()
         .map(|c| {
             let mut rng = stream(chain_seed, c as u64);
-            let x0 = start.draw(scene, &mut rng);
+            let x0 = start.draw(space, &mut rng);
+            let traced = Traced { space, m: mutation };
             let chain = Chain::new(&PathLuminance, traced, x0, rng)?;
             Ok((
                 chain,
@@ -343,14 +381,18 @@ mod tests {
     #[test]
     fn a_drawn_start_is_a_bootstrap_path_traced_again() {
         let scene = LightScene::tiny();
-        let b = Bootstrap::new(&scene, Lighting::NextEvent, 500, 9);
+        let space = CameraPaths {
+            scene: &scene,
+            lighting: Lighting::NextEvent,
+        };
+        let b = Bootstrap::new(&space, 500, 9);
         let mut rng = stream(1, 0);
         for _ in 0..20 {
-            let s = b.draw(&scene, &mut rng);
+            let s = b.draw(&space, &mut rng);
             assert!(s.y > 0.0);
             // Its coordinates are the first ones of some path's stream.
             let i = (0..500)
-                .find(|&i| b.path(&scene, i) == s)
+                .find(|&i| b.path(&space, i) == s)
                 .expect("a bootstrap path");
             let mut r = stream(9, i as u64);
             let fresh = trace(&scene, Lighting::NextEvent, &mut Fresh(&mut r));

@@ -11,16 +11,16 @@ use crate::curve::{ErrorPoint, Seconds, since};
 use crate::engine::{Acceptance, Chain, InvalidTarget, Mutation, Recorder, Target};
 
 use super::Film;
-use super::scene::Rgb;
 
-/// A state the chains splat: where it lands on the film, what it carries,
-/// and the value `I` of the target the chain samples it from.
+/// A state the chains splat: the value `I` of the target the chain samples
+/// it from, and what it adds to the film.
 pub trait Splattable {
-    /// The film point, in pixels.
-    fn film_point(&self) -> (f64, f64);
-    fn radiance(&self) -> Rgb;
-    /// `I(x)`, the luminance the chain targets.
+    /// `I(x)`, the luminance the chain targets: the sum of the luminances
+    /// of everything [`Splattable::splat`] adds.
     fn target_value(&self) -> f64;
+    /// Add the state's radiance, times `weight`, through the pixel filter
+    /// where it lands (one film point, or several for a bidirectional path).
+    fn splat(&self, film: &mut Film, weight: f64);
 }
 
 /// Expected values splatted with the pixel filter: `w · h_j · L / I` (the
@@ -37,8 +37,7 @@ impl<S: Splattable> Recorder<S> for Splat {
         // w = 0 for rejected proposals (outside Ω among them); I = 0 only for
         // a start where every candidate was black (then b̂ = 0 anyway).
         if w > 0.0 && i > 0.0 {
-            let (u, v) = s.film_point();
-            self.film.splat(u, v, s.radiance(), w / i);
+            s.splat(&mut self.film, w / i);
         }
     }
 }

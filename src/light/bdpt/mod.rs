@@ -32,6 +32,7 @@
 //!   vertex a direction (2) and roulette (1).
 
 pub mod connect;
+pub mod primary;
 pub mod render;
 pub mod subpath;
 
