@@ -4,6 +4,7 @@
 use metro::entry::{Entry, entry};
 
 pub mod adaptive_photon;
+pub mod bidirectional;
 pub mod calibration;
 pub mod ergodicity;
 pub mod exponential_mutation;
@@ -25,6 +26,7 @@ pub fn all() -> Vec<Entry> {
         entry::<motion_blur::MotionBlur>(),
         entry::<exponential_mutation::ExponentialMutation>(),
         entry::<light_transport::LightTransport>(),
+        entry::<bidirectional::Bidirectional>(),
         entry::<adaptive_photon::AdaptivePhoton>(),
         entry::<stability::Stability>(),
         entry::<calibration::Calibration>(),

@@ -39,7 +39,7 @@ pub fn page(run: &Run, _claims: &[Claim], report: &mut Report) -> Result<()> {
     Ok(())
 }
 
-fn show_ci(e: &Estimate) -> String {
+pub(crate) fn show_ci(e: &Estimate) -> String {
     format!("{} [{}, {}]", num(e.value), num(e.lo), num(e.hi))
 }
 
@@ -56,7 +56,7 @@ fn save_png(film: &Film, report: &Report, file: &str, exposure: f64) -> Result<(
 
 /// A spread's mean relative MSE at each checkpoint with its interval,
 /// against the mean run time.
-fn curve(s: &Spread) -> Vec<CurvePoint> {
+pub(crate) fn curve(s: &Spread) -> Vec<CurvePoint> {
     let all: Vec<usize> = (0..s.len()).collect();
     (0..s.steps.len())
         .map(|k| CurvePoint {
@@ -67,7 +67,7 @@ fn curve(s: &Spread) -> Vec<CurvePoint> {
         .collect()
 }
 
-fn last_seconds(s: &Spread) -> f64 {
+pub(crate) fn last_seconds(s: &Spread) -> f64 {
     let all: Vec<usize> = (0..s.len()).collect();
     s.seconds_of(s.steps.len() - 1, &all)
 }
@@ -96,7 +96,9 @@ fn intro(run: &Run, report: &mut Report) {
          samples from clumping), and it rests on bidirectional path tracing, which connects light \
          subpaths to eye subpaths. PSSMLT can only perturb the random numbers of a camera path, so \
          a path through the gap must be found from the camera side, by path tracing's own \
-         sampling; its large steps here carry no MIS weights.\n\n\
+         sampling; its large steps here carry no MIS weights. Bidirectional path tracing and \
+         PSSMLT over it, on this door scene beside these two samplers (slides 58–59), are the \
+         [bidirectional](../bidirectional/README.md) experiment's.\n\n\
          **The scene** (Veach's door, slides 60–61): two rooms, diffuse walls, one square area light \
          on the next room's ceiling; the door between them barely open (gap {gap} of a 0.4-wide \
          door); in the camera room a table and two blocks. The camera stands by the door wall and \
@@ -152,27 +154,40 @@ fn intro(run: &Run, report: &mut Report) {
 /// the runs not shown; its own error in `metric`, Var P = Σ_m (n_m − 1)
 /// MSE_m / N² (N = Σ_m (n_m − 1)), from the same spreads, with its
 /// jackknife interval.
-fn reference_error(m: &Measurements, s: Setting, metric: Metric) -> Option<Estimate> {
-    let a = spread(m, s, Method::Pt, metric)?;
-    let b = spread(m, s, Method::Pssmlt, metric)?;
-    let k = a.steps.len() - 1;
-    let (na, nb) = (a.len() as f64 - 1.0, b.len() as f64 - 1.0);
-    let n2 = (na + nb) * (na + nb);
-    Some(jackknife(&[a.len(), b.len()], Scale::Log, |ix| {
-        (na * a.mse_of(k, ix[0]) + nb * b.mse_of(k, ix[1])) / n2
+pub(crate) fn reference_error(m: &Measurements, s: Setting, metric: Metric) -> Option<Estimate> {
+    // Every unbiased method's runs on the setting, in the order measured.
+    let spreads: Vec<&Spread> = m
+        .studies
+        .iter()
+        .filter(|st| st.setting == s && st.method.unbiased())
+        .filter_map(|st| st.spread(metric))
+        .collect();
+    let first = spreads.first()?;
+    let k = first.steps.len() - 1;
+    let n: Vec<f64> = spreads.iter().map(|x| x.len() as f64 - 1.0).collect();
+    let total: f64 = n.iter().sum();
+    let n2 = total * total;
+    let sizes: Vec<usize> = spreads.iter().map(|x| x.len()).collect();
+    Some(jackknife(&sizes, Scale::Log, |ix| {
+        spreads
+            .iter()
+            .zip(&n)
+            .enumerate()
+            .map(|(g, (x, nm))| nm * x.mse_of(k, ix[g]))
+            .sum::<f64>()
+            / n2
     }))
 }
 
 /// Images of one setting at native size and their error maps with colour
 /// bars, against the pooled reference of the runs not shown.
-fn images_and_maps(
-    run: &Run,
+pub(crate) fn images_and_maps(
+    m: &Measurements,
     report: &mut Report,
     setting: Setting,
     prefix: &str,
     methods: &[Method],
 ) -> Result<()> {
-    let m = &run.measurements;
     let Some(facts) = m.facts(setting) else {
         return Ok(());
     };
@@ -215,9 +230,9 @@ fn images_and_maps(
         let stem = image_name(prefix, method.key());
         save_png(&film, report, &format!("{stem}.png"), exposure)?;
         let study = m.study(setting, method);
-        let work = study.map_or(String::new(), |s| match method {
-            Method::Pt => format!("{} spp", s.per_pixel.last().copied().unwrap_or(0.0)),
-            _ => format!(
+        let work = study.map_or(String::new(), |s| match method.independent() {
+            true => format!("{} spp", s.per_pixel.last().copied().unwrap_or(0.0)),
+            false => format!(
                 "{} mutations per pixel",
                 num(s.per_pixel.last().copied().unwrap_or(0.0))
             ),
@@ -326,7 +341,7 @@ fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
         mix(p, last)
     ));
     images_and_maps(
-        run,
+        &run.measurements,
         report,
         slide,
         SLIDE_IMAGES,
@@ -405,7 +420,7 @@ fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
 }
 
 /// b̂ against the pooled image, and the acceptances.
-fn pssmlt_facts(m: &Measurements, setting: Setting, s: &Study) -> String {
+pub(crate) fn pssmlt_facts(m: &Measurements, setting: Setting, s: &Study) -> String {
     let acc = |v: &[Option<f64>]| {
         let v: Vec<f64> = v.iter().flatten().copied().collect();
         if v.is_empty() {
@@ -561,7 +576,7 @@ fn counterexample(run: &Run, report: &mut Report) -> Result<()> {
         mix(p, top_spp(p))
     ));
     images_and_maps(
-        run,
+        &run.measurements,
         report,
         seen,
         SEEN_IMAGES,

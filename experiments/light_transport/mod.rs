@@ -30,11 +30,11 @@
 //! caustic perturbations, slides 49–54), and its large steps carry no MIS
 //! weights.
 
-mod draw;
-mod judge;
-mod metrics;
-mod setting;
-mod study;
+pub(crate) mod draw;
+pub(crate) mod judge;
+pub(crate) mod metrics;
+pub(crate) mod setting;
+pub(crate) mod study;
 
 use serde::{Deserialize, Serialize};
 

@@ -93,6 +93,10 @@ pub enum Method {
     /// PSSMLT without large steps (slide 57's ergodicity): biased, so
     /// measured only by the regions it misses.
     PssmltNoLarge,
+    /// Bidirectional path tracing with the power heuristic (slide 58).
+    Bdpt,
+    /// PSSMLT over bidirectional samples (Kelemen's own construction).
+    PssmltBdpt,
 }
 
 impl Method {
@@ -101,6 +105,8 @@ impl Method {
             Method::Pt => "path tracing",
             Method::Pssmlt => "PSSMLT",
             Method::PssmltNoLarge => "PSSMLT, p_large = 0",
+            Method::Bdpt => "BDPT",
+            Method::PssmltBdpt => "PSSMLT over BDPT",
         }
     }
 
@@ -110,12 +116,20 @@ impl Method {
             Method::Pt => "pt",
             Method::Pssmlt => "pssmlt",
             Method::PssmltNoLarge => "pssmlt_p0",
+            Method::Bdpt => "bdpt",
+            Method::PssmltBdpt => "pssmlt_bdpt",
         }
     }
 
     /// Unbiased for the image, so its error is its spread across runs.
     pub fn unbiased(self) -> bool {
         self != Method::PssmltNoLarge
+    }
+
+    /// A sampler of independent samples (per pixel), not a Markov chain
+    /// (mutations per pixel).
+    pub fn independent(self) -> bool {
+        matches!(self, Method::Pt | Method::Bdpt)
     }
 }
 

@@ -10,7 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use metro::curve::Seconds;
 use metro::error::{Error, Result};
-use metro::light::{Lighting, PssmltParams, Spread, pt_curve, render_pssmlt};
+use metro::light::bdpt::primary::Bidirectional;
+use metro::light::{
+    Bdpt, Lighting, PssmltParams, Spread, bdpt_curve, pt_curve, render_pssmlt, render_pssmlt_in,
+};
 use metro::render::Film;
 use metro::rng::derive_seed;
 
@@ -167,9 +170,9 @@ pub fn run(
             setting,
             method,
             spp: budget.spp.clone(),
-            per_pixel: match method {
-                Method::Pt => budget.spp.iter().map(|&s| s as f64).collect(),
-                _ => samples
+            per_pixel: match method.independent() {
+                true => budget.spp.iter().map(|&s| s as f64).collect(),
+                false => samples
                     .iter()
                     .map(|&s| (s - bootstrap as u64) as f64 / px as f64)
                     .collect(),
@@ -202,18 +205,37 @@ pub fn run(
                     );
                     (run.points, run.film)
                 }
-                Method::Pssmlt | Method::PssmltNoLarge => {
+                Method::Bdpt => {
+                    let run = bdpt_curve(
+                        &scene,
+                        Bdpt::default(),
+                        &budget.spp,
+                        FILTER,
+                        seed,
+                        luminance,
+                    );
+                    (run.points, run.film)
+                }
+                Method::Pssmlt | Method::PssmltNoLarge | Method::PssmltBdpt => {
                     let params = PssmltParams {
                         bootstrap,
                         chains,
-                        p_large: if study.method == Method::Pssmlt {
-                            plan.base.p_large
-                        } else {
+                        p_large: if study.method == Method::PssmltNoLarge {
                             0.0
+                        } else {
+                            plan.base.p_large
                         },
                         ..plan.base
                     };
-                    let run = render_pssmlt(&scene, &params, &samples, seed, luminance)?;
+                    let run = if study.method == Method::PssmltBdpt {
+                        let space = Bidirectional {
+                            scene: &scene,
+                            bdpt: Bdpt::default(),
+                        };
+                        render_pssmlt_in(&space, &params, &samples, seed, luminance)?
+                    } else {
+                        render_pssmlt(&scene, &params, &samples, seed, luminance)?
+                    };
                     study.b.push(run.b / px as f64);
                     let rate = |k| Some(run.acceptance.rate_of(k)).filter(|r| r.is_finite());
                     study.accept_large.push(rate(0));

@@ -51,9 +51,10 @@ pub use render::{BdptRun, bdpt_curve, render_bdpt};
 pub const MAX_DEPTH: usize = MAX_VERTICES;
 
 /// How the strategies' contributions are combined.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Weighting {
     /// The power heuristic over every strategy: the estimator.
+    #[default]
     Power,
     /// Strategy `(s, t)` alone, unweighted: unbiased for the light carried
     /// by paths of `s + t − 2` interior vertices (tests).
@@ -77,12 +78,6 @@ pub enum Flaw {
 pub struct Bdpt {
     pub weighting: Weighting,
     pub flaw: Flaw,
-}
-
-impl Default for Weighting {
-    fn default() -> Weighting {
-        Weighting::Power
-    }
 }
 
 /// What one bidirectional sample carries to the film besides its light
