@@ -1,6 +1,6 @@
 //! Light transport in primary sample space (slides 46–61): path tracing
-//! with next-event estimation against Kelemen et al.'s PSSMLT, both built on
-//! one path function of u ∈ [0,1)^D.
+//! with next-event estimation, bidirectional path tracing, and Kelemen et
+//! al.'s PSSMLT over either, each built on a path function of u ∈ [0,1)^D.
 //!
 //! - [`scene`]: `door` (Veach's light through a door barely open, the
 //!   camera seeing only the camera room, slides 60–61), `door_seen` (the
@@ -11,10 +11,14 @@
 //!   [`crate::photon::tracer::Coords`].
 //! - [`pt`]: stratified path tracing of that function, progressive
 //!   checkpoints for error-against-time curves.
+//! - [`bdpt`]: bidirectional path tracing (camera and light walks, every
+//!   connection strategy, the power heuristic), its stratified render, and
+//!   its samples as a function of u ([`bdpt::primary`]) for PSSMLT.
 //! - [`mutation`]: slide 57's small (exponential, slide 44) and large steps,
 //!   with their constants.
 //! - [`pssmlt`]: the state, target, recorder, bootstrap (b̂ and slide 37's
-//!   start) and the parallel chains on [`crate::engine::Chain`]; it uses
+//!   start) and the parallel chains on [`crate::engine::Chain`], over any
+//!   [`pssmlt::PathSpace`] (camera paths or bidirectional samples); it uses
 //!   [`mutation`], never the other way round.
 //! - [`spread`]: the error of unbiased renders without a reference, from
 //!   their spread across independent runs, and efficiencies from it.
