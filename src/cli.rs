@@ -51,6 +51,9 @@ enum Command {
     Grade(GradeArgs),
     /// Sample a 1D target typed as an expression (the coursework playground).
     Sample(crate::sample::SampleArgs),
+    /// The playground in a browser: a page on 127.0.0.1 that runs `metro sample`'s
+    /// chains and draws them live (histogram, L1 error, acceptance, traces, R̂, ESS).
+    Serve(crate::serve::ServeArgs),
     /// Time the engine on the slide's f1 chain, then camera samples and Metropolis
     /// image steps on the default motion-blur scene; one JSON line each.
     Bench(BenchArgs),
@@ -235,6 +238,7 @@ fn dispatch(
         Command::Report(args) => report(args, &registry()),
         Command::Grade(args) => grade(args, &assignments()),
         Command::Sample(args) => crate::sample::run(args),
+        Command::Serve(args) => crate::serve::run(args),
         Command::Bench(args) => {
             if args.mutations < 1000 {
                 return Err(Error::bad(format!(

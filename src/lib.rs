@@ -42,6 +42,7 @@ pub mod progress;
 pub mod report;
 pub mod runner;
 pub mod sample;
+pub mod serve;
 pub mod stdout;
 pub mod testing;
 pub mod threads;
