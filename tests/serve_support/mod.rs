@@ -245,7 +245,9 @@ pub fn find_browser() -> Option<PathBuf> {
 }
 
 impl Browser {
-    pub fn launch(exe: &Path, width: u32, height: u32) -> Browser {
+    /// Start the browser; an error when it does not start or answer (a
+    /// browser that cannot run here, not a defect of the page).
+    pub fn launch(exe: &Path, width: u32, height: u32) -> Result<Browser, String> {
         // A profile of its own: two browsers never share one (Chromium
         // refuses a profile another instance holds).
         static LAUNCHED: AtomicUsize = AtomicUsize::new(0);
@@ -273,21 +275,29 @@ impl Browser {
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
-            .expect("the browser starts");
+            .map_err(|e| format!("cannot start {}: {e}", exe.display()))?;
         let to = child.stdin.take().unwrap();
         let from = BufReader::new(child.stdout.take().unwrap());
-        Browser {
+        let mut b = Browser {
             child,
             to,
             from,
             next: 0,
             session: None,
             profile,
-        }
+        };
+        b.try_call("Browser.getVersion", json!({}))?;
+        Ok(b)
     }
 
     /// Call a DevTools method and wait for its answer.
     pub fn call(&mut self, method: &str, params: Value) -> Value {
+        self.try_call(method, params)
+            .unwrap_or_else(|e| panic!("{method}: {e}"))
+    }
+
+    /// [`Browser::call`], with an error instead of a panic.
+    pub fn try_call(&mut self, method: &str, params: Value) -> Result<Value, String> {
         self.next += 1;
         let mut m = json!({ "id": self.next, "method": method, "params": params });
         if let Some(s) = &self.session {
@@ -295,19 +305,25 @@ impl Browser {
         }
         let mut bytes = m.to_string().into_bytes();
         bytes.push(0);
-        self.to.write_all(&bytes).expect("the browser reads");
+        self.to
+            .write_all(&bytes)
+            .map_err(|e| format!("the browser does not read its pipe: {e}"))?;
         loop {
             let mut buf = Vec::new();
             let n = self
                 .from
                 .read_until(0, &mut buf)
-                .expect("the browser answers");
-            assert!(n > 0, "the browser closed its pipe during {method}");
+                .map_err(|e| format!("the browser does not answer: {e}"))?;
+            if n == 0 {
+                return Err("the browser closed its pipe".into());
+            }
             buf.pop();
-            let v: Value = serde_json::from_slice(&buf).expect("a DevTools message");
+            let v: Value = serde_json::from_slice(&buf).map_err(|e| format!("{e}"))?;
             if v["id"] == json!(self.next) {
-                assert!(v.get("error").is_none(), "{method}: {v}");
-                return v["result"].clone();
+                if let Some(e) = v.get("error") {
+                    return Err(e.to_string());
+                }
+                return Ok(v["result"].clone());
             }
         }
     }
