@@ -14,7 +14,7 @@
 
 mod serve_support;
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use serde_json::{Value, json};
 use serve_support::{Browser, Server, find_browser};
@@ -97,6 +97,10 @@ fn the_page_runs_f1_with_the_mix_and_shows_the_apis_l1() {
                   return n; })()",
     );
     assert!(blue.as_u64().unwrap() > 2000, "{blue} blue pixels");
+    // The first histogram came within a second of the run's start.
+    let first = b.eval("state.sides.a.firstAt").as_f64().unwrap();
+    eprintln!("the page's first histogram {first:.0} ms after pressing run");
+    assert!(first < 1000.0, "first histogram after {first} ms");
     // The command line shown is the API's.
     let command = b.eval("document.querySelector('#command').value");
     assert_eq!(command, lines[0]["command"]);
@@ -121,6 +125,32 @@ fn the_page_runs_f1_with_the_mix_and_shows_the_apis_l1() {
         inline,
         "the field shows {:?}",
         b.eval("document.querySelector('#target-error').textContent")
+    );
+
+    // A long run, then the page goes away: its run stops.
+    b.eval(
+        "(() => { document.querySelector('#target').value = '(x-0.5)^2';
+                  document.querySelector('#steps').value = '100000000';
+                  document.querySelector('#run').click(); })()",
+    );
+    assert!(b.wait_for(
+        "document.querySelector('#status').dataset.state === 'running' \
+         && state.sides.a.progress !== null",
+        Duration::from_secs(10)
+    ));
+    assert_eq!(server.runs(), 1);
+    b.call("Page.navigate", json!({ "url": "about:blank" }));
+    let t = Instant::now();
+    while server.runs() > 0 {
+        assert!(
+            t.elapsed() < Duration::from_secs(5),
+            "the run of a closed page still goes"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    eprintln!(
+        "the run stopped {:.0} ms after its page closed",
+        t.elapsed().as_secs_f64() * 1e3
     );
 }
 

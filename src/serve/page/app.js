@@ -23,9 +23,9 @@ const MIXES = [
 const KINDS = {
   uniform: { label: "mutate1", title: "slide 24: x′ uniform on the domain", params: [] },
   mutate2: { label: "mutate2", title: "slide 25: x′ = x + 0.1(ξ − ½)", params: [] },
-  walk: { label: "walk:w", title: "x′ = x + w(ξ − ½)", params: ["width w"] },
-  gauss: { label: "gauss:σ", title: "x′ = x + σz, z standard normal", params: ["σ"] },
-  exp: { label: "exp:rmin:rmax", title: "slide 44: x′ = x ± r, r log-uniform in [rmin, rmax]", params: ["rmin", "rmax"] },
+  walk: { label: "walk", title: "x′ = x + w(ξ − ½)", params: ["width w"] },
+  gauss: { label: "gauss", title: "x′ = x + σz, z standard normal", params: ["σ"] },
+  exp: { label: "exp", title: "slide 44: x′ = x ± r, r log-uniform in [rmin, rmax]", params: ["rmin", "rmax"] },
 };
 const DEFAULTS = { walk: ["0.1"], gauss: ["0.05"], exp: ["0.0001", "0.3"] };
 
@@ -259,7 +259,9 @@ async function run() {
   $("#run").disabled = true;
   $("#stop").disabled = false;
   setStatus("running", "starting…");
-  history.replaceState(null, "", permalink());
+  const link = permalink();
+  history.replaceState(null, "", link);
+  $("#permalink").href = link;
   try {
     const res = compare
       ? await post("/api/compare", { a: settings.a, b: settings.b, pause_ms: pauseMs() }, ctrl.signal)
@@ -415,7 +417,7 @@ function renderSide(s) {
     stat(dl, "rank_rhat", "rank R̂ of x", d ? num(d.rank_rhat, 4) : "…");
     stat(dl, "bulk_ess", "bulk ESS of x", d ? count(d.bulk_ess) : "…");
     stat(dl, "tail_ess", "tail ESS of x", d ? count(d.tail_ess) : "…");
-    if (side.firstAt !== undefined) stat(dl, "first", "first histogram after", `${num(side.firstAt / 1000, 2)} s`);
+    if (side.firstAt !== undefined) stat(dl, "first", "first update", `${num(side.firstAt / 1000, 2)} s`);
     if (d) flag(view, d.flagged_by, d.rank_rhat, chains, d.steps * chains);
   }
   const density = r ? r.density : p ? p.density : null;

@@ -57,6 +57,17 @@ const Plots = (() => {
         if (t >= lo * (1 - 1e-9) && t <= hi * (1 + 1e-9)) ticks.push(t);
       }
     }
+    // Within one decade: every digit, so that the axis still has a scale.
+    if (ticks.length < 3) {
+      const all = [];
+      for (let e = a; e <= b; e++) {
+        for (let m = 1; m <= 9; m++) {
+          const t = m * Math.pow(10, e);
+          if (t >= lo * (1 - 1e-9) && t <= hi * (1 + 1e-9)) all.push(t);
+        }
+      }
+      return all;
+    }
     return ticks;
   }
 
