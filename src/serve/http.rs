@@ -79,9 +79,10 @@ pub fn header_value<'r>(request: &'r Request, name: &'static str) -> Option<&'r 
 
 /// Only a page served from this machine may talk to the server: the Host
 /// header must name the loopback address (a page of another site that
-/// rebinds its name to 127.0.0.1 still sends its own name), and a request
-/// with a body must be JSON (which a page of another origin cannot send
-/// without a preflight that this server never grants).
+/// rebinds its name to 127.0.0.1 still sends its own name). With
+/// [`body`]'s rule that a body be JSON, which a page of another origin
+/// cannot send without a preflight this server never grants, no other
+/// site's page can start a run.
 pub fn check_origin(request: &Request, port: u16) -> Result<(), Refusal> {
     let host = header_value(request, "Host").unwrap_or("");
     let ok = ["127.0.0.1", "localhost", "[::1]"]

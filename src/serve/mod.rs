@@ -217,6 +217,11 @@ fn job(request: &mut Request, kind: Kind) -> std::result::Result<Job, Refusal> {
 /// `POST /api/run` and `/api/compare`: check everything, take a slot, then
 /// stream the run's lines.
 fn stream(mut request: Request, runs: &AtomicUsize, kind: Kind) {
+    // The lines go out in HTTP/1.1 chunks, which HTTP/1.0 does not have.
+    if *request.http_version() < tiny_http::HTTPVersion(1, 1) {
+        let why = "a run streams its lines in HTTP/1.1 chunks: ask in HTTP/1.1";
+        return http::refuse(request, &Refusal::new(505, why));
+    }
     let job = match job(&mut request, kind) {
         Ok(j) => j,
         Err(r) => return http::refuse(request, &r),
