@@ -304,6 +304,34 @@ fn film_size(run: &Run, report: &mut Report) -> Result<()> {
         ],
         &table,
     );
+    // Where the slides' claim holds: each film's verdict from its interval.
+    let verdicts: Vec<String> = rows
+        .iter()
+        .filter_map(|s| {
+            let r = ratio(
+                m,
+                *s,
+                (Method::PssmltBdpt, Method::Bdpt),
+                PRIMARY,
+                interval::LEVEL,
+            )?;
+            let v = if r.lo > 1.0 {
+                "PSSMLT over BDPT wins"
+            } else if r.hi < 1.0 {
+                "BDPT wins"
+            } else {
+                "not settled"
+            };
+            Some(format!("{} px wide: {v}", s.width))
+        })
+        .collect();
+    if !verdicts.is_empty() {
+        report.text(&format!(
+            "**Where the slides' claim holds** (the whole 95% interval of the efficiency ratio on \
+             one side of 1): {}.",
+            verdicts.join("; ")
+        ));
+    }
     if points.len() >= 2 {
         report.series("efficiency_ratio_vs_width", &points);
         let chart = LineChart::new(

@@ -123,8 +123,32 @@ pub fn claims(run: &RunOf<Bidirectional>) -> Vec<Claim> {
         PRIMARY,
     );
 
-    // The film size, at the rows' equal budget.
+    // The film size, at the rows' equal budget: first the largest film,
+    // the one nearest the slides' (about 400 pixels wide), alone.
     let films = p.film_rows();
+    if let Some(&large) = films.last() {
+        let pair_of = (Method::PssmltBdpt, Method::Bdpt);
+        if let Some(r) = ratio(m, large, pair_of, PRIMARY, interval::LEVEL) {
+            let spp = p.film_spp.last().copied().unwrap_or(0);
+            claims.push(
+                Claim::new(
+                    format!(
+                        "Slides 58–59 on a film of about the slides' width ({}×{}, at the film rows' budget): PSSMLT over BDPT beats BDPT at equal time",
+                        large.width, large.height
+                    ),
+                    r.above(1.0).unless(guard(m, large, pair_of, PRIMARY)),
+                    format!(
+                        "PSSMLT over BDPT / BDPT efficiency, fitted, camera room's relative MSE, {spp} spp against {} mutations per pixel, {}: {}; {} replicates each",
+                        num(spp as f64 * p.film_mix),
+                        large.label(),
+                        r.show(),
+                        p.replicates
+                    ),
+                )
+                .timed(),
+            );
+        }
+    }
     if let (Some(&small), Some(&large)) = (films.first(), films.last())
         && small != large
         && let Some(r) = ratio_of_ratios(

@@ -80,13 +80,14 @@ metro::params! {
         film_widths: Vec<usize> = if quick { vec![20, 40] } else { vec![96, 192, 384] },
             list(0, 4, in_range(16, 2048));
         /// Checkpoints of the film-size rows (samples per pixel).
-        film_spp: Vec<usize> = if quick { vec![1, 2] } else { vec![4, 8, 16] },
+        film_spp: Vec<usize> = if quick { vec![1, 2] } else { vec![3, 6, 12] },
             list(2, 16, in_range(1, 65_536));
         /// Mutations per pixel per sample per pixel in the film-size rows: 1,
         /// about equal time, so the larger film stays affordable.
         film_mix: f64 = 1.0, positive();
-        /// Door gaps of the regime rows besides `gap`, on the film of `gap_width`.
-        gaps: Vec<f64> = if quick { vec![0.2] } else { vec![0.005, 0.2] },
+        /// Door gaps of the regime rows, on the film of `gap_width` (the
+        /// slide pair has `gap`).
+        gaps: Vec<f64> = if quick { vec![0.02, 0.2] } else { vec![0.005, 0.2] },
             list(0, 8, left_open(0.0, DOOR_WIDTH));
         /// Film width of the regime rows.
         gap_width: usize = if quick { 24 } else { 64 }, in_range(16, 2048);
@@ -146,12 +147,9 @@ impl Params {
         }
     }
 
-    /// The regime rows: every gap on the smaller film, `gap` included, ascending.
+    /// The regime rows: every gap on the smaller film, ascending.
     pub fn gap_rows(&self) -> Vec<Setting> {
         let mut gaps = self.gaps.clone();
-        if !gaps.is_empty() {
-            gaps.push(self.gap);
-        }
         gaps.sort_by(f64::total_cmp);
         gaps.dedup();
         gaps.iter()
@@ -196,7 +194,7 @@ pub struct Bidirectional;
 impl Experiment for Bidirectional {
     const NAME: &'static str = "bidirectional";
     const SLIDES: &'static str = "58–59";
-    const SUMMARY: &'static str = "Bidirectional path tracing (every connection strategy, the power heuristic) at 40 spp against PSSMLT over BDPT at 250 mutations per pixel, compared at equal time on Veach's door scene with the gap hidden, with images and error maps; the four samplers (path tracing, BDPT, PSSMLT over each) side by side with efficiency ratios and intervals, and across the door's gap";
+    const SUMMARY: &'static str = "Bidirectional path tracing (every connection strategy, the power heuristic) at 40 spp against PSSMLT over BDPT at 250 mutations per pixel, compared at equal time on Veach's door scene with the gap hidden, with images and error maps; the four samplers (path tracing, BDPT, PSSMLT over each) side by side with efficiency ratios and intervals; the pair across film sizes up to the slides' width, the four across the door's gap";
     type Params = Params;
     type Measurements = Measurements;
 
