@@ -4,25 +4,14 @@
 //! rejected. The weights' sum over one path's strategies is a unit test of
 //! `metro::light::bdpt::connect`.
 
-use std::sync::OnceLock;
+mod tiny_light;
 
 use metro::light::bdpt::{self, Bdpt, Flaw, Weighting};
 use metro::light::*;
 use metro::photon::tracer::Fresh;
-use metro::render::{Film, Filter};
+use metro::render::Film;
 use metro::rng::stream;
-
-const FILTER: Filter = Filter::Tent { radius: 1.0 };
-/// Relative MSE a correct estimate of the tiny scene stays under.
-const BOUND: f64 = 0.01;
-/// Relative MSE every broken variant exceeds.
-const BROKEN: f64 = 3.0 * BOUND;
-
-/// The tiny scene's reference: path tracing with next-event estimation.
-fn reference() -> &'static Film {
-    static REF: OnceLock<Film> = OnceLock::new();
-    REF.get_or_init(|| render_pt(&LightScene::tiny(), Lighting::NextEvent, 4096, FILTER, 5))
-}
+use tiny_light::{BOUND, BROKEN, FILTER, reference};
 
 fn flawed(flaw: Flaw) -> Bdpt {
     Bdpt {

@@ -6,30 +6,18 @@
 //! variant. The equal-time measurement of step 5 is `#[ignore]`d: run it
 //! with `cargo test --release --test light -- --ignored --nocapture`.
 
-use std::sync::OnceLock;
+mod tiny_light;
+
 use std::time::Instant;
 
 use metro::engine::{Chain, Mutation, Target};
 use metro::light::pssmlt::{S1, S2};
 use metro::light::*;
-use metro::render::{Film, Filter};
+use metro::render::Film;
 use metro::rng::{stream, uniform};
 use metro::stats::chi_square;
 use metro::testing::ProposalsOnly;
-
-const FILTER: Filter = Filter::Tent { radius: 1.0 };
-/// Relative MSE a correct estimate of the tiny scene stays under (they
-/// measure about 0.002).
-const BOUND: f64 = 0.01;
-/// Relative MSE every broken variant exceeds (the mildest, PSSMLT without
-/// the 1 − a records, measures about 0.09).
-const BROKEN: f64 = 3.0 * BOUND;
-
-/// The tiny scene's reference: path tracing with next-event estimation.
-fn reference() -> &'static Film {
-    static REF: OnceLock<Film> = OnceLock::new();
-    REF.get_or_init(|| render_pt(&LightScene::tiny(), Lighting::NextEvent, 4096, FILTER, 5))
-}
+use tiny_light::{BOUND, BROKEN, FILTER, reference};
 
 /// A target that accepts every proposal: large steps treated as if they
 /// were path-tracing samples that need no acceptance test (broken).

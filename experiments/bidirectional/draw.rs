@@ -1,16 +1,17 @@
 //! The report: one function per section; `page` only lists them.
 
-use metro::curve::vs_time;
 use metro::error::Result;
 use metro::experiment::RunOf;
 use metro::light::Spread;
-use metro::plot::{Corner, Line, LineChart};
+use metro::plot::{Line, LineChart};
 use metro::report::{Report, num};
 use metro::stats::Estimate;
 use metro::stats::interval;
 use metro::verdict::Claim;
 
-use crate::light_transport::draw::{curve, images_and_maps, last_seconds, pssmlt_facts, show_ci};
+use crate::light_transport::draw::{
+    images_and_maps, last_seconds, pssmlt_facts, show_ci, time_charts,
+};
 use crate::light_transport::metrics::Metric;
 use crate::light_transport::{Method, Setting};
 
@@ -111,33 +112,7 @@ fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
     ));
     images_and_maps(m, report, slide, IMAGES, &SAMPLERS)?;
 
-    let mut figs = Vec::new();
-    for metric in Metric::ALL {
-        let mut chart = LineChart::new(
-            format!("{}: {}", slide.label(), metric.label()),
-            "sampling time (s)",
-            "relative MSE (mean, 95% band)",
-        )
-        .log_log()
-        .legend_at(Corner::LowerLeft);
-        for method in SAMPLERS {
-            let Some(s) = spread(m, slide, method, metric) else {
-                continue;
-            };
-            let c = curve(s);
-            report.series(
-                &format!(
-                    "relative_mse_vs_time:door:{}:{}",
-                    method.key(),
-                    metric.key()
-                ),
-                &vs_time(&c),
-            );
-            chart = chart.line(Line::mean_vs_time(name(method), &c));
-        }
-        let stem = format!("door_{}_vs_time", metric.key());
-        figs.push((chart.save(report.dir(), &stem)?, metric.label().to_string()));
-    }
+    let figs = time_charts(m, report, slide, IMAGES, &SAMPLERS, name)?;
     report.text(
         "Error against sampling time, each checkpoint's Û over the replicates with its jackknife \
          interval, at the mean time of the runs to that checkpoint (the Metropolis samplers' \

@@ -38,7 +38,7 @@ use metro::verdict::Claim;
 
 use crate::light_transport::metrics::Regions;
 use crate::light_transport::study::{self, Plan, Scaling};
-use crate::light_transport::{Budget, Measurements, Method, Scene, Setting, image_name};
+use crate::light_transport::{Budget, Measurements, Method, Scene, Setting};
 
 /// The slides' mix: 250 MLT mutations per pixel in the time of 40
 /// bidirectional samples per pixel (slides 58–59).
@@ -258,23 +258,7 @@ impl Experiment for Bidirectional {
         );
         for (setting, budget, methods, images) in parts {
             let out = study::run(setting, &budget, methods, p.replicates, images, &plan)?;
-            if images {
-                if let Some(reference) = &out.reference {
-                    m.images.push(metro::artefact::Image::from_film(
-                        image_name(IMAGES, "reference"),
-                        reference,
-                    ));
-                }
-                for (method, film) in &out.first {
-                    m.images.push(metro::artefact::Image::from_film(
-                        image_name(IMAGES, method.key()),
-                        film,
-                    ));
-                }
-            }
-            m.facts.push(out.facts);
-            m.studies.extend(out.studies);
-            m.shown.extend(out.shown);
+            m.add(out, images.then_some(IMAGES));
         }
         bar.finish_and_clear();
         Ok(m)

@@ -348,33 +348,14 @@ fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
         &[Method::Pt, Method::Pssmlt],
     )?;
 
-    let mut figs = Vec::new();
-    for metric in Metric::ALL {
-        let mut chart = LineChart::new(
-            format!("{}: {}", slide.label(), metric.label()),
-            "sampling time (s)",
-            "relative MSE (mean, 95% band)",
-        )
-        .log_log()
-        .legend_at(Corner::LowerLeft);
-        for method in [Method::Pt, Method::Pssmlt] {
-            let Some(s) = spread(m, slide, method, metric) else {
-                continue;
-            };
-            let c = curve(s);
-            report.series(
-                &format!(
-                    "relative_mse_vs_time:door:{}:{}",
-                    method.key(),
-                    metric.key()
-                ),
-                &vs_time(&c),
-            );
-            chart = chart.line(Line::mean_vs_time(method.label(), &c));
-        }
-        let stem = format!("door_{}_vs_time", metric.key());
-        figs.push((chart.save(report.dir(), &stem)?, metric.label().to_string()));
-    }
+    let figs = time_charts(
+        m,
+        report,
+        slide,
+        SLIDE_IMAGES,
+        &[Method::Pt, Method::Pssmlt],
+        Method::label,
+    )?;
     report.text(
         "Error against sampling time, each checkpoint's Û over the replicates with its jackknife \
          interval, at the mean time of the runs to that checkpoint (PSSMLT's includes its bootstrap).",
@@ -417,6 +398,47 @@ fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
         report.text(&pssmlt_facts(m, slide, s));
     }
     Ok(())
+}
+
+/// One chart per metric of the error of `methods` on `setting` against
+/// sampling time (`{prefix}_{metric}_vs_time`), each curve's numbers saved
+/// as a series; the charts with their captions.
+pub(crate) fn time_charts(
+    m: &Measurements,
+    report: &mut Report,
+    setting: Setting,
+    prefix: &str,
+    methods: &[Method],
+    name: impl Fn(Method) -> &'static str,
+) -> Result<Vec<(String, String)>> {
+    let mut figs = Vec::new();
+    for metric in Metric::ALL {
+        let mut chart = LineChart::new(
+            format!("{}: {}", setting.label(), metric.label()),
+            "sampling time (s)",
+            "relative MSE (mean, 95% band)",
+        )
+        .log_log()
+        .legend_at(Corner::LowerLeft);
+        for &method in methods {
+            let Some(s) = spread(m, setting, method, metric) else {
+                continue;
+            };
+            let c = curve(s);
+            report.series(
+                &format!(
+                    "relative_mse_vs_time:{prefix}:{}:{}",
+                    method.key(),
+                    metric.key()
+                ),
+                &vs_time(&c),
+            );
+            chart = chart.line(Line::mean_vs_time(name(method), &c));
+        }
+        let stem = format!("{prefix}_{}_vs_time", metric.key());
+        figs.push((chart.save(report.dir(), &stem)?, metric.label().to_string()));
+    }
+    Ok(figs)
 }
 
 /// b̂ against the pooled image, and the acceptances.

@@ -270,6 +270,23 @@ pub struct Measurements {
 }
 
 impl Measurements {
+    /// A study's outcome added; with `prefix`, its kept images under it.
+    pub(crate) fn add(&mut self, out: study::Outcome, prefix: Option<&str>) {
+        if let Some(prefix) = prefix {
+            if let Some(reference) = &out.reference {
+                self.images
+                    .push(Image::from_film(image_name(prefix, "reference"), reference));
+            }
+            for (method, film) in &out.first {
+                self.images
+                    .push(Image::from_film(image_name(prefix, method.key()), film));
+            }
+        }
+        self.facts.push(out.facts);
+        self.studies.extend(out.studies);
+        self.shown.extend(out.shown);
+    }
+
     pub fn study(&self, setting: Setting, method: Method) -> Option<&Study> {
         self.studies
             .iter()
@@ -364,19 +381,7 @@ impl Experiment for LightTransport {
                 part.images.is_some(),
                 &plan,
             )?;
-            if let Some(prefix) = part.images {
-                if let Some(reference) = &out.reference {
-                    m.images
-                        .push(Image::from_film(image_name(prefix, "reference"), reference));
-                }
-                for (method, film) in &out.first {
-                    m.images
-                        .push(Image::from_film(image_name(prefix, method.key()), film));
-                }
-            }
-            m.facts.push(out.facts);
-            m.studies.extend(out.studies);
-            m.shown.extend(out.shown);
+            m.add(out, part.images);
         }
         bar.finish_and_clear();
         Ok(m)

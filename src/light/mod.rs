@@ -39,7 +39,7 @@ pub mod pt;
 pub mod scene;
 pub mod spread;
 
-pub use bdpt::{Bdpt, BdptRun, bdpt_curve, render_bdpt};
+pub use bdpt::{Bdpt, bdpt_curve, render_bdpt};
 pub use mutation::{Kelemen, SmallStep};
 pub use path::{Lighting, MAX_DIM, MAX_VERTICES, PathValue, trace};
 pub use pssmlt::{

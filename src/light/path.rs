@@ -81,6 +81,19 @@ impl PathValue {
     }
 }
 
+/// The throughput after diffuse vertex number `vertex` (1-based) of albedo
+/// `albedo`, Russian roulette from vertex [`ROULETTE_FROM`] + 1 on (survive
+/// with `q = max ρ` when `xi < q`, throughput × ρ/q): `None` when absorbed.
+#[inline(always)]
+pub fn reflect(beta: Vec3, albedo: Vec3, vertex: usize, xi: f64) -> Option<Vec3> {
+    if vertex > ROULETTE_FROM {
+        let q = albedo.max_component();
+        (xi < q).then(|| beta * albedo * (1.0 / q))
+    } else {
+        Some(beta * albedo)
+    }
+}
+
 /// Trace the camera path of u, read through `coords` in the documented order.
 #[inline]
 pub fn trace<C: Coords>(scene: &LightScene, lighting: Lighting, coords: &mut C) -> PathValue {
@@ -132,15 +145,10 @@ pub fn trace<C: Coords>(scene: &LightScene, lighting: Lighting, coords: &mut C) 
         let (d1, d2) = (coords.next(), coords.next());
         let xi = coords.next();
         dims += 3;
-        if vertices > ROULETTE_FROM {
-            let q = albedo.max_component();
-            if xi >= q {
-                break;
-            }
-            beta = beta * albedo * (1.0 / q);
-        } else {
-            beta = beta * albedo;
-        }
+        let Some(b) = reflect(beta, albedo, vertices, xi) else {
+            break;
+        };
+        beta = b;
         ray = Ray::new(x, cosine_direction(n, d1, d2));
     }
     PathValue {

@@ -127,7 +127,31 @@ pub fn pt_curve<R, E: FnMut(&Film) -> R>(
     spps: &[usize],
     filter: Filter,
     seed: u64,
-    mut measure: E,
+    measure: E,
+) -> PtRun<R> {
+    progressive(
+        scene,
+        spps,
+        filter,
+        seed,
+        |spp, seed, film| add_pass(scene, lighting, spp, seed, film),
+        measure,
+    )
+}
+
+/// The progressive loop of the renderers of independent samples (path
+/// tracing, BDPT): pass `p` calls `add_pass(spp, seed, sum)` to add the
+/// `spps[p] − spps[p−1]` samples per pixel of seed `derive_seed(seed, p)`,
+/// each splatted with weight 1, and the image at the checkpoint is the sum
+/// over all samples so far (each pass stratified on its own, so the mean is
+/// unbiased and a path's weight does not depend on its pass).
+pub fn progressive<R>(
+    scene: &LightScene,
+    spps: &[usize],
+    filter: Filter,
+    seed: u64,
+    mut add_pass: impl FnMut(usize, u64, &mut Film),
+    mut measure: impl FnMut(&Film) -> R,
 ) -> PtRun<R> {
     assert!(
         !spps.is_empty() && spps[0] > 0 && spps.windows(2).all(|w| w[0] < w[1]),
@@ -135,8 +159,6 @@ pub fn pt_curve<R, E: FnMut(&Film) -> R>(
     );
     let (w, h) = (scene.width(), scene.height());
     let px = (w * h) as u64;
-    // Paths splat with weight 1 and the sum is scaled at each checkpoint,
-    // so a path's weight does not depend on the pass it belongs to.
     let mut sum = Film::new(w, h, filter);
     let mut done = 0;
     let mut seconds = 0.0;
@@ -144,13 +166,7 @@ pub fn pt_curve<R, E: FnMut(&Film) -> R>(
     let mut film = sum.clone();
     for (p, &target) in spps.iter().enumerate() {
         let clock = Instant::now();
-        add_pass(
-            scene,
-            lighting,
-            target - done,
-            derive_seed(seed, p as u64),
-            &mut sum,
-        );
+        add_pass(target - done, derive_seed(seed, p as u64), &mut sum);
         seconds += clock.elapsed().as_secs_f64();
         done = target;
         film = sum.clone();

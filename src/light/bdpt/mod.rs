@@ -45,7 +45,7 @@ use super::scene::LightScene;
 use connect::{Landing, contribution, densities, power_weight};
 use subpath::{camera_subpath, light_subpath};
 
-pub use render::{BdptRun, bdpt_curve, render_bdpt};
+pub use render::{bdpt_curve, render_bdpt};
 
 /// Interior vertices a path may have: the path tracer's cap.
 pub const MAX_DEPTH: usize = MAX_VERTICES;

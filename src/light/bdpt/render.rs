@@ -20,13 +20,12 @@
 //! same for any number of threads.
 
 use rayon::prelude::*;
-use std::time::Instant;
 
-use crate::curve::{ErrorPoint, Seconds};
 use crate::render::stratified::grid;
 use crate::render::{Film, Filter};
-use crate::rng::{Rng, derive_seed, stream, uniform};
+use crate::rng::{Rng, stream, uniform};
 
+use super::super::pt::{PtRun, progressive};
 use super::super::scene::LightScene;
 use super::{Bdpt, CAMERA, Streams, sample};
 
@@ -97,17 +96,6 @@ pub fn render_bdpt(scene: &LightScene, bdpt: Bdpt, spp: usize, filter: Filter, s
     bdpt_curve(scene, bdpt, &[spp], filter, seed, |_| ()).film
 }
 
-/// What a progressive bidirectional render produced (as [`super::super::PtRun`]).
-#[derive(Clone, Debug)]
-pub struct BdptRun<R> {
-    /// The image at the last checkpoint.
-    pub film: Film,
-    /// At each checkpoint: `steps` = samples so far, `seconds` = sampling
-    /// time so far (image scaling and `measure` excluded); and what
-    /// `measure` returned.
-    pub points: Vec<(ErrorPoint, R)>,
-}
-
 /// Render progressively to each entry of `spps` (cumulative samples per
 /// pixel, ascending), as [`super::super::pt_curve`] does.
 pub fn bdpt_curve<R, E: FnMut(&Film) -> R>(
@@ -116,40 +104,14 @@ pub fn bdpt_curve<R, E: FnMut(&Film) -> R>(
     spps: &[usize],
     filter: Filter,
     seed: u64,
-    mut measure: E,
-) -> BdptRun<R> {
-    assert!(
-        !spps.is_empty() && spps[0] > 0 && spps.windows(2).all(|w| w[0] < w[1]),
-        "checkpoints must be a non-empty ascending list of positive spp"
-    );
-    let (w, h) = (scene.width(), scene.height());
-    let px = (w * h) as u64;
-    let mut sum = Film::new(w, h, filter);
-    let (mut done, mut seconds) = (0, 0.0);
-    let mut points = Vec::with_capacity(spps.len());
-    let mut film = sum.clone();
-    for (p, &target) in spps.iter().enumerate() {
-        let clock = Instant::now();
-        add_pass(
-            scene,
-            bdpt,
-            target - done,
-            derive_seed(seed, p as u64),
-            &mut sum,
-        );
-        seconds += clock.elapsed().as_secs_f64();
-        done = target;
-        film = sum.clone();
-        film.scale(1.0 / done as f64);
-        let r = measure(&film);
-        points.push((
-            ErrorPoint {
-                steps: done as u64 * px,
-                seconds: Seconds(seconds),
-                error: 0.0,
-            },
-            r,
-        ));
-    }
-    BdptRun { film, points }
+    measure: E,
+) -> PtRun<R> {
+    progressive(
+        scene,
+        spps,
+        filter,
+        seed,
+        |spp, seed, film| add_pass(scene, bdpt, spp, seed, film),
+        measure,
+    )
 }

@@ -18,7 +18,7 @@ use std::f64::consts::PI;
 use crate::photon::tracer::{Coords, cosine_direction};
 use crate::render::geometry::{Ray, Vec3, closest_hit};
 
-use super::super::path::ROULETTE_FROM;
+use super::super::path::reflect;
 use super::super::scene::{LightScene, Surface};
 use super::MAX_DEPTH;
 
@@ -245,15 +245,10 @@ fn walk<C: Coords>(
         }
         let (d1, d2) = (coords.next(), coords.next());
         let xi = coords.next();
-        if interior > ROULETTE_FROM {
-            let q = albedo.max_component();
-            if xi >= q {
-                return;
-            }
-            beta = beta * albedo * (1.0 / q);
-        } else {
-            beta = beta * albedo;
-        }
+        let Some(b) = reflect(beta, albedo, interior, xi) else {
+            return;
+        };
+        beta = b;
         let wi = cosine_direction(n, d1, d2);
         pdf_dir = n.dot(wi) / PI;
         ray = Ray::new(x, wi);
