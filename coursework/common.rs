@@ -19,7 +19,7 @@ use metro::error::Result;
 use metro::grade::{Check, Grading};
 use metro::plot::{HistPanel, save_histograms};
 use metro::report::num;
-use metro::rng::Rng;
+use metro::rng::Generator;
 
 /// χ² checks pass at p > 1e-6. Pearson's approximation is good to that tail
 /// here: every bin expects hundreds of counts.
@@ -139,7 +139,7 @@ pub trait ObjectMutation: Send + Sync {
     /// `M::SYMMETRIC`.
     fn declared_symmetric(&self) -> bool;
     fn is_symmetric(&self) -> bool;
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64>;
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64>;
     fn ln_density(&self, x: &f64, y: &f64) -> f64;
     fn kind_names(&self) -> Vec<String>;
 }
@@ -151,7 +151,7 @@ impl<M: Mutation<f64> + Send + Sync> ObjectMutation for M {
     fn is_symmetric(&self) -> bool {
         Mutation::is_symmetric(self)
     }
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         Mutation::propose(self, x, rng)
     }
     fn ln_density(&self, x: &f64, y: &f64) -> f64 {
@@ -179,7 +179,7 @@ impl Erased {
 
 impl Mutation<f64> for Erased {
     const SYMMETRIC: bool = false;
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         self.0.propose(x, rng)
     }
     fn ln_density(&self, x: &f64, y: &f64) -> f64 {

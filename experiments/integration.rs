@@ -33,7 +33,7 @@ use metro::params::{in_range, left_open, probability};
 use metro::plot::{Corner, Line, LineChart};
 use metro::quadrature::integrate_with_hints;
 use metro::report::{Report, num};
-use metro::rng::Rng;
+use metro::rng::Generator;
 use metro::stats::interval::{self, Estimate};
 use metro::targets::f1;
 use metro::verdict::Claim;
@@ -234,7 +234,11 @@ where
 /// `rng` after `n` calls of `draw`: where a part of a run that follows `n`
 /// samples of standard MC (one `draw` each, as [`monte_carlo`] takes them)
 /// starts.
-fn skipped(rng: &Rng, n: u64, mut draw: impl FnMut(&mut Rng) -> (f64, f64)) -> Rng {
+fn skipped(
+    rng: &Generator,
+    n: u64,
+    mut draw: impl FnMut(&mut Generator) -> (f64, f64),
+) -> Generator {
     let mut r = rng.clone();
     for _ in 0..n {
         std::hint::black_box(draw(&mut r));
@@ -456,7 +460,7 @@ mod tests {
         let rng = metro::rng::stream(5, 0);
         let mut after_mc = rng.clone();
         let _ = monte_carlo(&marks, &mut after_mc, |x: &f64| *x, draw);
-        let next = |mut r: Rng| metro::rng::uniform(&mut r);
+        let next = |mut r: Generator| metro::rng::uniform(&mut r);
         assert_eq!(next(skipped(&rng, 5000, draw)), next(after_mc.clone()));
         // Broken: one draw short.
         assert_ne!(next(skipped(&rng, 4999, draw)), next(after_mc));

@@ -32,7 +32,7 @@ use metro::params::{in_range, list, open, positive, probability};
 use metro::plot::{Corner, Line, LineChart, format_number};
 use metro::quadrature::integrate_with_hints;
 use metro::report::{Report, num};
-use metro::rng::Rng;
+use metro::rng::Generator;
 use metro::stats::Estimate;
 use metro::stats::interval::{self, LEVEL, normal_at, proportion};
 use metro::targets::{F1Gap, f1_gap, f1_gap_integral};
@@ -149,7 +149,7 @@ impl Strategy {
 }
 
 /// One run's estimate of ∫ f g with a chain recording `n` steps.
-pub fn estimate(s: &Setup, strategy: Strategy, n: u64, rng: &mut Rng) -> Result<f64> {
+pub fn estimate(s: &Setup, strategy: Strategy, n: u64, rng: &mut Generator) -> Result<f64> {
     let p = uniform_draw(0.0, 1.0);
     let (x0, weight, burn) = match strategy {
         Strategy::Fixed => (s.x0, s.i_f, 0),

@@ -50,7 +50,7 @@ pub fn slide_mix() -> Mix2<Uniform, Walk> {
 
 /// One f1 chain of `steps` mutations recording expected values into 100 bins;
 /// returns the histogram so the work cannot be optimised away.
-pub fn f1_chain(steps: u64, rng: crate::rng::Rng) -> Histogram {
+pub fn f1_chain(steps: u64, rng: crate::rng::Generator) -> Histogram {
     let target = |x: &f64| f1(*x);
     let mut hist = Histogram::new(0.0, 1.0, 100);
     let mut chain = Chain::new(&target, slide_mix(), 0.25, rng).expect("f1(0.25) is valid");
@@ -63,7 +63,7 @@ fn steps_per_s(
     steps: u64,
     threads: usize,
     seed: u64,
-    job: impl Fn(u64, crate::rng::Rng) -> f64 + Sync + Send,
+    job: impl Fn(u64, crate::rng::Generator) -> f64 + Sync + Send,
 ) -> f64 {
     let per = steps / threads as u64;
     let start = Instant::now();
@@ -74,7 +74,7 @@ fn steps_per_s(
 }
 
 /// The chain's three uniforms a step, and nothing else.
-fn rng_alone(steps: u64, mut rng: crate::rng::Rng) -> f64 {
+fn rng_alone(steps: u64, mut rng: crate::rng::Generator) -> f64 {
     use crate::rng::uniform;
     let mut acc = 0.0;
     for _ in 0..steps {
@@ -86,7 +86,7 @@ fn rng_alone(steps: u64, mut rng: crate::rng::Rng) -> f64 {
 /// The chain's recording alone: an expected-values pair a step into the same
 /// 100-bin histogram, at states and weights from a table drawn beforehand
 /// (a table of 4096, so the bins are hit as irregularly as by the chain).
-fn recorder_alone(steps: u64, mut rng: crate::rng::Rng) -> f64 {
+fn recorder_alone(steps: u64, mut rng: crate::rng::Generator) -> f64 {
     use crate::engine::Recorder;
     use crate::rng::uniform;
     let table: Vec<(f64, f64, f64)> = (0..4096)

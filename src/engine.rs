@@ -10,12 +10,21 @@ use std::fmt::{self, Debug};
 use std::time::Instant;
 
 use crate::curve::{ErrorPoint, Seconds};
-use crate::rng::{Rng, uniform};
+use crate::rng::{Generator, uniform};
 
 /// Largest number of mutation kinds whose acceptance is counted separately.
 pub const MAX_KINDS: usize = 8;
 
 /// The function whose normalised form f/I(f) the chain samples.
+///
+/// # Example
+/// Any `Fn(&S) -> f64` is a target: slide 23's f1 on [0, 1].
+/// ```
+/// use metro::engine::Target;
+/// let f1 = |x: &f64| if (0.0..=1.0).contains(x) { (x - 0.5).powi(2) } else { 0.0 };
+/// assert_eq!(f1.f(&0.25), 0.0625);
+/// assert_eq!(f1.f(&1.5), 0.0);
+/// ```
 pub trait Target<S> {
     fn f(&self, x: &S) -> f64;
 }
@@ -34,13 +43,27 @@ pub struct Proposal<S> {
 }
 
 /// A mutation is a distribution over x' conditioned on the current state x.
+///
+/// # Example
+/// Slide 25's mutate2, a walk of width 0.1: its proposals stay within 0.05
+/// of x, and it is symmetric, so the engine never asks for its density.
+/// ```
+/// use metro::engine::Mutation;
+/// use metro::mutations::Walk;
+/// use metro::rng::stream;
+/// let walk = Walk { width: 0.1 };
+/// let mut rng = stream(2003, 0);
+/// let p = walk.propose(&0.5, &mut rng);
+/// assert!((p.state - 0.5).abs() <= 0.05);
+/// assert!(walk.is_symmetric());
+/// ```
 pub trait Mutation<S> {
     /// True when T(x -> x') = T(x' -> x) for every pair of every instance: the
     /// engine then never asks for a density (slides 20, 57).
     const SYMMETRIC: bool;
 
     /// Draw x' ~ T(x -> .).
-    fn propose(&self, x: &S, rng: &mut Rng) -> Proposal<S>;
+    fn propose(&self, x: &S, rng: &mut Generator) -> Proposal<S>;
 
     /// ln T(x -> y), with respect to the measure the state space carries
     /// (Lebesgue in [0,1)^n; counting for a point mass, where a fixed-size
@@ -278,12 +301,31 @@ fn ratio(a: u64, b: u64) -> f64 {
 }
 
 /// One Markov chain: its state, its generator and its counters.
+///
+/// # Example
+/// Slide 27's chain on f1: 10% mutate1, 90% mutate2, expected values
+/// recorded into a histogram (slide 15), whose density approaches
+/// f1 / I(f1) = 12 (x − ½)².
+/// ```
+/// use metro::engine::Chain;
+/// use metro::mutations::uniform_or_walk;
+/// use metro::rng::stream;
+/// use metro::stats::Histogram;
+/// let f1 = |x: &f64| if (0.0..=1.0).contains(x) { (x - 0.5).powi(2) } else { 0.0 };
+/// let mix = uniform_or_walk(0.1, 0.0, 1.0, 0.1);
+/// let mut chain = Chain::new(&f1, mix, 0.5, stream(2003, 0)).unwrap();
+/// let mut h = Histogram::new(0.0, 1.0, 10);
+/// chain.run(200_000, &mut h).unwrap();
+/// let d = h.density();
+/// assert!((d[0] - 2.44).abs() < 0.2 && d[4] < 0.1, "{d:?}");
+/// assert!(chain.stats.rate() > 0.5);
+/// ```
 pub struct Chain<'t, S, T: ?Sized, M> {
     target: &'t T,
     pub mutation: M,
     pub x: S,
     pub fx: f64,
-    pub rng: Rng,
+    pub rng: Generator,
     pub stats: Acceptance,
     pub steps: u64,
 }
@@ -296,7 +338,7 @@ where
 {
     /// A chain at x0. f(x0) may be 0 (the chain then accepts its first move);
     /// it may not be NaN, negative or infinite.
-    pub fn new(target: &'t T, mutation: M, x0: S, rng: Rng) -> Result<Self, InvalidTarget> {
+    pub fn new(target: &'t T, mutation: M, x0: S, rng: Generator) -> Result<Self, InvalidTarget> {
         let fx = check(&x0, target.f(&x0))?;
         Ok(Chain {
             target,
@@ -418,7 +460,7 @@ where
 pub fn run_parallel<T, F>(n: usize, seed: u64, job: F) -> Vec<T>
 where
     T: Send,
-    F: Fn(usize, Rng) -> T + Sync + Send,
+    F: Fn(usize, Generator) -> T + Sync + Send,
 {
     use rayon::prelude::*;
     (0..n)

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::curve::Seconds;
 use crate::engine::{InvalidTarget, Recorder, Target};
-use crate::rng::{Rng, uniform};
+use crate::rng::{Generator, uniform};
 use crate::stats::{mean, variance};
 
 /// Σ w·g(x) over the recorded pairs. With expected-values recording the two
@@ -72,13 +72,13 @@ pub struct WeightedStart<S> {
 pub fn resampled_start<S, T, D>(
     target: &T,
     n: usize,
-    rng: &mut Rng,
+    rng: &mut Generator,
     mut draw: D,
 ) -> Result<WeightedStart<S>, InvalidTarget>
 where
     S: Debug,
     T: Target<S> + ?Sized,
-    D: FnMut(&mut Rng) -> (S, f64),
+    D: FnMut(&mut Generator) -> (S, f64),
 {
     assert!(n >= 1, "resampled_start needs at least one candidate");
     let mut chosen: Option<S> = None;
@@ -116,10 +116,15 @@ pub struct Running {
 
 /// Slide 31's estimator (1/N) Σ f(x_i) g(x_i) / p(x_i), x_i ~ p, at each
 /// checkpoint (a total sample count), with the run time spent so far.
-pub fn monte_carlo<S, H, D>(checkpoints: &[u64], rng: &mut Rng, fg: H, mut draw: D) -> Vec<Running>
+pub fn monte_carlo<S, H, D>(
+    checkpoints: &[u64],
+    rng: &mut Generator,
+    fg: H,
+    mut draw: D,
+) -> Vec<Running>
 where
     H: Fn(&S) -> f64,
-    D: FnMut(&mut Rng) -> (S, f64),
+    D: FnMut(&mut Generator) -> (S, f64),
 {
     let (mut sum, mut n, mut seconds) = (0.0, 0u64, Seconds(0.0));
     let mut out = Vec::with_capacity(checkpoints.len());
@@ -192,7 +197,7 @@ impl BiasMse {
 }
 
 /// A draw from the uniform density on [lo, hi], with that density.
-pub fn uniform_draw(lo: f64, hi: f64) -> impl Fn(&mut Rng) -> (f64, f64) + Copy {
+pub fn uniform_draw(lo: f64, hi: f64) -> impl Fn(&mut Generator) -> (f64, f64) + Copy {
     move |rng| (lo + (hi - lo) * uniform(rng), 1.0 / (hi - lo))
 }
 

@@ -877,7 +877,7 @@ impl<'a> Parser<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::{Rng, RngExt, stream, uniform};
+    use crate::rng::{Generator, RngExt, stream, uniform};
     use std::f64::consts::{E, PI};
 
     fn ev(s: &str, x: f64) -> f64 {
@@ -1281,11 +1281,11 @@ mod tests {
         }
     }
 
-    fn pick<'a, U>(rng: &mut Rng, xs: &'a [U]) -> &'a U {
+    fn pick<'a, U>(rng: &mut Generator, xs: &'a [U]) -> &'a U {
         &xs[rng.random_range(0..xs.len())]
     }
 
-    fn gen_tree(rng: &mut Rng, depth: u32) -> T {
+    fn gen_tree(rng: &mut Generator, depth: u32) -> T {
         let leaf = depth == 0 || rng.random_range(0..4) == 0;
         if leaf {
             return match rng.random_range(0..8) {
@@ -1344,7 +1344,7 @@ mod tests {
         }
     }
 
-    fn ws(rng: &mut Rng, out: &mut String) {
+    fn ws(rng: &mut Generator, out: &mut String) {
         if rng.random_range(0..4) == 0 {
             out.push(*pick(rng, &[' ', ' ', '\t', '\n']));
         }
@@ -1352,7 +1352,7 @@ mod tests {
 
     /// Prints `t` needing at least precedence `min`, with minimal parentheses
     /// (or, with `extra`, some redundant ones) and random whitespace.
-    fn print(t: &T, min: u8, extra: bool, rng: &mut Rng, out: &mut String) {
+    fn print(t: &T, min: u8, extra: bool, rng: &mut Generator, out: &mut String) {
         let paren = level(t) < min || (extra && rng.random_range(0..5) == 0);
         if paren {
             out.push('(');

@@ -7,7 +7,7 @@
 //! [`Mixture`] choose them at run time, for mixtures typed by a user.
 
 use crate::engine::{MAX_KINDS, Mutation, Proposal};
-use crate::rng::{Rng, uniform};
+use crate::rng::{Generator, uniform};
 use rand::Rng as _;
 
 /// mutate1: x' = lo + width·ξ, an entirely new x; T = 1/width.
@@ -106,7 +106,7 @@ impl ExpStep {
 impl Mutation<f64> for Uniform {
     const SYMMETRIC: bool = true;
     #[inline(always)]
-    fn propose(&self, _x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, _x: &f64, rng: &mut Generator) -> Proposal<f64> {
         Proposal {
             state: self.lo + self.width * uniform(rng),
             kind: 0,
@@ -127,7 +127,7 @@ impl Mutation<f64> for Uniform {
 impl Mutation<f64> for Walk {
     const SYMMETRIC: bool = true;
     #[inline(always)]
-    fn propose(&self, &x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, &x: &f64, rng: &mut Generator) -> Proposal<f64> {
         Proposal {
             state: x + self.width * (uniform(rng) - 0.5),
             kind: 0,
@@ -148,7 +148,7 @@ impl Mutation<f64> for Walk {
 impl Mutation<f64> for ExpStep {
     const SYMMETRIC: bool = true;
     #[inline(always)]
-    fn propose(&self, &x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, &x: &f64, rng: &mut Generator) -> Proposal<f64> {
         let (xi, minus) = crate::rng::uniform_and_sign(rng);
         let r = self.radius(xi);
         Proposal {
@@ -180,7 +180,7 @@ impl Mutation<f64> for ExpStep {
 impl Mutation<f64> for Gauss {
     const SYMMETRIC: bool = true;
     #[inline(always)]
-    fn propose(&self, &x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, &x: &f64, rng: &mut Generator) -> Proposal<f64> {
         use rand_distr::Distribution;
         Proposal {
             state: x + self.sigma * Distribution::<f64>::sample(&rand_distr::StandardNormal, rng),
@@ -199,7 +199,7 @@ impl Mutation<f64> for Gauss {
 impl Mutation<f64> for Ramp {
     const SYMMETRIC: bool = false;
     #[inline(always)]
-    fn propose(&self, _x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, _x: &f64, rng: &mut Generator) -> Proposal<f64> {
         Proposal {
             state: self.lo + self.width * uniform(rng).sqrt(),
             kind: 0,
@@ -258,7 +258,7 @@ impl<A: Mutation<f64>, B: Mutation<f64>> Mutation<f64> for Mix2<A, B> {
     const SYMMETRIC: bool = A::SYMMETRIC && B::SYMMETRIC;
 
     #[inline(always)]
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         if (rng.next_u64() >> 11) < self.threshold {
             self.a.propose(x, rng)
         } else {
@@ -336,7 +336,7 @@ impl Mutation<f64> for Step1D {
     const SYMMETRIC: bool = false;
 
     #[inline(always)]
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         match self {
             Step1D::Uniform(m) => m.propose(x, rng),
             Step1D::Walk(m) => m.propose(x, rng),
@@ -390,7 +390,7 @@ impl Mutation<f64> for WrapWalk {
     const SYMMETRIC: bool = true;
 
     #[inline(always)]
-    fn propose(&self, &x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, &x: &f64, rng: &mut Generator) -> Proposal<f64> {
         Proposal {
             state: wrap01(x + self.width * (uniform(rng) - 0.5)),
             kind: 0,
@@ -536,7 +536,7 @@ impl<S, M: Mutation<S>> Mutation<S> for Mixture<M> {
     const SYMMETRIC: bool = M::SYMMETRIC;
 
     #[inline(always)]
-    fn propose(&self, x: &S, rng: &mut Rng) -> Proposal<S> {
+    fn propose(&self, x: &S, rng: &mut Generator) -> Proposal<S> {
         let kind = match self.cumulative.len() {
             1 => 0,
             // The slides' two-mutation mixes: one comparison, no loop.
@@ -581,7 +581,7 @@ impl<S, M: Mutation<S>> Mutation<S> for Mixture<M> {
 /// A mutation with its type erased, so that one [`Mixture`] can hold
 /// mutations of different types ([`boxed`]).
 pub trait AnyMutation<S>: Send + Sync {
-    fn propose_any(&self, x: &S, rng: &mut Rng) -> Proposal<S>;
+    fn propose_any(&self, x: &S, rng: &mut Generator) -> Proposal<S>;
     fn ln_density_any(&self, x: &S, y: &S) -> f64;
     fn is_symmetric_any(&self) -> bool;
     fn observe_any(&mut self, kind: usize, accepted: bool);
@@ -590,7 +590,7 @@ pub trait AnyMutation<S>: Send + Sync {
 }
 
 impl<S, M: Mutation<S> + Clone + Send + Sync + 'static> AnyMutation<S> for M {
-    fn propose_any(&self, x: &S, rng: &mut Rng) -> Proposal<S> {
+    fn propose_any(&self, x: &S, rng: &mut Generator) -> Proposal<S> {
         self.propose(x, rng)
     }
     fn ln_density_any(&self, x: &S, y: &S) -> f64 {
@@ -635,7 +635,7 @@ impl<S: 'static> std::fmt::Debug for Box<dyn AnyMutation<S>> {
 /// the type says "maybe not" and `is_symmetric` answers for the instance.
 impl<S: 'static> Mutation<S> for Box<dyn AnyMutation<S>> {
     const SYMMETRIC: bool = false;
-    fn propose(&self, x: &S, rng: &mut Rng) -> Proposal<S> {
+    fn propose(&self, x: &S, rng: &mut Generator) -> Proposal<S> {
         (**self).propose_any(x, rng)
     }
     fn ln_density(&self, x: &S, y: &S) -> f64 {

@@ -7,7 +7,7 @@ use crate::curve::{ErrorPoint, Runs};
 use crate::engine::{
     Acceptance, Chain, InvalidTarget, Mutation, Recorder, Target, Visited, run_parallel,
 };
-use crate::rng::{Rng, uniform};
+use crate::rng::{Generator, uniform};
 use crate::stats::ess::batch_count;
 use crate::stats::{
     BatchedHistogram, Histogram, HistogramMixing, MIN_ESS_PER_CHAIN, RANK_RHAT_LIMIT, RHAT_LIMIT,
@@ -45,7 +45,7 @@ pub enum Start {
 }
 
 impl Start {
-    pub fn draw(&self, rng: &mut Rng) -> f64 {
+    pub fn draw(&self, rng: &mut Generator) -> f64 {
         match *self {
             Start::At(x) => x,
             Start::Uniform { lo, hi } => lo + (hi - lo) * uniform(rng),
@@ -216,7 +216,7 @@ impl L1Study<'_> {
         &self,
         target: &T,
         mutation: &M,
-        mut rng: Rng,
+        mut rng: Generator,
         extra: &E,
         measure: &F,
     ) -> Result<L1Run<X>, InvalidTarget>
@@ -312,7 +312,7 @@ where
 
 /// `n` starts spread over [lo, hi]: one uniform draw in each of `n` equal
 /// strata, so chains begin apart and a stuck one cannot hide behind the others.
-pub fn stratified_starts(lo: f64, hi: f64, n: usize, rng: &mut Rng) -> Vec<f64> {
+pub fn stratified_starts(lo: f64, hi: f64, n: usize, rng: &mut Generator) -> Vec<f64> {
     (0..n)
         .map(|c| lo + (hi - lo) * (c as f64 + uniform(rng)) / n as f64)
         .collect()

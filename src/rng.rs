@@ -4,7 +4,9 @@
 //! chain's numbers depend only on the seed and its index, never on which thread
 //! ran it or how many threads there were.
 
-pub use rand::rngs::Xoshiro256PlusPlus as Rng;
+/// The generator every chain, pass and path draws from (rand's xoshiro256++),
+/// named for what it is here rather than like rand's `Rng` trait.
+pub use rand::rngs::Xoshiro256PlusPlus as Generator;
 pub use rand::{RngExt, SeedableRng};
 
 /// SplitMix64 finaliser: a bijective mix of 64 bits with good avalanche.
@@ -23,13 +25,13 @@ pub fn derive_seed(seed: u64, index: u64) -> u64 {
 }
 
 /// Generator for stream `index` of a run seeded with `seed`.
-pub fn stream(seed: u64, index: u64) -> Rng {
-    Rng::seed_from_u64(derive_seed(seed, index))
+pub fn stream(seed: u64, index: u64) -> Generator {
+    Generator::seed_from_u64(derive_seed(seed, index))
 }
 
 /// A uniform number in [0, 1) with 53 random bits.
 #[inline(always)]
-pub fn uniform(rng: &mut Rng) -> f64 {
+pub fn uniform(rng: &mut Generator) -> f64 {
     use rand::Rng as _;
     (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
@@ -37,7 +39,7 @@ pub fn uniform(rng: &mut Rng) -> f64 {
 /// A uniform ξ in [0, 1) with 53 random bits and, from the same draw, a
 /// fair sign: the pair a symmetric step ±r(ξ) needs, for one generator call.
 #[inline(always)]
-pub fn uniform_and_sign(rng: &mut Rng) -> (f64, bool) {
+pub fn uniform_and_sign(rng: &mut Generator) -> (f64, bool) {
     use rand::Rng as _;
     let bits = rng.next_u64();
     (

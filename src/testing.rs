@@ -49,6 +49,22 @@ impl Gof {
 /// `chains` independent chains of `steps` steps of `mutation` on `f`
 /// restricted to [lo, hi], each started uniformly at random, their final
 /// states binned into `bins` bins against f's bin masses.
+///
+/// # Example
+/// A walk samples f1, and so does an asymmetric independence sampler whose
+/// proposal density the engine divides out (both pass the χ² test); what
+/// the ramp would sample without that correction, f·p, is far off.
+/// ```
+/// use metro::mutations::{Ramp, Walk};
+/// use metro::testing::gof_1d;
+/// let f1 = |x: f64| (x - 0.5).powi(2);
+/// let good = gof_1d(f1, (0.0, 1.0), &Walk { width: 0.3 }, 200, 4000, 10, 7).unwrap();
+/// assert!(good.passes());
+/// let ramp = Ramp { lo: 0.0, width: 1.0 };
+/// let biased = gof_1d(f1, (0.0, 1.0), &ramp, 200, 4000, 10, 7).unwrap();
+/// assert!(biased.passes());
+/// assert!(biased.l1_to(|x| 2.0 * x * (x - 0.5).powi(2)) > 0.2);
+/// ```
 #[allow(clippy::too_many_arguments)]
 pub fn gof_1d<M, F>(
     f: F,
@@ -150,7 +166,7 @@ pub fn density_1d<M: Mutation<f64>>(
 /// against the fit: the density then misses mass. The chi-square's p is
 /// far above 1e-3 where they agree.
 pub fn proposals_fit_density(
-    mut propose: impl FnMut(&mut crate::rng::Rng) -> f64,
+    mut propose: impl FnMut(&mut crate::rng::Generator) -> f64,
     density: impl Fn(f64) -> f64,
     (lo, hi): (f64, f64),
     hints: &[f64],

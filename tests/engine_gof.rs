@@ -9,7 +9,7 @@
 use metro::engine::{Chain, Mutation, Proposal, run_parallel};
 use metro::mutations::{Mixture, Step1D};
 use metro::oned::Interval;
-use metro::rng::Rng;
+use metro::rng::Generator;
 use metro::stats::{ChiSquare, Histogram, chi_square};
 
 const CHAINS: usize = 20_000;
@@ -144,7 +144,7 @@ struct RampWithoutT(Step1D);
 
 impl Mutation<f64> for RampWithoutT {
     const SYMMETRIC: bool = true;
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         self.0.propose(x, rng)
     }
     /// Never asked (the false `SYMMETRIC` is the defect).
@@ -176,7 +176,7 @@ struct MixtureWithoutT(Mixture<Step1D>);
 
 impl Mutation<f64> for MixtureWithoutT {
     const SYMMETRIC: bool = true;
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         self.0.propose(x, rng)
     }
     /// Never asked (the false `SYMMETRIC` is the defect).
@@ -219,7 +219,7 @@ struct MyGauss {
 
 impl Mutation<f64> for MyGauss {
     const SYMMETRIC: bool = true;
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         metro::mutations::Gauss { sigma: self.sigma }.propose(x, rng)
     }
     fn ln_density(&self, x: &f64, y: &f64) -> f64 {

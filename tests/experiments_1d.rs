@@ -4,7 +4,7 @@
 use metro::engine::Chain;
 use metro::estimators::{BiasMse, MeanOf, resampled_start, uniform_draw};
 use metro::params::ParamSet;
-use metro::rng::{Rng, stream, uniform};
+use metro::rng::{Generator, stream, uniform};
 use metro::stats::interval::z_quantile;
 use metro_experiments::startup_bias::{Params, Setup, Strategy, estimates, g};
 
@@ -147,7 +147,7 @@ enum Broken {
     MaxWeight(usize),
 }
 
-fn broken_estimate(s: &Setup, v: Broken, n: u64, rng: &mut Rng) -> f64 {
+fn broken_estimate(s: &Setup, v: Broken, n: u64, rng: &mut Generator) -> f64 {
     let p = uniform_draw(0.0, 1.0);
     let (x0, weight) = match v {
         Broken::Unweighted => {

@@ -10,14 +10,14 @@ use std::process::Command;
 
 use metro::error::Error;
 use metro::params::{merge, parse_set, read_config};
-use metro::rng::{Rng, stream, uniform};
+use metro::rng::{Generator, stream, uniform};
 use metro::runner::overrides_for;
 
-fn pick<'a, T>(rng: &mut Rng, items: &'a [T]) -> &'a T {
+fn pick<'a, T>(rng: &mut Generator, items: &'a [T]) -> &'a T {
     &items[((uniform(rng) * items.len() as f64) as usize).min(items.len() - 1)]
 }
 
-fn chance(rng: &mut Rng, p: f64) -> bool {
+fn chance(rng: &mut Generator, p: f64) -> bool {
     uniform(rng) < p
 }
 
@@ -38,7 +38,7 @@ fn known_keys() -> Vec<String> {
     keys
 }
 
-fn number(rng: &mut Rng) -> String {
+fn number(rng: &mut Generator) -> String {
     let specials = [
         "0",
         "-0",
@@ -90,14 +90,14 @@ fn number(rng: &mut Rng) -> String {
     }
 }
 
-fn garbage(rng: &mut Rng) -> String {
+fn garbage(rng: &mut Generator) -> String {
     let chars: Vec<char> = "ab=.,[]{}\"'#\\\n\t x1-+:é∑\u{0}\u{7f}😀".chars().collect();
     let n = (uniform(rng) * 12.0) as usize;
     (0..n).map(|_| *pick(rng, &chars)).collect()
 }
 
 /// A TOML-ish value: usually well-formed, of any type, sometimes nested or broken.
-fn value(rng: &mut Rng, depth: u32) -> String {
+fn value(rng: &mut Generator, depth: u32) -> String {
     let u = uniform(rng);
     if u < 0.35 {
         number(rng)
@@ -122,7 +122,7 @@ fn value(rng: &mut Rng, depth: u32) -> String {
     }
 }
 
-fn key_part(rng: &mut Rng) -> String {
+fn key_part(rng: &mut Generator) -> String {
     if chance(rng, 0.8) {
         let keys = known_keys_cached();
         pick(rng, keys).clone()
@@ -136,7 +136,7 @@ fn known_keys_cached() -> &'static [String] {
     KEYS.get_or_init(known_keys)
 }
 
-fn key(rng: &mut Rng) -> String {
+fn key(rng: &mut Generator) -> String {
     let n = if chance(rng, 0.75) {
         1
     } else {
@@ -146,7 +146,7 @@ fn key(rng: &mut Rng) -> String {
 }
 
 /// A config file: lines of key = value, sections, and noise.
-fn config_text(rng: &mut Rng) -> String {
+fn config_text(rng: &mut Generator) -> String {
     let n = (uniform(rng) * 8.0) as usize;
     let mut s = String::new();
     for _ in 0..n {

@@ -13,7 +13,7 @@ use metro::image_mlt::{
 };
 use metro::render::{Film, Filter, Scene, render_stratified};
 use metro::rng::stream;
-use metro::rng::{Rng, uniform};
+use metro::rng::{Generator, uniform};
 use metro::stats::chi_square;
 use metro::testing::ProposalsOnly;
 
@@ -363,7 +363,7 @@ struct AssumedSymmetric(Follow);
 
 impl Mutation<Uvt> for AssumedSymmetric {
     const SYMMETRIC: bool = true;
-    fn propose(&self, x: &Uvt, rng: &mut Rng) -> Proposal<Uvt> {
+    fn propose(&self, x: &Uvt, rng: &mut Generator) -> Proposal<Uvt> {
         self.0.propose(x, rng)
     }
     /// Right, but never asked: the false `SYMMETRIC` is the defect.

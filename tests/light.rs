@@ -583,8 +583,8 @@ fn measure_throughput() {
 /// with a log-normal scale `s_r` per run (σ 0.5), so, as with real renders,
 /// some runs are much noisier than others. The true MSE (over pixels, unit
 /// weights) is `E s² Σ σ_j² = e^(2·0.25) Σ σ_j²`.
-fn synthetic_runs(n: usize, sigma: f64, rng: &mut metro::rng::Rng) -> Vec<Vec<Vec<f64>>> {
-    let normal = |rng: &mut metro::rng::Rng| {
+fn synthetic_runs(n: usize, sigma: f64, rng: &mut metro::rng::Generator) -> Vec<Vec<Vec<f64>>> {
+    let normal = |rng: &mut metro::rng::Generator| {
         // Box–Muller.
         let (a, b) = (uniform(rng).max(1e-300), uniform(rng));
         (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()

@@ -16,7 +16,7 @@ use metro::photon::{
     wrap01,
 };
 use metro::render::geometry::Vec3;
-use metro::rng::{Rng, stream, uniform, uniform_and_sign};
+use metro::rng::{Generator, stream, uniform, uniform_and_sign};
 use metro::stats::interval::{self, bonferroni, difference_at};
 use metro::stats::mean_ci95;
 
@@ -392,7 +392,13 @@ struct ClampedWrap(PrimaryMutation);
 /// adaptation runs, but nothing it learns reaches the proposals.
 struct IgnoresTheta(PrimaryMutation);
 
-fn move_with(theta: f64, x: &[f64], out: &mut Vec<f64>, rng: &mut Rng, wrap: impl Fn(f64) -> f64) {
+fn move_with(
+    theta: f64,
+    x: &[f64],
+    out: &mut Vec<f64>,
+    rng: &mut Generator,
+    wrap: impl Fn(f64) -> f64,
+) {
     out.clear();
     out.extend(x.iter().map(|&c| {
         let (xi, minus) = uniform_and_sign(rng);
@@ -402,7 +408,7 @@ fn move_with(theta: f64, x: &[f64], out: &mut Vec<f64>, rng: &mut Rng, wrap: imp
 }
 
 impl PathMutation for ClampedWrap {
-    fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Rng) {
+    fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Generator) {
         move_with(self.0.theta, x, out, rng, |y| {
             y.clamp(0.0, 1.0 - f64::EPSILON / 2.0)
         });
@@ -416,7 +422,7 @@ impl PathMutation for ClampedWrap {
 }
 
 impl PathMutation for IgnoresTheta {
-    fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Rng) {
+    fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Generator) {
         move_with(1.0, x, out, rng, wrap01);
     }
     fn update(&mut self, accepted: bool) {

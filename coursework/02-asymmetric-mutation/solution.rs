@@ -8,7 +8,7 @@
 //! The task, the slides and the hints are in README.md beside this file.
 
 use metro::engine::{Mutation, Proposal};
-use metro::rng::{Rng, uniform};
+use metro::rng::{Generator, uniform};
 
 /// An independence sampler on [0, 1] (slide 21): whatever the current x, it
 /// proposes x′ with density p(x′) = 2x′, a ramp. So T(x → x′) = p(x′) and
@@ -22,7 +22,7 @@ impl Mutation<f64> for Ramp {
 
     /// Draw x′ with density 2x′ on [0, 1] from one uniform number. `kind`
     /// is the index in `kind_names()` of the kind that proposed: 0 here.
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         let _ = (x, uniform(rng));
         todo!("fill in `Ramp::propose`")
     }

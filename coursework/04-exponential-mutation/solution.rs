@@ -8,7 +8,7 @@
 //! The task, the slides and the hints are in README.md beside this file.
 
 use metro::engine::{Mutation, Proposal};
-use metro::rng::{Rng, uniform};
+use metro::rng::{Generator, uniform};
 
 /// x′ = x ± r with a random sign and r = rmax·e^(−ln(rmax/rmin)·ξ) (slide
 /// 44): every scale from rmin to rmax is tried equally often (ln r is uniform,
@@ -34,7 +34,7 @@ impl Mutation<f64> for ExpMutation {
     /// x ± r: one uniform number for r, another for the sign. Near the edge
     /// of [0, 1] leave x′ outside (the engine rejects it) or wrap it around
     /// (x′ mod 1); never clamp it onto the edge (README.md).
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         let _ = (x, uniform(rng));
         todo!("fill in `ExpMutation::propose`")
     }

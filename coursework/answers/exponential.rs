@@ -1,7 +1,7 @@
 //! Assignment 04's reference solution.
 
 use metro::engine::{Mutation, Proposal};
-use metro::rng::{Rng, uniform};
+use metro::rng::{Generator, uniform};
 
 /// x′ = x ± rmax·e^(−ln(rmax/rmin)·ξ) (slide 44).
 #[derive(Debug, Clone, Copy)]
@@ -19,7 +19,7 @@ impl ExpMutation {
 impl Mutation<f64> for ExpMutation {
     const SYMMETRIC: bool = true;
 
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         let r = self.rmax * (-(self.rmax / self.rmin).ln() * uniform(rng)).exp();
         let state = if uniform(rng) < 0.5 { x + r } else { x - r };
         Proposal { state, kind: 0 }

@@ -1,7 +1,7 @@
 //! Assignment 02's reference solution.
 
 use metro::engine::{Mutation, Proposal};
-use metro::rng::{Rng, uniform};
+use metro::rng::{Generator, uniform};
 
 /// Proposes x′ ~ 2x′ on [0, 1], whatever x.
 #[derive(Debug, Clone, Copy)]
@@ -11,7 +11,7 @@ impl Mutation<f64> for Ramp {
     const SYMMETRIC: bool = false;
 
     /// The inverse of the CDF x′²: x′ = √ξ.
-    fn propose(&self, _x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, _x: &f64, rng: &mut Generator) -> Proposal<f64> {
         Proposal {
             state: uniform(rng).sqrt(),
             kind: 0,

@@ -1,9 +1,9 @@
 //! Assignment 03's reference solution.
 
-use metro::rng::{Rng, uniform};
+use metro::rng::{Generator, uniform};
 
 /// n uniform candidates, x0 picked ∝ w_i, weight the mean of the w_i (slide 37).
-pub fn resampled_start(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Rng) -> (f64, f64) {
+pub fn resampled_start(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Generator) -> (f64, f64) {
     let y: Vec<f64> = (0..n).map(|_| uniform(rng)).collect();
     let w: Vec<f64> = y.iter().map(|&y| f(y)).collect();
     let total: f64 = w.iter().sum();

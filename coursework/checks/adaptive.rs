@@ -23,7 +23,7 @@ use metro::grade::{Check, Grading};
 use metro::oned::Interval;
 use metro::plot::{Line, LineChart};
 use metro::report::num;
-use metro::rng::{Rng, uniform};
+use metro::rng::{Generator, uniform};
 use metro::stats::{Histogram, chi_square, interval, mean, reference_masses};
 
 use crate::common::{P_MIN, non_finite};
@@ -52,7 +52,7 @@ struct Adapted {
 
 impl Mutation<f64> for Adapted {
     const SYMMETRIC: bool = true;
-    fn propose(&self, x: &f64, rng: &mut Rng) -> Proposal<f64> {
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         Proposal {
             state: x + self.theta * (uniform(rng) - 0.5),
             kind: 0,

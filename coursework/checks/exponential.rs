@@ -280,7 +280,7 @@ pub fn grade_erased(m: Erased, g: &Grading) -> Graded {
 /// The common wrong answers, and correct ones written differently.
 pub mod wrong {
     use metro::engine::{Mutation, Proposal};
-    use metro::rng::{Rng, uniform, uniform_and_sign};
+    use metro::rng::{Generator, uniform, uniform_and_sign};
 
     /// ln T of the right mutation: ½ · 1/(r ln(rmax/rmin)) on [rmin, rmax].
     pub fn ln_t(rmin: f64, rmax: f64, r: f64) -> f64 {
@@ -312,7 +312,7 @@ pub mod wrong {
             }
             impl Mutation<f64> for $name {
                 const SYMMETRIC: bool = true;
-                fn propose(&self, $x: &f64, $rng: &mut Rng) -> Proposal<f64> {
+                fn propose(&self, $x: &f64, $rng: &mut Generator) -> Proposal<f64> {
                     let $m = self;
                     Proposal { state: $propose, kind: 0 }
                 }

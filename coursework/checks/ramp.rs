@@ -233,7 +233,7 @@ pub fn grade_erased(m: Erased, g: &Grading) -> Graded {
 /// The common wrong answers, and correct ones written differently.
 pub mod wrong {
     use metro::engine::{Mutation, Proposal};
-    use metro::rng::{Rng, uniform};
+    use metro::rng::{Generator, uniform};
 
     fn ramp(y: f64) -> f64 {
         if (0.0..=1.0).contains(&y) {
@@ -252,7 +252,7 @@ pub mod wrong {
             impl Mutation<f64> for $name {
                 const SYMMETRIC: bool = $sym;
                 #[allow(unused_variables)]
-                fn propose(&self, $x: &f64, $rng: &mut Rng) -> Proposal<f64> {
+                fn propose(&self, $x: &f64, $rng: &mut Generator) -> Proposal<f64> {
                     Proposal { state: $propose, kind: 0 }
                 }
                 #[allow(unused_variables)]
@@ -305,7 +305,7 @@ pub mod wrong {
 
     impl Mutation<f64> for KindOutOfRange {
         const SYMMETRIC: bool = false;
-        fn propose(&self, _x: &f64, rng: &mut Rng) -> Proposal<f64> {
+        fn propose(&self, _x: &f64, rng: &mut Generator) -> Proposal<f64> {
             Proposal {
                 state: uniform(rng).sqrt(),
                 kind: 1,

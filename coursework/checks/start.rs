@@ -21,14 +21,14 @@ use metro::engine::run_parallel;
 use metro::error::Result;
 use metro::grade::{Check, Grading};
 use metro::report::num;
-use metro::rng::Rng;
+use metro::rng::Generator;
 use metro::stats::{Histogram, chi_square, l1_error};
 use metro::targets::{f1_gap, f1_gap_integral};
 
 use crate::common::{MeanSe, P_MIN, Z, histogram_figure, non_finite};
 
 /// The signature of the solution.
-pub type StartFn = fn(&dyn Fn(f64) -> f64, usize, &mut Rng) -> (f64, f64);
+pub type StartFn = fn(&dyn Fn(f64) -> f64, usize, &mut Generator) -> (f64, f64);
 
 /// f1 with a zero gap around 0.5: mass in two lobes, and black candidates.
 const H: f64 = 0.1;
@@ -258,15 +258,15 @@ pub fn grade(start: StartFn, g: &Grading) -> Result<(Vec<Check>, Vec<String>)> {
 
 /// The common wrong answers, and correct ones written differently.
 pub mod wrong {
-    use metro::rng::{Rng, uniform};
+    use metro::rng::{Generator, uniform};
 
-    fn candidates(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Rng) -> (Vec<f64>, Vec<f64>) {
+    fn candidates(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Generator) -> (Vec<f64>, Vec<f64>) {
         let y: Vec<f64> = (0..n).map(|_| uniform(rng)).collect();
         let w = y.iter().map(|&y| f(y)).collect();
         (y, w)
     }
 
-    fn pick(w: &[f64], rng: &mut Rng) -> usize {
+    fn pick(w: &[f64], rng: &mut Generator) -> usize {
         let total: f64 = w.iter().sum();
         let mut u = uniform(rng) * total;
         w.iter()
@@ -281,7 +281,7 @@ pub mod wrong {
     fn picked(
         f: &dyn Fn(f64) -> f64,
         n: usize,
-        rng: &mut Rng,
+        rng: &mut Generator,
         weight: impl Fn(&[f64], usize) -> f64,
     ) -> (f64, f64) {
         let (y, w) = candidates(f, n, rng);
@@ -293,36 +293,36 @@ pub mod wrong {
     }
 
     /// Weighted by the chosen candidate's w_J.
-    pub fn chosen_weight(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Rng) -> (f64, f64) {
+    pub fn chosen_weight(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Generator) -> (f64, f64) {
         picked(f, n, rng, |w, j| w[j])
     }
 
     /// The unweighted start: picked ∝ w_i, weight 1.
-    pub fn unweighted(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Rng) -> (f64, f64) {
+    pub fn unweighted(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Generator) -> (f64, f64) {
         picked(f, n, rng, |_, _| 1.0)
     }
 
     /// Σ w_i, not divided by n.
-    pub fn sum_of_weights(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Rng) -> (f64, f64) {
+    pub fn sum_of_weights(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Generator) -> (f64, f64) {
         picked(f, n, rng, |w, _| w.iter().sum())
     }
 
     /// Σ w_i / (n − 1), as a sample variance would divide (∞ for n = 1).
-    pub fn n_minus_one(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Rng) -> (f64, f64) {
+    pub fn n_minus_one(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Generator) -> (f64, f64) {
         picked(f, n, rng, |w, _| {
             w.iter().sum::<f64>() / (w.len() as f64 - 1.0).max(1.0)
         })
     }
 
     /// x0 picked uniformly among the candidates.
-    pub fn uniform_pick(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Rng) -> (f64, f64) {
+    pub fn uniform_pick(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Generator) -> (f64, f64) {
         let (y, w) = candidates(f, n, rng);
         let j = ((uniform(rng) * n as f64) as usize).min(n - 1);
         (y[j], w.iter().sum::<f64>() / n as f64)
     }
 
     /// The candidate with the largest w_i.
-    pub fn largest_weight(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Rng) -> (f64, f64) {
+    pub fn largest_weight(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Generator) -> (f64, f64) {
         let (y, w) = candidates(f, n, rng);
         let total: f64 = w.iter().sum();
         if total <= 0.0 {
@@ -333,7 +333,7 @@ pub mod wrong {
     }
 
     /// The walk returns the candidate after the one where the sum passes u.
-    pub fn off_by_one(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Rng) -> (f64, f64) {
+    pub fn off_by_one(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Generator) -> (f64, f64) {
         let (y, w) = candidates(f, n, rng);
         let total: f64 = w.iter().sum();
         if total <= 0.0 {
@@ -344,7 +344,7 @@ pub mod wrong {
     }
 
     /// Right, except that every w_i = 0 gives 0/0.
-    pub fn black_nan(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Rng) -> (f64, f64) {
+    pub fn black_nan(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Generator) -> (f64, f64) {
         let (y, w) = candidates(f, n, rng);
         let total: f64 = w.iter().sum();
         let j = pick(&w, rng);
@@ -355,7 +355,7 @@ pub mod wrong {
 
     /// Correct: a weighted reservoir, keeping candidate j with probability
     /// w_j / (w_1 + … + w_j), one uniform per candidate.
-    pub fn reservoir(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Rng) -> (f64, f64) {
+    pub fn reservoir(f: &dyn Fn(f64) -> f64, n: usize, rng: &mut Generator) -> (f64, f64) {
         let (mut x0, mut total) = (uniform(rng), 0.0);
         let first = x0;
         for i in 0..n {

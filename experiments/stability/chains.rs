@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use metro::engine::{Acceptance, Chain, InvalidTarget, Mutation, Recorder, Target, run_parallel};
 use metro::error::Result;
-use metro::rng::Rng;
+use metro::rng::Generator;
 use metro::stats::{Histogram, Trace, l1_error};
 
 /// f(x) on [0, 1], zero outside (where f itself is not evaluated).
@@ -101,7 +101,7 @@ impl Case<'_> {
         &self,
         target: &T,
         mutation: &M,
-        start: impl Fn(usize, &mut Rng) -> f64 + Sync,
+        start: impl Fn(usize, &mut Generator) -> f64 + Sync,
         seed: u64,
     ) -> Result<(Outcome, Vec<Vec<f64>>)>
     where

@@ -62,7 +62,7 @@ pub fn unit<'a>(p: &Params, reference: &'a [f64]) -> Case<'a> {
 pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measured> {
     let exact = f1_bins(p.bins);
     let case = unit(p, &exact);
-    let anywhere = |_: usize, rng: &mut metro::rng::Rng| uniform(rng);
+    let anywhere = |_: usize, rng: &mut metro::rng::Generator| uniform(rng);
     let scaled = |c: f64| Interval01(move |x: f64| c * f1(x));
     let (sym, ramp) = (slide_mix(p, Step1D::walk(p.walk_width)), ramp_mix(p));
     let seed = ctx.seed_for("scale");

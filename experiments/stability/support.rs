@@ -9,7 +9,7 @@ use metro::experiment::Ctx;
 use metro::mutations::{Mixture, Step1D};
 use metro::plot::{Line, LineChart};
 use metro::report::{Report, num};
-use metro::rng::{Rng, uniform};
+use metro::rng::{Generator, uniform};
 use metro::stats::{Histogram, interval, mean};
 use metro::targets::f1;
 use metro::verdict::Test;
@@ -61,7 +61,7 @@ fn gap_masses(p: &Params) -> Vec<f64> {
 pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measured> {
     let exact_f1 = f1_bins(p.bins);
     let unit = super::scale::unit(p, &exact_f1);
-    let anywhere = |_: usize, rng: &mut Rng| uniform(rng);
+    let anywhere = |_: usize, rng: &mut Generator| uniform(rng);
     let sym = slide_mix(p, Step1D::walk(p.walk_width));
 
     // Mass within ~1e-11 of the boundary: f = e^(−x/λ).
@@ -114,7 +114,7 @@ pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measured> {
         split: 0.5 * (ga + gb),
         ..unit
     };
-    let apart = move |k: usize, rng: &mut Rng| {
+    let apart = move |k: usize, rng: &mut Generator| {
         if k.is_multiple_of(2) {
             ga * uniform(rng)
         } else {

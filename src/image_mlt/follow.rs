@@ -13,7 +13,7 @@
 use crate::engine::{Mutation, Proposal};
 use crate::render::geometry::{Shape, Vec3};
 use crate::render::{Camera, Scene};
-use crate::rng::{Rng, uniform};
+use crate::rng::{Generator, uniform};
 
 use super::mutation::Strategy;
 use super::state::Uvt;
@@ -249,7 +249,7 @@ impl Mutation<Uvt> for Follow {
     const SYMMETRIC: bool = false;
 
     #[inline(always)]
-    fn propose(&self, x: &Uvt, rng: &mut Rng) -> Proposal<Uvt> {
+    fn propose(&self, x: &Uvt, rng: &mut Generator) -> Proposal<Uvt> {
         if uniform(rng) < self.p_new {
             return Proposal {
                 state: Strategy::fresh(self.width, self.height, rng),

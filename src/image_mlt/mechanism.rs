@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use crate::engine::{Chain, Mutation, Recorder};
 use crate::error::Result;
 use crate::render::{Scene, luminance};
-use crate::rng::{Rng, derive_seed, stream, uniform};
+use crate::rng::{Generator, derive_seed, stream, uniform};
 
 use super::follow::MotionField;
 use super::mutation::Traced;
@@ -54,7 +54,7 @@ pub struct Mechanism<'s> {
     field: &'s MotionField,
     probe: (f64, f64),
     lag: u64,
-    rng: Rng,
+    rng: Generator,
     /// Streak direction (unit) and length of every object.
     streaks: Vec<((f64, f64), f64)>,
     step: u64,
@@ -76,7 +76,7 @@ impl<'s> Mechanism<'s> {
         field: &'s MotionField,
         probe: (f64, f64),
         lag: u64,
-        rng: Rng,
+        rng: Generator,
     ) -> Self {
         let streaks = field
             .movers

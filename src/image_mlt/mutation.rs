@@ -7,7 +7,7 @@
 use crate::engine::{Mutation, Proposal};
 use crate::mutations::{ExpStep, ln_mixture, on_atom};
 use crate::render::Scene;
-use crate::rng::{Rng, uniform};
+use crate::rng::{Generator, uniform};
 
 use super::state::{Shaded, Uvt};
 
@@ -118,7 +118,7 @@ impl Local {
 
     /// `x` moved by the perturbation.
     #[inline(always)]
-    pub fn perturb(&self, x: &Uvt, rng: &mut Rng) -> Uvt {
+    pub fn perturb(&self, x: &Uvt, rng: &mut Generator) -> Uvt {
         match *self {
             Local::Fixed { du, dt } => Uvt {
                 u: x.u + du * (2.0 * uniform(rng) - 1.0),
@@ -162,7 +162,7 @@ impl Strategy {
 
     /// A uniform point of Ω.
     #[inline(always)]
-    pub fn fresh(width: f64, height: f64, rng: &mut Rng) -> Uvt {
+    pub fn fresh(width: f64, height: f64, rng: &mut Generator) -> Uvt {
         Uvt {
             u: width * uniform(rng),
             v: height * uniform(rng),
@@ -175,7 +175,7 @@ impl Mutation<Uvt> for Strategy {
     const SYMMETRIC: bool = true;
 
     #[inline(always)]
-    fn propose(&self, x: &Uvt, rng: &mut Rng) -> Proposal<Uvt> {
+    fn propose(&self, x: &Uvt, rng: &mut Generator) -> Proposal<Uvt> {
         if uniform(rng) < self.p_new {
             return Proposal {
                 state: Strategy::fresh(self.width, self.height, rng),
@@ -221,7 +221,7 @@ impl<M: Mutation<Uvt>> Mutation<Shaded> for Traced<'_, M> {
     const SYMMETRIC: bool = M::SYMMETRIC;
 
     #[inline(always)]
-    fn propose(&self, s: &Shaded, rng: &mut Rng) -> Proposal<Shaded> {
+    fn propose(&self, s: &Shaded, rng: &mut Generator) -> Proposal<Shaded> {
         let p = self.m.propose(&s.x, rng);
         Proposal {
             state: Shaded::trace(self.scene, p.state),

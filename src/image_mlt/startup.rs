@@ -6,7 +6,7 @@
 use rayon::prelude::*;
 
 use crate::render::{Scene, for_each_row_sample, luminance};
-use crate::rng::{Rng, uniform};
+use crate::rng::{Generator, uniform};
 
 use super::state::{Shaded, Uvt};
 
@@ -66,7 +66,7 @@ impl StartUp {
 
     /// A start state drawn ∝ `w_i`; the image centre at `t = ½` when every
     /// candidate was black (b̂ = 0: the image is black whatever the chain does).
-    pub fn draw(&self, scene: &Scene, rng: &mut Rng) -> Shaded {
+    pub fn draw(&self, scene: &Scene, rng: &mut Generator) -> Shaded {
         match self.cdf.last() {
             Some(&total) if total > 0.0 => {
                 let target = uniform(rng) * total;

@@ -14,7 +14,7 @@
 use crate::engine::{Mutation, Proposal};
 use crate::error::{Result, ensure};
 use crate::mutations::{circle_displacements, ln_mixture, on_atom, wrap01};
-use crate::rng::{Rng, uniform};
+use crate::rng::{Generator, uniform};
 
 /// Kelemen's smallest small-step size `s1` (unit-cube units). The step
 /// constants live with the step, so that [`super::pssmlt`] depends on this
@@ -80,7 +80,7 @@ impl SmallStep {
     }
     /// `wrap(u ± Δ)`.
     #[inline(always)]
-    pub fn perturb(&self, u: f64, rng: &mut Rng) -> f64 {
+    pub fn perturb(&self, u: f64, rng: &mut Generator) -> f64 {
         use rand::Rng as _;
         // 53 bits for ξ, the lowest bit for the sign.
         let bits = rng.next_u64();
@@ -120,7 +120,7 @@ impl Mutation<Vec<f64>> for Kelemen {
     const SYMMETRIC: bool = true;
 
     #[inline]
-    fn propose(&self, u: &Vec<f64>, rng: &mut Rng) -> Proposal<Vec<f64>> {
+    fn propose(&self, u: &Vec<f64>, rng: &mut Generator) -> Proposal<Vec<f64>> {
         if uniform(rng) < self.p_large {
             return Proposal {
                 // Capacity only: the path will create about as many.

@@ -31,7 +31,7 @@ use crate::render::geometry::Vec3;
 pub use crate::render::splatting::Splat;
 use crate::render::splatting::{Splattable, run_to_marks};
 use crate::render::{Film, Filter};
-use crate::rng::{Rng, derive_seed, stream, uniform};
+use crate::rng::{Generator, derive_seed, stream, uniform};
 
 use super::mutation::Kelemen;
 pub use super::mutation::{P_LARGE, S1, S2};
@@ -106,7 +106,12 @@ impl PathSample {
     /// independent uniforms under the target whatever the chain did before,
     /// so dropping them is an exact Gibbs refresh of the unread tail.
     #[inline]
-    pub fn trace(scene: &LightScene, lighting: Lighting, mut u: Vec<f64>, rng: &mut Rng) -> Self {
+    pub fn trace(
+        scene: &LightScene,
+        lighting: Lighting,
+        mut u: Vec<f64>,
+        rng: &mut Generator,
+    ) -> Self {
         let mut c = Lazy {
             u: &mut u,
             rng,
@@ -133,7 +138,7 @@ pub trait PathSpace: Sync {
     /// Trace prefix `u`, creating the coordinates the path reads beyond it
     /// from `rng`, and keep only those the path read (an exact Gibbs
     /// refresh of the unread tail, as [`PathSample::trace`]).
-    fn trace(&self, u: Vec<f64>, rng: &mut Rng) -> Self::State;
+    fn trace(&self, u: Vec<f64>, rng: &mut Generator) -> Self::State;
     /// The state's prefix u, which the mutations move.
     fn prefix(s: &Self::State) -> &Vec<f64>;
 }
@@ -151,7 +156,7 @@ impl PathSpace for CameraPaths<'_> {
         self.scene
     }
     #[inline]
-    fn trace(&self, u: Vec<f64>, rng: &mut Rng) -> PathSample {
+    fn trace(&self, u: Vec<f64>, rng: &mut Generator) -> PathSample {
         PathSample::trace(self.scene, self.lighting, u, rng)
     }
     #[inline(always)]
@@ -183,7 +188,7 @@ impl<P: PathSpace, M: Mutation<Vec<f64>>> Mutation<P::State> for Traced<'_, P, M
     const SYMMETRIC: bool = M::SYMMETRIC;
 
     #[inline]
-    fn propose(&self, s: &P::State, rng: &mut Rng) -> Proposal<P::State> {
+    fn propose(&self, s: &P::State, rng: &mut Generator) -> Proposal<P::State> {
         let p = self.m.propose(P::prefix(s), rng);
         Proposal {
             state: self.space.trace(p.state, rng),
@@ -270,7 +275,7 @@ impl Bootstrap {
 
     /// A start state drawn ∝ `I(u_i)`; path 0 when every path was black
     /// (b̂ = 0: the image is black whatever the chain does).
-    pub fn draw<P: PathSpace>(&self, space: &P, rng: &mut Rng) -> P::State {
+    pub fn draw<P: PathSpace>(&self, space: &P, rng: &mut Generator) -> P::State {
         let total = *self.cdf.last().expect("non-empty bootstrap");
         if total <= 0.0 {
             return self.path(space, 0);

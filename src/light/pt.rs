@@ -26,7 +26,7 @@ use crate::photon::tracer::Coords;
 use crate::render::film::splat_band;
 use crate::render::stratified::grid;
 use crate::render::{Film, Filter};
-use crate::rng::{Rng, derive_seed, stream, uniform};
+use crate::rng::{Generator, derive_seed, stream, uniform};
 
 use super::path::{Lighting, trace};
 use super::scene::LightScene;
@@ -36,7 +36,7 @@ use super::scene::LightScene;
 struct Jittered<'a> {
     film: [f64; 2],
     k: usize,
-    rng: &'a mut Rng,
+    rng: &'a mut Generator,
 }
 
 impl Coords for Jittered<'_> {

@@ -23,7 +23,7 @@ use crate::engine::{Acceptance, Mutation, Proposal};
 use crate::error::{Error, Result};
 use crate::mutations::circle_displacements;
 use crate::render::geometry::Vec3;
-use crate::rng::Rng;
+use crate::rng::Generator;
 
 use super::batches::{PointBatches, PointEss};
 use super::grid::MeasurementGrid;
@@ -94,7 +94,7 @@ impl PrimaryMutation {
 
     /// One coordinate's move.
     #[inline(always)]
-    pub fn move_coordinate(&self, x: f64, rng: &mut Rng) -> f64 {
+    pub fn move_coordinate(&self, x: f64, rng: &mut Generator) -> f64 {
         let (xi, minus) = crate::rng::uniform_and_sign(rng);
         let delta = xi.powf(1.0 / self.theta + 1.0);
         wrap01(if minus { x - delta } else { x + delta })
@@ -103,7 +103,7 @@ impl PrimaryMutation {
     /// Mutate every coordinate of `x` into `out` (reused, no allocation once
     /// it has grown to the path's dimension).
     #[inline]
-    pub fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Rng) {
+    pub fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Generator) {
         out.clear();
         out.extend(x.iter().map(|&c| self.move_coordinate(c, rng)));
     }
@@ -122,7 +122,7 @@ impl PrimaryMutation {
 
 impl Mutation<Vec<f64>> for PrimaryMutation {
     const SYMMETRIC: bool = true;
-    fn propose(&self, x: &Vec<f64>, rng: &mut Rng) -> Proposal<Vec<f64>> {
+    fn propose(&self, x: &Vec<f64>, rng: &mut Generator) -> Proposal<Vec<f64>> {
         let mut y = Vec::with_capacity(x.len());
         self.mutate_into(x, &mut y, rng);
         Proposal { state: y, kind: 0 }
@@ -153,7 +153,7 @@ impl Mutation<Vec<f64>> for PrimaryMutation {
 /// paper's [`PrimaryMutation`], or (in tests) a deliberately broken one.
 pub trait PathMutation {
     /// Mutate every coordinate of `x` into `out` (reused buffer).
-    fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Rng);
+    fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Generator);
     /// Told after each mutation whether it was accepted.
     fn update(&mut self, accepted: bool);
     /// The mutation size now.
@@ -162,7 +162,7 @@ pub trait PathMutation {
 
 impl PathMutation for PrimaryMutation {
     #[inline]
-    fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Rng) {
+    fn mutate_into(&self, x: &[f64], out: &mut Vec<f64>, rng: &mut Generator) {
         PrimaryMutation::mutate_into(self, x, out, rng)
     }
     #[inline]
@@ -195,7 +195,7 @@ impl Path {
     }
     /// Trace the stored u (creating coordinates it lacks) and keep only the
     /// coordinates the path used.
-    fn trace(&mut self, scene: &PhotonScene, grid: &MeasurementGrid, rng: &mut Rng) {
+    fn trace(&mut self, scene: &PhotonScene, grid: &MeasurementGrid, rng: &mut Generator) {
         self.contribs.clear();
         let contribs = &mut self.contribs;
         let mut c = Lazy {
@@ -286,7 +286,7 @@ pub fn error_curve<E: Estimator, T>(
 pub struct Uniform<'s> {
     scene: &'s PhotonScene,
     grid: &'s MeasurementGrid,
-    rng: Rng,
+    rng: Generator,
     pub sum: Vec<Vec3>,
     pub paths: u64,
     pub visible: u64,
@@ -299,7 +299,7 @@ pub struct Uniform<'s> {
 }
 
 impl<'s> Uniform<'s> {
-    pub fn new(scene: &'s PhotonScene, grid: &'s MeasurementGrid, rng: Rng) -> Uniform<'s> {
+    pub fn new(scene: &'s PhotonScene, grid: &'s MeasurementGrid, rng: Generator) -> Uniform<'s> {
         Uniform {
             scene,
             grid,
@@ -419,11 +419,11 @@ pub struct VisibilityChain<'s, M = PrimaryMutation> {
     grid: &'s MeasurementGrid,
     config: ChainConfig,
     /// The mutations' stream (and the start search's).
-    rng: Rng,
+    rng: Generator,
     /// The uniform replica's own stream: chains that differ only in their
     /// mutation draw the same uniform samples, so their V̂_c agree at every
     /// iteration (common random numbers).
-    uniform_rng: Rng,
+    uniform_rng: Generator,
     pub mutation: M,
     current: Path,
     proposal: Path,
@@ -467,8 +467,8 @@ impl<'s> VisibilityChain<'s> {
         scene: &'s PhotonScene,
         grid: &'s MeasurementGrid,
         config: ChainConfig,
-        rng: Rng,
-        uniform_rng: Rng,
+        rng: Generator,
+        uniform_rng: Generator,
     ) -> Result<VisibilityChain<'s>> {
         VisibilityChain::with_mutation(
             scene,
@@ -488,8 +488,8 @@ impl<'s, M: PathMutation> VisibilityChain<'s, M> {
         grid: &'s MeasurementGrid,
         config: ChainConfig,
         mutation: M,
-        mut rng: Rng,
-        uniform_rng: Rng,
+        mut rng: Generator,
+        uniform_rng: Generator,
     ) -> Result<VisibilityChain<'s, M>> {
         let start = Instant::now();
         let mut current = Path::with_capacity();

@@ -19,7 +19,7 @@
 //! it is not a method under comparison.
 
 use crate::render::geometry::{Ray, Vec3};
-use crate::rng::{Rng, uniform};
+use crate::rng::{Generator, uniform};
 
 use super::grid::MeasurementGrid;
 use super::scene::PhotonScene;
@@ -42,7 +42,7 @@ pub struct AimedPath {
 pub fn trace_aimed(
     scene: &PhotonScene,
     grid: &MeasurementGrid,
-    rng: &mut Rng,
+    rng: &mut Generator,
     mut sink: impl FnMut(u32, Vec3),
 ) -> Option<AimedPath> {
     if scene.openings.is_empty() {
@@ -107,7 +107,7 @@ pub fn trace_aimed(
 pub struct Aimed<'s> {
     scene: &'s PhotonScene,
     grid: &'s MeasurementGrid,
-    rng: Rng,
+    rng: Generator,
     pub sum: Vec<Vec3>,
     pub paths: u64,
     /// Σ w·V and Σ (w·V)²: V_c's importance-sampled estimate and its spread.
@@ -120,7 +120,11 @@ pub struct Aimed<'s> {
 
 impl<'s> Aimed<'s> {
     /// None when the scene has no opening to aim at.
-    pub fn new(scene: &'s PhotonScene, grid: &'s MeasurementGrid, rng: Rng) -> Option<Aimed<'s>> {
+    pub fn new(
+        scene: &'s PhotonScene,
+        grid: &'s MeasurementGrid,
+        rng: Generator,
+    ) -> Option<Aimed<'s>> {
         (!scene.openings.is_empty()).then(|| Aimed {
             scene,
             grid,

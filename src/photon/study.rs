@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::curve::{ErrorPoint, Seconds};
 use crate::error::Result;
 use crate::render::geometry::Vec3;
-use crate::rng::Rng;
+use crate::rng::Generator;
 
 use super::batches::PointEss;
 use super::grid::MeasurementGrid;
@@ -138,8 +138,8 @@ impl Study<'_> {
         &self,
         method: Method,
         keep_estimates: bool,
-        rng: Rng,
-        uniform_rng: Rng,
+        rng: Generator,
+        uniform_rng: Generator,
     ) -> Result<RunOutcome> {
         let (scene, grid, metrics) = (self.scene, self.grid, self.metrics);
         let mut estimates = Vec::new();

@@ -16,7 +16,7 @@
 //! absorption, escape, a light's face, or after [`MAX_BOUNCES`] hits.
 
 use crate::render::geometry::{Ray, Vec3, closest_hit};
-use crate::rng::{Rng, uniform};
+use crate::rng::{Generator, uniform};
 
 use super::grid::MeasurementGrid;
 use super::scene::{Emission, PhotonScene, Surface};
@@ -34,7 +34,7 @@ pub trait Coords {
 }
 
 /// A fresh uniform point: every coordinate straight from the generator.
-pub struct Fresh<'a>(pub &'a mut Rng);
+pub struct Fresh<'a>(pub &'a mut Generator);
 
 impl Coords for Fresh<'_> {
     #[inline(always)]
@@ -48,7 +48,7 @@ impl Coords for Fresh<'_> {
 /// coordinates are independent uniforms under the target too).
 pub struct Lazy<'a> {
     pub u: &'a mut Vec<f64>,
-    pub rng: &'a mut Rng,
+    pub rng: &'a mut Generator,
     pub k: usize,
 }
 

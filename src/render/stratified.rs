@@ -27,7 +27,7 @@
 
 use super::film::{Film, Filter, splat_band};
 use super::scene::{Rgb, Scene, luminance};
-use crate::rng::{Rng, stream, uniform};
+use crate::rng::{Generator, stream, uniform};
 use rayon::prelude::*;
 
 /// Grid `(nx, ny)` with `nx · ny = spp`, `nx ≥ ny`, as square as possible.
@@ -42,7 +42,7 @@ pub fn grid(spp: usize) -> (usize, usize) {
 
 /// Uniform integer in `0..n` (n ≥ 1).
 #[inline]
-fn below(rng: &mut Rng, n: usize) -> usize {
+fn below(rng: &mut Generator, n: usize) -> usize {
     ((uniform(rng) * n as f64) as usize).min(n - 1)
 }
 

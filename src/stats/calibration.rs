@@ -27,7 +27,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::curve::{self, ErrorPoint, Runs, Seconds};
-use crate::rng::{self, Rng};
+use crate::rng::{self, Generator};
 use crate::stats::interval::{self, Estimate, LEVEL, proportion_at};
 use crate::verdict::{Claim, Status, Test};
 
@@ -61,7 +61,7 @@ pub const TIMING_JITTER: f64 = 0.04;
 /// jackknife replaced it.
 pub const BOOTSTRAP_RESAMPLES: usize = 2000;
 
-fn normal(rng: &mut Rng) -> f64 {
+fn normal(rng: &mut Generator) -> f64 {
     StandardNormal.sample(rng)
 }
 
@@ -80,7 +80,7 @@ pub enum Data {
 }
 
 impl Data {
-    pub fn draw(&self, rng: &mut Rng) -> f64 {
+    pub fn draw(&self, rng: &mut Generator) -> f64 {
         match *self {
             Data::Normal { sd } => 1.0 + sd * normal(rng),
             Data::LogNormal { sigma } => (sigma * normal(rng) - 0.5 * sigma * sigma).exp(),
@@ -91,7 +91,7 @@ impl Data {
     }
 
     /// `n` values.
-    pub fn sample(&self, n: usize, rng: &mut Rng) -> Vec<f64> {
+    pub fn sample(&self, n: usize, rng: &mut Generator) -> Vec<f64> {
         (0..n).map(|_| self.draw(rng)).collect()
     }
 
@@ -148,7 +148,7 @@ impl Curve {
     }
 
     /// `n` runs whose efficiency 1/(MSE·t) is `efficiency`.
-    pub fn runs(&self, n: usize, efficiency: f64, rng: &mut Rng) -> Runs {
+    pub fn runs(&self, n: usize, efficiency: f64, rng: &mut Generator) -> Runs {
         let (first, last, per_decade) = CURVE_STEPS;
         let steps = curve::checkpoints(first, last, per_decade);
         let c = 1.0 / efficiency;
@@ -464,10 +464,10 @@ pub fn percentile_bootstrap_ratio(
     a: &[f64],
     b: &[f64],
     resamples: usize,
-    rng: &mut Rng,
+    rng: &mut Generator,
 ) -> Estimate {
     let value = super::mean(a) / super::mean(b);
-    let pick = |v: &[f64], rng: &mut Rng| {
+    let pick = |v: &[f64], rng: &mut Generator| {
         let n = v.len();
         (0..n)
             .map(|_| v[((rng::uniform(rng) * n as f64) as usize).min(n - 1)])
@@ -493,7 +493,7 @@ pub fn percentile_bootstrap_ratio(
 /// One simulated experiment: the interval `kind` gives on `n` runs (trials
 /// for a proportion) drawn from `dist`. Panics on a kind the distribution
 /// does not feed (a defect of the caller).
-pub fn simulate(kind: Kind, dist: &Dist, n: usize, rng: &mut Rng) -> Estimate {
+pub fn simulate(kind: Kind, dist: &Dist, n: usize, rng: &mut Generator) -> Estimate {
     match (kind, dist) {
         (Kind::Mean, Dist::One(d)) => interval::mean(&d.sample(n, rng)),
         (Kind::Difference, Dist::Two(a, b)) => {
@@ -526,7 +526,7 @@ pub fn simulate(kind: Kind, dist: &Dist, n: usize, rng: &mut Rng) -> Estimate {
     }
 }
 
-fn binomial(n: u64, p: f64, rng: &mut Rng) -> u64 {
+fn binomial(n: u64, p: f64, rng: &mut Generator) -> u64 {
     Binomial::new(n, p).map_or(0, |b| b.sample(rng))
 }
 
@@ -806,7 +806,7 @@ pub fn simulate_claim(
     truths: &[f64],
     n: usize,
     s: &ClaimSetup,
-    rng: &mut Rng,
+    rng: &mut Generator,
 ) -> Status {
     if kind == ClaimKind::EfficiencyAbove {
         // Method a's efficiency is truths[0] times b's.

@@ -277,7 +277,7 @@ mod tests {
     use super::*;
     use rand_distr::{Distribution, StandardNormal};
 
-    fn normal(rng: &mut crate::rng::Rng) -> f64 {
+    fn normal(rng: &mut crate::rng::Generator) -> f64 {
         StandardNormal.sample(rng)
     }
 

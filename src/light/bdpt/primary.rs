@@ -8,7 +8,7 @@
 use crate::render::Film;
 use crate::render::geometry::Vec3;
 use crate::render::splatting::Splattable;
-use crate::rng::{Rng, uniform};
+use crate::rng::{Generator, uniform};
 
 use super::super::pssmlt::PathSpace;
 use super::super::scene::LightScene;
@@ -20,7 +20,7 @@ use super::{Bdpt, Streams, sample};
 /// are independent uniforms under the target, being unread).
 struct Interleaved<'a> {
     u: &'a mut Vec<f64>,
-    rng: &'a mut Rng,
+    rng: &'a mut Generator,
     k: [usize; 2],
     /// One past the highest index read.
     read: usize,
@@ -79,7 +79,7 @@ impl PathSpace for Bidirectional<'_> {
         self.scene
     }
     #[inline]
-    fn trace(&self, mut u: Vec<f64>, rng: &mut Rng) -> BidirectionalSample {
+    fn trace(&self, mut u: Vec<f64>, rng: &mut Generator) -> BidirectionalSample {
         let mut splats = Vec::new();
         let mut c = Interleaved {
             u: &mut u,

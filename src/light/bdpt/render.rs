@@ -23,7 +23,7 @@ use rayon::prelude::*;
 
 use crate::render::stratified::grid;
 use crate::render::{Film, Filter};
-use crate::rng::{Rng, stream, uniform};
+use crate::rng::{Generator, stream, uniform};
 
 use super::super::pt::{PtRun, progressive};
 use super::super::scene::LightScene;
@@ -37,7 +37,7 @@ pub const BANDS: usize = 32;
 struct Jittered<'a> {
     film: [f64; 2],
     k: usize,
-    rng: &'a mut Rng,
+    rng: &'a mut Generator,
 }
 
 impl Streams for Jittered<'_> {
