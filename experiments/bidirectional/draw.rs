@@ -111,6 +111,16 @@ fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
         mix(p, last)
     ));
     images_and_maps(m, report, slide, IMAGES, &SAMPLERS)?;
+    if let Some(f) = m.facts(slide) {
+        report.text(&format!(
+            "Where the metric's weight lies: the camera room is all of `door`'s {} pixels, and \
+             its brightest 1% hold {}% of ΣY² of the pooled image, so the room's relative MSE is \
+             not a few pixels' (the per-pixel metric, which weights every pixel alike, is \
+             judged beside it).",
+            f.room_pixels,
+            num(100.0 * f.brightest_share)
+        ));
+    }
 
     let figs = time_charts(m, report, slide, IMAGES, &SAMPLERS, name)?;
     report.text(
@@ -178,13 +188,8 @@ fn four_samplers(run: &Run, report: &mut Report) {
         );
     }
     // Who wins: the sampler of highest efficiency, and how surely.
-    let eff = |a| ratio(m, slide, (a, Method::Pt), PRIMARY, interval::LEVEL);
-    let mut ranked: Vec<(Method, f64)> = SAMPLERS
-        .iter()
-        .filter_map(|&a| Some((a, if a == Method::Pt { 1.0 } else { eff(a)?.value })))
-        .collect();
-    ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
-    if let [(best, _), (second, _), ..] = ranked[..]
+    let order = ranked(m, slide);
+    if let [(best, _), (second, _), ..] = order[..]
         && let Some(r) = ratio(m, slide, (best, second), PRIMARY, interval::LEVEL)
     {
         let sure = if r.lo > 1.0 {
@@ -199,7 +204,7 @@ fn four_samplers(run: &Run, report: &mut Report) {
             name(best),
             name(second),
             show_ci(&r),
-            ranked
+            order
                 .iter()
                 .map(|(a, e)| format!("{} {}", name(*a), num(*e)))
                 .collect::<Vec<_>>()
@@ -380,10 +385,10 @@ fn gaps(run: &Run, report: &mut Report) {
     );
 }
 
-/// The sampler of highest efficiency on `s` and whether the runs settle it
-/// against the next best.
-fn winner(m: &crate::light_transport::Measurements, s: Setting) -> String {
-    let mut ranked: Vec<(Method, f64)> = SAMPLERS
+/// The samplers measured on `s` by efficiency over path tracing's (primary
+/// metric), highest first.
+fn ranked(m: &crate::light_transport::Measurements, s: Setting) -> Vec<(Method, f64)> {
+    let mut order: Vec<(Method, f64)> = SAMPLERS
         .iter()
         .filter_map(|&a| {
             let e = if a == Method::Pt {
@@ -394,8 +399,14 @@ fn winner(m: &crate::light_transport::Measurements, s: Setting) -> String {
             Some((a, e))
         })
         .collect();
-    ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let [(best, _), (next, _), ..] = ranked[..] else {
+    order.sort_by(|a, b| b.1.total_cmp(&a.1));
+    order
+}
+
+/// The sampler of highest efficiency on `s` and whether the runs settle it
+/// against the next best.
+fn winner(m: &crate::light_transport::Measurements, s: Setting) -> String {
+    let [(best, _), (next, _), ..] = ranked(m, s)[..] else {
         return "–".into();
     };
     match ratio(m, s, (best, next), PRIMARY, interval::LEVEL) {

@@ -4,13 +4,12 @@
 //! through a gap, alone and under PSSMLT; and across the door's gap.
 
 use metro::experiment::RunOf;
-use metro::light::Spread;
-use metro::light::spread::{efficiency_ratio_at, off_regime};
 use metro::report::num;
 use metro::stats::Estimate;
 use metro::stats::interval::{self, Scale, jackknife_at};
 use metro::verdict::Claim;
 
+pub use crate::light_transport::judge::{guard_of as guard, ratio, spread};
 use crate::light_transport::metrics::Metric;
 use crate::light_transport::{Measurements, Method, Setting};
 
@@ -18,38 +17,6 @@ use super::{Bidirectional, Params};
 
 /// The metric the slides' claim is judged by (as light-transport's).
 pub const PRIMARY: Metric = Metric::Room;
-
-pub fn spread(m: &Measurements, s: Setting, method: Method, metric: Metric) -> Option<&Spread> {
-    m.study(s, method)?.spread(metric)
-}
-
-/// `a`'s efficiency over `b`'s on `s`, each fitted over its last decade.
-pub fn ratio(
-    m: &Measurements,
-    s: Setting,
-    (a, b): (Method, Method),
-    metric: Metric,
-    level: f64,
-) -> Option<Estimate> {
-    Some(efficiency_ratio_at(
-        spread(m, s, a, metric)?,
-        spread(m, s, b, metric)?,
-        level,
-    ))
-}
-
-/// Why [`ratio`] is no statement about equal time, if it is not.
-pub fn guard(
-    m: &Measurements,
-    s: Setting,
-    (a, b): (Method, Method),
-    metric: Metric,
-) -> Option<String> {
-    off_regime(
-        (a.label(), spread(m, s, a, metric)?),
-        (b.label(), spread(m, s, b, metric)?),
-    )
-}
 
 /// The ratio `(a over b on sa) / (a over b on sb)`, jackknife-t over the
 /// four groups of runs (log scale).

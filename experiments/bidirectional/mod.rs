@@ -49,6 +49,11 @@ pub const SAMPLERS: [Method; 4] = [Method::Pt, Method::Bdpt, Method::Pssmlt, Met
 /// The slides' pair.
 pub const PAIR: [Method; 2] = [Method::Bdpt, Method::PssmltBdpt];
 
+/// A bidirectional sample's cost in path-traced samples, for run-time
+/// estimates only: the committed run's 40 spp took 1.67 s by BDPT and
+/// 0.60 s by path tracing on the 128×96 film.
+const BDPT_COST: f64 = 2.8;
+
 /// The prefix of the slide pair's images.
 pub const IMAGES: &str = "door";
 
@@ -199,12 +204,12 @@ impl Experiment for Bidirectional {
     type Measurements = Measurements;
 
     fn work(p: &Params) -> Option<f64> {
-        // Samples and mutations of every sampler; a bidirectional one costs
-        // about four path-traced ones.
+        // Samples and mutations of every sampler, in path-traced samples: a
+        // bidirectional sample or mutation costs about BDPT_COST of them.
         let px = |w: usize| (w * w * 3 / 4) as f64;
         let cost = |spp: &[usize], mix: f64| {
             let n = *spp.last().unwrap_or(&0) as f64;
-            (1.0 + 4.0) * n + (1.0 + 4.0) * n * mix
+            (1.0 + BDPT_COST) * n * (1.0 + mix)
         };
         let films: f64 = p.film_widths.iter().map(|&w| px(w)).sum();
         Some(
@@ -213,7 +218,7 @@ impl Experiment for Bidirectional {
                     + px(p.gap_width)
                         * (p.gaps.len() + 1) as f64
                         * cost(&p.gap_spp, p.mutations_per_spp)
-                    + films * 4.0 * cost(&p.film_spp, p.film_mix) / 5.0),
+                    + films * BDPT_COST * cost(&p.film_spp, p.film_mix) / (1.0 + BDPT_COST)),
         )
     }
 

@@ -30,19 +30,44 @@ pub fn spread(
     m.study(setting, method)?.spread(metric)
 }
 
+/// `a`'s efficiency over `b`'s on `setting`, each fitted over the last
+/// decade of its runs.
+pub fn ratio(
+    m: &Measurements,
+    setting: Setting,
+    (a, b): (Method, Method),
+    metric: Metric,
+    level: f64,
+) -> Option<Estimate> {
+    Some(efficiency_ratio_at(
+        spread(m, setting, a, metric)?,
+        spread(m, setting, b, metric)?,
+        level,
+    ))
+}
+
+/// Why [`ratio`] is no statement about equal time, if it is not.
+pub fn guard_of(
+    m: &Measurements,
+    setting: Setting,
+    (a, b): (Method, Method),
+    metric: Metric,
+) -> Option<String> {
+    off_regime(
+        (a.label(), spread(m, setting, a, metric)?),
+        (b.label(), spread(m, setting, b, metric)?),
+    )
+}
+
 /// PSSMLT's efficiency over path tracing's on `setting`, each fitted over
 /// the last decade of its runs.
 pub fn fitted(m: &Measurements, setting: Setting, metric: Metric, level: f64) -> Option<Estimate> {
-    let a = spread(m, setting, Method::Pssmlt, metric)?;
-    let b = spread(m, setting, Method::Pt, metric)?;
-    Some(efficiency_ratio_at(a, b, level))
+    ratio(m, setting, (Method::Pssmlt, Method::Pt), metric, level)
 }
 
 /// Why [`fitted`] is no statement about equal time, if it is not.
 pub fn guard(m: &Measurements, setting: Setting, metric: Metric) -> Option<String> {
-    let a = spread(m, setting, Method::Pssmlt, metric)?;
-    let b = spread(m, setting, Method::Pt, metric)?;
-    off_regime(("PSSMLT", a), ("path tracing", b))
+    guard_of(m, setting, (Method::Pssmlt, Method::Pt), metric)
 }
 
 /// PSSMLT's efficiency over path tracing's at the checkpoint of `spp`

@@ -97,10 +97,6 @@ impl Subpath {
             len: 0,
         }
     }
-    #[inline(always)]
-    pub fn vertices(&self) -> &[Vertex] {
-        &self.v[..self.len]
-    }
     #[cfg(test)]
     pub fn new_for_tests() -> Subpath {
         Subpath::new()
