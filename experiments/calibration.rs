@@ -444,6 +444,7 @@ impl Experiment for Calibration {
     const SUMMARY: &'static str = "how far to trust a verdict: the coverage of every interval kind the claims use (t, Welch, Clopper–Pearson, jackknife-t of ratios, efficiencies and slopes) on simulated data at 4–16 runs, and the false-holds / false-fails rate of every claim rule at each experiment's replicate count";
     type Params = Params;
     type Measurements = Measurements;
+    type Analysis = ();
 
     fn work(p: &Params) -> Option<f64> {
         let sizes: f64 = p.sizes.iter().map(|&n| n as f64).sum();
@@ -528,7 +529,9 @@ impl Experiment for Calibration {
         })
     }
 
-    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+    fn analyse(_run: &RunOf<Self>) {}
+
+    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
         let (p, m) = (&run.params, &run.measurements);
         let band = format!("{}–{}%", pct(BAND_LO), pct(BAND_HI));
         let mut claims = Vec::new();
@@ -811,7 +814,12 @@ impl Experiment for Calibration {
         claims
     }
 
-    fn draw(run: &RunOf<Self>, _claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(
+        run: &RunOf<Self>,
+        _analysis: &(),
+        _claims: &[Claim],
+        report: &mut Report,
+    ) -> Result<()> {
         let (p, m) = (&run.params, &run.measurements);
         let dir = report.dir().to_path_buf();
         let band = format!("{}–{}%", pct(BAND_LO), pct(BAND_HI));

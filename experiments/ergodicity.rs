@@ -213,6 +213,7 @@ impl Experiment for Ergodicity {
     const SUMMARY: &'static str = "mutate2 alone: ergodic but slow on f1, not ergodic on a target with a zero gap; periodic uniform x' (slide 30) fixes it — side masses, crossings, rank R̂ and bulk/tail ESS of chains started apart, L1 error vs time for the mutate1 probability";
     type Params = Params;
     type Measurements = Measurements;
+    type Analysis = ();
 
     fn work(p: &Params) -> Option<f64> {
         let cases = 1.0 + p.sweep.len() as f64;
@@ -329,7 +330,9 @@ impl Experiment for Ergodicity {
         Ok(Measurements { panels, cases })
     }
 
-    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+    fn analyse(_run: &RunOf<Self>) {}
+
+    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
         let (p, m) = (&run.params, &run.measurements);
         let a = &m.cases[0];
         let runs = &a.outcome.runs;
@@ -427,7 +430,12 @@ impl Experiment for Ergodicity {
         claims
     }
 
-    fn draw(run: &RunOf<Self>, _claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(
+        run: &RunOf<Self>,
+        _analysis: &(),
+        _claims: &[Claim],
+        report: &mut Report,
+    ) -> Result<()> {
         let (p, m) = (&run.params, &run.measurements);
         let dir = report.dir().to_path_buf();
         let h = p.gap_half_width;

@@ -252,6 +252,7 @@ impl Experiment for Integration {
     const SUMMARY: &'static str = "∫f·g by standard Monte Carlo vs the Metropolis estimator (1/N Σ g)·I(f), with I(f) known or estimated: RMSE vs run time and efficiency 1/(MSE·t) for concentrated f / smooth g and the opposite";
     type Params = Params;
     type Measurements = Measurements;
+    type Analysis = ();
 
     fn work(p: &Params) -> Option<f64> {
         // Two set-ups, three estimators each.
@@ -285,7 +286,9 @@ impl Experiment for Integration {
         Ok(Measurements { pairs: vec![a, b] })
     }
 
-    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+    fn analyse(_run: &RunOf<Self>) {}
+
+    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
         let m = &run.measurements;
         let (a, b) = (&m.pairs[0], &m.pairs[1]);
         // The three estimators of a pair share their runs (one seed each):
@@ -348,7 +351,12 @@ impl Experiment for Integration {
         claims
     }
 
-    fn draw(run: &RunOf<Self>, _claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(
+        run: &RunOf<Self>,
+        _analysis: &(),
+        _claims: &[Claim],
+        report: &mut Report,
+    ) -> Result<()> {
         let (p, m) = (&run.params, &run.measurements);
         let dir = report.dir().to_path_buf();
         report.text(&format!(

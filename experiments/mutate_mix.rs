@@ -266,6 +266,7 @@ impl Experiment for MutateMix {
     const SUMMARY: &'static str = "f1(x) = (x−0.5)² with mutate1, mutate2 and their mix: slide 27's histograms, L1 error vs mutations and run time, acceptance, the histogram's ESS and split R̂ and x's rank R̂, bulk and tail ESS, the mix-ratio sweep, and the regime where the mix beats mutate1";
     type Params = Params;
     type Measurements = Measurements;
+    type Analysis = ();
 
     fn work(p: &Params) -> Option<f64> {
         let f = |x: u64| x as f64;
@@ -431,7 +432,9 @@ impl Experiment for MutateMix {
         })
     }
 
-    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+    fn analyse(_run: &RunOf<Self>) {}
+
+    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
         let (p, m) = (&run.params, &run.measurements);
         let n = p.panel_mutations;
         let (m1, mix, m2) = (
@@ -629,7 +632,12 @@ impl Experiment for MutateMix {
         claims
     }
 
-    fn draw(run: &RunOf<Self>, _claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(
+        run: &RunOf<Self>,
+        _analysis: &(),
+        _claims: &[Claim],
+        report: &mut Report,
+    ) -> Result<()> {
         let (p, m) = (&run.params, &run.measurements);
         let dir = report.dir().to_path_buf();
         let fine: Vec<(f64, f64)> = (0..=200)

@@ -289,6 +289,7 @@ impl Experiment for StartupBias {
     const SUMMARY: &'static str = "Start-up bias: fixed start, dummy iterations, weighted start w = f(x0)/p(x0), resampled start with weight (1/n)Σw_i — bias and MSE over many runs vs chain length and time";
     type Params = Params;
     type Measurements = Measurements;
+    type Analysis = ();
 
     fn work(p: &Params) -> Option<f64> {
         let strategies = p.burn_in.len() as f64 + 3.0;
@@ -344,7 +345,9 @@ impl Experiment for StartupBias {
         })
     }
 
-    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+    fn analyse(_run: &RunOf<Self>) {}
+
+    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
         let (p, m) = (&run.params, &run.measurements);
         let truth = m.truth;
         let delta = p.bias_tolerance;
@@ -569,7 +572,12 @@ impl Experiment for StartupBias {
         claims
     }
 
-    fn draw(run: &RunOf<Self>, _claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(
+        run: &RunOf<Self>,
+        _analysis: &(),
+        _claims: &[Claim],
+        report: &mut Report,
+    ) -> Result<()> {
         let (p, m) = (&run.params, &run.measurements);
         let dir = report.dir().to_path_buf();
         let truth = m.truth;

@@ -1,14 +1,20 @@
-//! What an experiment is: three steps with typed data between them, as in a
-//! lab notebook.
+//! What an experiment is: four steps with typed data between them, as in a
+//! lab notebook (and as criterion.rs keeps measurement, analysis and
+//! reporting apart).
 //!
 //! - `measure(params, ctx) -> Measurements`: runs the chains; everything the
 //!   run produced, serialisable, saved as `measurements.json`;
-//! - `judge(run) -> Vec<Claim>`: the verdicts, pure and fast, from the numbers;
-//! - `draw(run, claims, report)`: figures, tables and markdown, pure.
+//! - `analyse(run) -> Analysis`: every interval, slope, ratio and efficiency
+//!   the page states, computed once (each bootstrap's seed label written
+//!   once); saved as `results.json`'s `results`;
+//! - `judge(run, analysis) -> Vec<Claim>`: the verdicts, comparisons of the
+//!   analysis with thresholds and nothing more;
+//! - `draw(run, analysis, claims, report)`: figures, tables and markdown,
+//!   formatting what the analysis and the claims hold.
 //!
-//! The runner always judges and draws from the measurements *read back* from
-//! `measurements.json`, so `metro report NAME` re-draws a report byte for byte
-//! without running a chain.
+//! The runner always analyses, judges and draws from the measurements *read
+//! back* from `measurements.json`, so `metro report NAME` re-draws a report
+//! byte for byte without running a chain.
 
 use indicatif::ProgressBar;
 use serde::de::DeserializeOwned;
@@ -51,15 +57,26 @@ pub trait Experiment {
     const SUMMARY: &'static str;
     type Params: ParamSet;
     type Measurements: Serialize + DeserializeOwned;
+    /// What the statistics make of the measurements: the estimates the claims
+    /// compare and the page shows.
+    type Analysis: Serialize;
 
     /// Run the chains and return everything they measured.
     fn measure(p: &Self::Params, ctx: &Ctx) -> Result<Self::Measurements>;
 
-    /// The verdicts, from the numbers alone.
-    fn judge(run: &RunOf<Self>) -> Vec<Claim>;
+    /// Every statistic of the run, computed once: judge and draw only read it.
+    fn analyse(run: &RunOf<Self>) -> Self::Analysis;
 
-    /// Figures and markdown into `report`.
-    fn draw(run: &RunOf<Self>, claims: &[Claim], report: &mut Report) -> Result<()>;
+    /// The verdicts: the analysis compared with the claims' thresholds.
+    fn judge(run: &RunOf<Self>, analysis: &Self::Analysis) -> Vec<Claim>;
+
+    /// Figures and markdown into `report`, from the analysis and the claims.
+    fn draw(
+        run: &RunOf<Self>,
+        analysis: &Self::Analysis,
+        claims: &[Claim],
+        report: &mut Report,
+    ) -> Result<()>;
 
     /// The claims whose regime this run's parameters leave (a film too
     /// small for the step a slide's claim depends on, a budget far below the

@@ -23,9 +23,17 @@ pub struct Rendered {
 /// Judge and draw a run into `dir`: figures, README.md, results.json and
 /// params.toml (the run's parameters, ready for `--config`).
 pub fn render<E: Experiment>(run: &RunOf<E>, dir: &Path) -> Result<Rendered> {
-    let claims = E::judge(run);
+    let analysis = E::analyse(run);
+    let mut claims = E::judge(run, &analysis);
+    crate::verdict::identify(E::NAME, &mut claims).map_err(Error::failed)?;
     let mut report = Report::new(dir);
-    E::draw(run, &claims, &mut report)?;
+    E::draw(run, &analysis, &claims, &mut report)?;
+    let mut results = serde_json::to_value(&analysis).map_err(|e| Error::failed(e.to_string()))?;
+    // Numbers a draw still records by hand join the analysis.
+    match &mut results {
+        serde_json::Value::Object(map) => map.extend(report.results.clone()),
+        v => *v = serde_json::Value::Object(report.results.clone()),
+    }
 
     let params = toml::Table::try_from(&run.params).map_err(|e| Error::failed(e.to_string()))?;
     let defaults = toml::Table::try_from(E::Params::defaults(run.quick))
@@ -56,7 +64,7 @@ pub fn render<E: Experiment>(run: &RunOf<E>, dir: &Path) -> Result<Rendered> {
         "elapsed_s": run.elapsed,
         "claims": claims,
         "series": report.series,
-        "results": report.results,
+        "results": results,
     });
     let text = serde_json::to_string_pretty(&results).map_err(|e| Error::failed(e.to_string()))?;
     std::fs::write(dir.join("results.json"), text + "\n")?;

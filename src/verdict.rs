@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::format::num;
 use crate::stats::Estimate;
-use crate::stats::interval::{LEVEL, bonferroni};
+use crate::stats::interval::{Interval, LEVEL, bonferroni};
 
 /// The three outcomes of a claim.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -290,6 +290,41 @@ impl Estimate {
     }
 }
 
+fn tests_of(parts: &Parts, level: f64, test: &impl Fn(usize, Estimate) -> Test) -> Vec<Test> {
+    parts
+        .at(level)
+        .iter()
+        .enumerate()
+        .map(|(i, &e)| test(i, e))
+        .collect()
+}
+
+/// Give every claim of experiment `name` its full id, `name/local`: each
+/// local id lower-case letters, digits and hyphens, none twice. An empty
+/// local id is left empty.
+pub fn identify(name: &str, claims: &mut [Claim]) -> Result<(), String> {
+    let mut seen = std::collections::BTreeSet::new();
+    for c in claims.iter_mut() {
+        if c.id.is_empty() {
+            continue;
+        }
+        let ok =
+            c.id.chars()
+                .all(|ch| ch.is_ascii_lowercase() || ch.is_ascii_digit() || ch == '-');
+        if !ok || c.id.starts_with('-') || c.id.ends_with('-') {
+            return Err(format!(
+                "{name}: claim id `{}` is not lower-case words joined by hyphens",
+                c.id
+            ));
+        }
+        if !seen.insert(c.id.clone()) {
+            return Err(format!("{name}: two claims share the id `{}`", c.id));
+        }
+        c.id = format!("{name}/{}", c.id);
+    }
+    Ok(())
+}
+
 /// Each part judged at two levels: `strict` (the Bonferroni level over the
 /// parts) decides the outcome `on_strict`, 95% decides `on_loose`, and a
 /// part that neither decides is unresolved (with the strict interval
@@ -332,9 +367,50 @@ fn closest_call(tests: &[Test]) -> Option<&Test> {
         .min_by(|a, b| a.slack().total_cmp(&b.slack()))
 }
 
+/// The estimates of a claim's k parts at both levels its verdict reads
+/// ([`Claim::every_of`], [`Claim::any_of`]): 95%, and the Bonferroni level
+/// 1 − 0.05/k. An experiment's analysis computes them once; its judge only
+/// compares them with thresholds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Parts {
+    pub at_95: Vec<Estimate>,
+    pub corrected: Vec<Estimate>,
+}
+
+impl Parts {
+    /// The parts `estimates(level)` gives, at both levels.
+    pub fn of(estimates: impl Fn(f64) -> Vec<Estimate>) -> Parts {
+        let at_95 = estimates(LEVEL);
+        let corrected = estimates(bonferroni(at_95.len()));
+        Parts { at_95, corrected }
+    }
+
+    pub fn len(&self) -> usize {
+        self.at_95.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.at_95.is_empty()
+    }
+
+    /// The parts at `level`: one of the two this holds.
+    fn at(&self, level: f64) -> &[Estimate] {
+        if level == LEVEL {
+            &self.at_95
+        } else {
+            debug_assert_eq!(level, bonferroni(self.len()), "a level Parts does not hold");
+            &self.corrected
+        }
+    }
+}
+
 /// A statement of the lecture, checked against measured numbers.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Claim {
+    /// Stable name, `experiment/what-it-claims`, by which a verdict is
+    /// followed across runs and seeds (the sentence may be reworded).
+    #[serde(default)]
+    pub id: String,
     pub claim: String,
     pub status: Status,
     /// True exactly when `status` is `holds`.
@@ -347,6 +423,11 @@ pub struct Claim {
     pub estimate: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub ci: Option<[f64; 2]>,
+    /// The interval's two-sided level and how it was made.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub level: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub interval: Option<Interval>,
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub threshold: Option<Threshold>,
     /// For an unresolved claim: what sample size would settle it.
@@ -466,6 +547,7 @@ impl Claim {
         });
         let e = key.and_then(|t| t.estimate);
         Claim {
+            id: String::new(),
             claim,
             status,
             holds: status == Status::Holds,
@@ -473,10 +555,40 @@ impl Claim {
             evidence,
             estimate: e.map(|e| e.value),
             ci: e.map(|e| [e.lo, e.hi]),
+            level: e.map(|e| e.level),
+            interval: e.map(|e| e.interval),
             threshold: key.and_then(|t| t.threshold),
             settle,
             wall_clock: false,
         }
+    }
+
+    /// [`Claim::every`] over parts computed in the analysis: `test(i, e)`
+    /// compares part `i` with its threshold.
+    pub fn every_of(
+        claim: impl Into<String>,
+        parts: &Parts,
+        test: impl Fn(usize, Estimate) -> Test,
+        evidence: impl Into<String>,
+    ) -> Claim {
+        Claim::every(claim, |level| tests_of(parts, level, &test), evidence)
+    }
+
+    /// [`Claim::any`] over parts computed in the analysis.
+    pub fn any_of(
+        claim: impl Into<String>,
+        parts: &Parts,
+        test: impl Fn(usize, Estimate) -> Test,
+        evidence: impl Into<String>,
+    ) -> Claim {
+        Claim::any(claim, |level| tests_of(parts, level, &test), evidence)
+    }
+
+    /// Name the claim: `local` is its part of the id after the experiment's
+    /// name, lower-case words joined by hyphens (`slide27-mix-vs-mutate1`).
+    pub fn id(mut self, local: &str) -> Claim {
+        self.id = local.to_string();
+        self
     }
 
     /// Mark the claim as resting on wall-clock times.
@@ -516,12 +628,7 @@ mod tests {
     use super::*;
 
     fn e(value: f64, lo: f64, hi: f64) -> Estimate {
-        Estimate {
-            value,
-            lo,
-            hi,
-            n: 10,
-        }
+        Estimate::new(value, [lo, hi], 10, 0.95, Interval::StudentT)
     }
 
     #[test]

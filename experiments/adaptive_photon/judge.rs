@@ -182,12 +182,7 @@ fn region_tests(s: &SceneRuns, chain_key: &str, tol: f64, level: f64) -> (Vec<Te
 fn vc_ratio(s: &SceneRuns) -> Estimate {
     let c = s.vc_pooled(true);
     let r = s.reference.vc_interval();
-    Estimate {
-        value: c.value / r.value,
-        lo: c.lo / r.hi,
-        hi: c.hi / r.lo,
-        n: c.n.min(r.n),
-    }
+    c.over(r)
 }
 
 /// The reference's own per-point relative RMSE over the smallest per-point
@@ -210,12 +205,10 @@ fn floor_ratio(s: &SceneRuns) -> (Estimate, String) {
     let (e, who) = smallest.expect("methods");
     let r = s.reference.noise(PER_POINT);
     (
-        Estimate {
-            value: r.value / e.value,
-            lo: r.lo / e.hi,
-            hi: r.hi / e.lo.max(1e-300),
-            n: r.n.min(e.n),
-        },
+        r.over(Estimate {
+            lo: e.lo.max(1e-300),
+            ..e
+        }),
         format!(
             "{}: reference {} vs {} of {who}",
             s.label(),

@@ -378,6 +378,7 @@ impl Experiment for AdaptivePhoton {
     const SUMMARY: &'static str = "Hachisuka & Jensen 2011: binary visibility target, replica exchange and adaptive θ against uniform photon tracing — per-point speed-up against V_c over a family that varies only V_c (1e-2 to 1e-5), the θ study with common random numbers, two-slits, open, closed";
     type Params = Params;
     type Measurements = Measurements;
+    type Analysis = ();
 
     fn work(p: &Params) -> Option<f64> {
         // Chain iterations (each several paths) and reference paths.
@@ -394,11 +395,18 @@ impl Experiment for AdaptivePhoton {
         measure::measure(p, ctx)
     }
 
-    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+    fn analyse(_run: &RunOf<Self>) {}
+
+    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
         judge::judge(run)
     }
 
-    fn draw(run: &RunOf<Self>, claims: &[Claim], report: &mut Report) -> metro::error::Result<()> {
+    fn draw(
+        run: &RunOf<Self>,
+        _analysis: &(),
+        claims: &[Claim],
+        report: &mut Report,
+    ) -> metro::error::Result<()> {
         draw::draw(run, claims, report)
     }
 }

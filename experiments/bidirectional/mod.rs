@@ -202,6 +202,7 @@ impl Experiment for Bidirectional {
     const SUMMARY: &'static str = "Bidirectional path tracing (every connection strategy, the power heuristic) at 40 spp against PSSMLT over BDPT at 250 mutations per pixel, compared at equal time on Veach's door scene with the gap hidden, with images and error maps; the four samplers (path tracing, BDPT, PSSMLT over each) side by side with efficiency ratios and intervals; the pair across film sizes up to the slides' width, the four across the door's gap";
     type Params = Params;
     type Measurements = Measurements;
+    type Analysis = ();
 
     fn work(p: &Params) -> Option<f64> {
         // Samples and mutations of every sampler, in path-traced samples: a
@@ -269,7 +270,9 @@ impl Experiment for Bidirectional {
         Ok(m)
     }
 
-    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+    fn analyse(_run: &RunOf<Self>) {}
+
+    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
         judge::claims(run)
     }
 
@@ -288,7 +291,12 @@ impl Experiment for Bidirectional {
         v
     }
 
-    fn draw(run: &RunOf<Self>, claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(
+        run: &RunOf<Self>,
+        _analysis: &(),
+        claims: &[Claim],
+        report: &mut Report,
+    ) -> Result<()> {
         draw::page(run, claims, report)
     }
 }

@@ -123,6 +123,7 @@ impl Experiment for ExponentialMutation {
     const SUMMARY: &'static str = "Exponentially distributed perturbation sizes (density ∝ 1/r on [rmin, rmax]) vs slide 41's fixed box on the motion-blur scene, replicated: slide 45's images, error vs time, acceptance, and robustness to the choice of sizes (fixed 0.5…80 px vs exponential windows)";
     type Params = Params;
     type Measurements = Measurements;
+    type Analysis = ();
 
     fn work(p: &Params) -> Option<f64> {
         // Camera samples: the reference and every configuration's seeds.
@@ -135,11 +136,18 @@ impl Experiment for ExponentialMutation {
         measure::measure(p, ctx)
     }
 
-    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+    fn analyse(_run: &RunOf<Self>) {}
+
+    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
         judge::claims(run)
     }
 
-    fn draw(run: &RunOf<Self>, _claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(
+        run: &RunOf<Self>,
+        _analysis: &(),
+        _claims: &[Claim],
+        report: &mut Report,
+    ) -> Result<()> {
         draw::page(run, report)
     }
 }

@@ -326,6 +326,7 @@ impl Experiment for LightTransport {
     const SUMMARY: &'static str = "PSSMLT (Kelemen's small exponential steps and large steps in primary sample space, over unidirectional path tracing) against path tracing with next-event estimation at equal time, in Veach's door scene (the light in the next room, the door barely open, the camera seeing only the camera room): the slides' 210 spp against 100 mutations per pixel at 256 px over replicates with images and error maps, the regime map of budget × door gap × gap hidden/visible, film size, path tracing's home ground, ergodicity without large steps";
     type Params = Params;
     type Measurements = Measurements;
+    type Analysis = ();
 
     fn work(p: &Params) -> Option<f64> {
         // Camera paths: each method's replicates at every budget, the map's
@@ -387,7 +388,9 @@ impl Experiment for LightTransport {
         Ok(m)
     }
 
-    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+    fn analyse(_run: &RunOf<Self>) {}
+
+    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
         judge::claims(run)
     }
 
@@ -407,7 +410,12 @@ impl Experiment for LightTransport {
         v
     }
 
-    fn draw(run: &RunOf<Self>, claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(
+        run: &RunOf<Self>,
+        _analysis: &(),
+        claims: &[Claim],
+        report: &mut Report,
+    ) -> Result<()> {
         draw::page(run, claims, report)
     }
 }

@@ -175,6 +175,7 @@ impl Experiment for MotionBlur {
     const SUMMARY: &'static str = "Metropolis over (u,v,t) with slide 41's new-sample + ±8 px/±0.01 t mutations vs stratified distribution ray tracing on a motion-blur scene, replicated: error vs samples and time by region, slide 43's step-size studies, the regime map over resolution × time step, the mechanism (acceptance of the u,v and t parts, travel along a streak) and a motion-following perturbation";
     type Params = Params;
     type Measurements = Measurements;
+    type Analysis = ();
 
     fn work(p: &Params) -> Option<f64> {
         // Camera samples: the reference, every method's seeds, the regime
@@ -196,7 +197,9 @@ impl Experiment for MotionBlur {
         measure::measure(p, ctx)
     }
 
-    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+    fn analyse(_run: &RunOf<Self>) {}
+
+    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
         judge::claims(run)
     }
 
@@ -217,7 +220,12 @@ impl Experiment for MotionBlur {
         )]
     }
 
-    fn draw(run: &RunOf<Self>, _claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(
+        run: &RunOf<Self>,
+        _analysis: &(),
+        _claims: &[Claim],
+        report: &mut Report,
+    ) -> Result<()> {
         draw::page(run, report)
     }
 }

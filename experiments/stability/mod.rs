@@ -269,6 +269,7 @@ impl Experiment for Stability {
     const SUMMARY: &'static str = "Numerical stability: targets scaled by 1e±300 and into denormals, stiff peaks, boundary mass, discontinuities, zero gaps, 1e9-step chains, extreme mutations — expected, measured, verdict";
     type Params = Params;
     type Measurements = Measurements;
+    type Analysis = ();
 
     fn work(p: &Params) -> Option<f64> {
         let widths = (p.stiff_widths.len() + p.sweep_widths.len()) as f64;
@@ -310,7 +311,9 @@ impl Experiment for Stability {
         })
     }
 
-    fn judge(run: &RunOf<Self>) -> Vec<Claim> {
+    fn analyse(_run: &RunOf<Self>) {}
+
+    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
         let rows = all_rows(&run.params, &run.measurements);
         GROUPS
             .iter()
@@ -337,7 +340,12 @@ impl Experiment for Stability {
             .collect()
     }
 
-    fn draw(run: &RunOf<Self>, _claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(
+        run: &RunOf<Self>,
+        _analysis: &(),
+        _claims: &[Claim],
+        report: &mut Report,
+    ) -> Result<()> {
         let (p, m) = (&run.params, &run.measurements);
         report.text(&format!(
             "Each case states what a correct sampler gives, measures it and judges it. Unless said \

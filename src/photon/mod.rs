@@ -127,12 +127,13 @@ pub fn batch_noise_interval(r: f64, batches: usize) -> Estimate {
     use statrs::distribution::{ChiSquared, ContinuousCDF};
     let dof = (batches.max(2) - 1) as f64;
     let q = |p: f64| ChiSquared::new(dof).map_or(f64::NAN, |c| c.inverse_cdf(p));
-    Estimate {
-        value: r,
-        lo: r * (dof / q(0.975)).sqrt(),
-        hi: r * (dof / q(0.025)).sqrt(),
-        n: batches,
-    }
+    Estimate::new(
+        r,
+        [r * (dof / q(0.975)).sqrt(), r * (dof / q(0.025)).sqrt()],
+        batches,
+        interval::LEVEL,
+        interval::Interval::ChiSquare,
+    )
 }
 
 /// Uniform photon tracing with `paths` paths in `batches` parallel batches

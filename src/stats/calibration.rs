@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::curve::{self, ErrorPoint, Runs, Seconds};
 use crate::rng::{self, Generator};
-use crate::stats::interval::{self, Estimate, LEVEL, proportion_at};
+use crate::stats::interval::{self, Estimate, Interval, LEVEL, proportion_at};
 use crate::verdict::{Claim, Status, Test};
 
 /// Coverage a nominal 95% interval must reach on its domain…
@@ -482,12 +482,13 @@ pub fn percentile_bootstrap_ratio(
     let q =
         |p: f64| values[((p * (values.len() - 1) as f64).round() as usize).min(values.len() - 1)];
     let alpha = 1.0 - LEVEL;
-    Estimate {
+    Estimate::new(
         value,
-        lo: q(alpha / 2.0),
-        hi: q(1.0 - alpha / 2.0),
-        n: a.len().min(b.len()),
-    }
+        [q(alpha / 2.0), q(1.0 - alpha / 2.0)],
+        a.len().min(b.len()),
+        LEVEL,
+        Interval::PercentileBootstrap,
+    )
 }
 
 /// One simulated experiment: the interval `kind` gives on `n` runs (trials

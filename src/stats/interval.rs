@@ -14,6 +14,35 @@ use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
 /// Confidence level of every interval a verdict rests on.
 pub const LEVEL: f64 = 0.95;
 
+/// How an [`Estimate`]'s interval was made: which sampling distribution its
+/// bounds are quantiles of. Recorded so that `results.json` says what each
+/// verdict's interval is, and a coverage check knows what it tests.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Interval {
+    /// No width: a count, a fact, a value without sampling error.
+    Exact,
+    /// Student's t for the mean of independent runs.
+    StudentT,
+    /// Welch's t for the difference of two independent means.
+    Welch,
+    /// The normal's quantiles, for samples of thousands.
+    Normal,
+    /// Clopper–Pearson's exact interval of a proportion.
+    ClopperPearson,
+    /// Jackknife-t over runs, symmetric on the linear scale.
+    Jackknife,
+    /// Jackknife-t over runs, symmetric on the log scale.
+    JackknifeLog,
+    /// The percentile bootstrap (kept as the broken variant calibration tests).
+    PercentileBootstrap,
+    /// χ² with B − 1 degrees of freedom for an RMS over B batches.
+    ChiSquare,
+    /// Bounds combined from other intervals (the ratio of two, from their
+    /// opposite ends): conservative, at least the parts' level.
+    Combined,
+}
+
 /// A measured value with its interval.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
@@ -23,17 +52,58 @@ pub struct Estimate {
     /// Independent replicates behind it (the smallest group's, for a
     /// comparison of groups).
     pub n: usize,
+    /// Two-sided confidence level of `[lo, hi]` (1 for an exact value).
+    pub level: f64,
+    /// How `[lo, hi]` was made.
+    pub interval: Interval,
 }
 
 impl Estimate {
-    /// A value known exactly (a count, a logical fact), with no width.
-    pub fn exact(value: f64, n: usize) -> Estimate {
+    /// `value` in `[lo, hi]`, an interval of kind `interval` at `level` over `n` replicates.
+    pub fn new(
+        value: f64,
+        [lo, hi]: [f64; 2],
+        n: usize,
+        level: f64,
+        interval: Interval,
+    ) -> Estimate {
         Estimate {
             value,
-            lo: value,
-            hi: value,
+            lo,
+            hi,
             n,
+            level,
+            interval,
         }
+    }
+
+    /// A value known exactly (a count, a logical fact), with no width.
+    pub fn exact(value: f64, n: usize) -> Estimate {
+        Estimate::new(value, [value, value], n, 1.0, Interval::Exact)
+    }
+
+    /// `value` with no bounds at all (fewer than 2 replicates, or a
+    /// non-finite replicate): it decides nothing.
+    pub fn unbounded(value: f64, n: usize, level: f64, interval: Interval) -> Estimate {
+        Estimate::new(
+            value,
+            [f64::NEG_INFINITY, f64::INFINITY],
+            n,
+            level,
+            interval,
+        )
+    }
+
+    /// The ratio `self / other` of two positive estimates, bounded by their
+    /// opposite ends: at least as wide as either (a [`Interval::Combined`]).
+    pub fn over(self, other: Estimate) -> Estimate {
+        Estimate::new(
+            self.value / other.value,
+            [self.lo / other.hi, self.hi / other.lo],
+            self.n.min(other.n),
+            self.level.min(other.level),
+            Interval::Combined,
+        )
     }
 
     pub fn half_width(&self) -> f64 {
@@ -46,7 +116,7 @@ impl Estimate {
             value: f(self.value),
             lo: f(self.lo),
             hi: f(self.hi),
-            n: self.n,
+            ..self
         }
     }
 
@@ -93,21 +163,11 @@ pub fn mean_at(values: &[f64], level: f64) -> Estimate {
     let n = values.len();
     let m = super::mean(values);
     if n < 2 {
-        return Estimate {
-            value: m,
-            lo: f64::NEG_INFINITY,
-            hi: f64::INFINITY,
-            n,
-        };
+        return Estimate::unbounded(m, n, level, Interval::StudentT);
     }
     let se = (super::variance(values) / n as f64).sqrt();
     let h = t_quantile(0.5 + 0.5 * level, (n - 1) as f64) * se;
-    Estimate {
-        value: m,
-        lo: m - h,
-        hi: m + h,
-        n,
-    }
+    Estimate::new(m, [m - h, m + h], n, level, Interval::StudentT)
 }
 
 /// mean(a) − mean(b) for independent samples, with Welch's interval.
@@ -121,12 +181,7 @@ pub fn difference_at(a: &[f64], b: &[f64], level: f64) -> Estimate {
     let d = super::mean(a) - super::mean(b);
     let n = a.len().min(b.len());
     if n < 2 {
-        return Estimate {
-            value: d,
-            lo: f64::NEG_INFINITY,
-            hi: f64::INFINITY,
-            n,
-        };
+        return Estimate::unbounded(d, n, level, Interval::Welch);
     }
     let (va, vb) = (super::variance(a) / na, super::variance(b) / nb);
     let se2 = va + vb;
@@ -137,12 +192,7 @@ pub fn difference_at(a: &[f64], b: &[f64], level: f64) -> Estimate {
         f64::INFINITY
     };
     let h = t_quantile(0.5 + 0.5 * level, dof) * se2.sqrt();
-    Estimate {
-        value: d,
-        lo: d - h,
-        hi: d + h,
-        n,
-    }
+    Estimate::new(d, [d - h, d + h], n, level, Interval::Welch)
 }
 
 /// A normal interval from a mean and its standard error, for samples so
@@ -154,12 +204,7 @@ pub fn normal(value: f64, se: f64, n: usize) -> Estimate {
 /// [`normal`] at another two-sided confidence level.
 pub fn normal_at(value: f64, se: f64, n: usize, level: f64) -> Estimate {
     let h = z_quantile(0.5 + 0.5 * level) * se;
-    Estimate {
-        value,
-        lo: value - h,
-        hi: value + h,
-        n,
-    }
+    Estimate::new(value, [value - h, value + h], n, level, Interval::Normal)
 }
 
 /// The proportion k/n with its exact (Clopper–Pearson) interval.
@@ -173,12 +218,7 @@ pub fn proportion_at(k: u64, n: u64, level: f64) -> Estimate {
     let alpha = 1.0 - level;
     let (kf, nf) = (k as f64, n as f64);
     if n == 0 {
-        return Estimate {
-            value: f64::NAN,
-            lo: 0.0,
-            hi: 1.0,
-            n: 0,
-        };
+        return Estimate::new(f64::NAN, [0.0, 1.0], 0, level, Interval::ClopperPearson);
     }
     let lo = if k == 0 {
         0.0
@@ -190,12 +230,13 @@ pub fn proportion_at(k: u64, n: u64, level: f64) -> Estimate {
     } else {
         beta_quantile(kf + 1.0, nf - kf, 1.0 - alpha / 2.0)
     };
-    Estimate {
-        value: kf / nf,
-        lo,
-        hi,
-        n: n as usize,
-    }
+    Estimate::new(
+        kf / nf,
+        [lo, hi],
+        n as usize,
+        level,
+        Interval::ClopperPearson,
+    )
 }
 
 /// The q-quantile of Beta(a, b), by bisection on its CDF: statrs's own
@@ -230,6 +271,14 @@ pub enum Scale {
 }
 
 impl Scale {
+    /// The kind of a jackknife interval on this scale.
+    pub fn interval(self) -> Interval {
+        match self {
+            Scale::Linear => Interval::Jackknife,
+            Scale::Log => Interval::JackknifeLog,
+        }
+    }
+
     fn to(self, v: f64) -> f64 {
         match self {
             Scale::Linear => v,
@@ -287,12 +336,7 @@ pub fn jackknife_at(
     };
     let value = eval(&picks);
     let n = sizes.iter().copied().min().unwrap_or(0);
-    let unbounded = Estimate {
-        value,
-        lo: f64::NEG_INFINITY,
-        hi: f64::INFINITY,
-        n,
-    };
+    let unbounded = Estimate::unbounded(value, n, level, scale.interval());
     let centre = scale.to(value);
     if n < 2 || !centre.is_finite() {
         return unbounded;
@@ -315,7 +359,7 @@ pub fn jackknife_at(
     }
     let se2: f64 = components.iter().map(|c| c.0).sum();
     if se2 <= 0.0 {
-        return Estimate::exact(value, n);
+        return Estimate::new(value, [value, value], n, level, scale.interval());
     }
     let dof = se2 * se2
         / components
@@ -323,12 +367,13 @@ pub fn jackknife_at(
             .map(|&(v, m)| v * v / (m - 1.0))
             .sum::<f64>();
     let h = t_quantile(0.5 + 0.5 * level, dof) * se2.sqrt();
-    Estimate {
+    Estimate::new(
         value,
-        lo: scale.from(centre - h),
-        hi: scale.from(centre + h),
+        [scale.from(centre - h), scale.from(centre + h)],
         n,
-    }
+        level,
+        scale.interval(),
+    )
 }
 
 /// mean(a) / mean(b) of independent samples (arithmetic means), with its
