@@ -21,7 +21,8 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use metro::curve::{
-    ErrorPoint, Runs, checkpoints, off_regime, paired_efficiency_ratio, since, vs_steps, vs_time,
+    CurvePoint, ErrorPoint, Runs, checkpoints, off_regime, paired_efficiency_ratio, since,
+    vs_steps, vs_time,
 };
 use metro::engine::{Chain, run_parallel};
 use metro::error::{Error, Result};
@@ -34,9 +35,9 @@ use metro::plot::{Corner, Line, LineChart};
 use metro::quadrature::integrate_with_hints;
 use metro::report::{Report, num};
 use metro::rng::Generator;
-use metro::stats::interval::{self, Estimate};
+use metro::stats::interval::Estimate;
 use metro::targets::f1;
-use metro::verdict::Claim;
+use metro::verdict::{Claim, Parts};
 
 metro::params! {
     /// Parameters of `integration`.
@@ -252,7 +253,7 @@ impl Experiment for Integration {
     const SUMMARY: &'static str = "∫f·g by standard Monte Carlo vs the Metropolis estimator (1/N Σ g)·I(f), with I(f) known or estimated: RMSE vs run time and efficiency 1/(MSE·t) for concentrated f / smooth g and the opposite";
     type Params = Params;
     type Measurements = Measurements;
-    type Analysis = ();
+    type Analysis = Analysis;
 
     fn work(p: &Params) -> Option<f64> {
         // Two set-ups, three estimators each.
@@ -286,172 +287,273 @@ impl Experiment for Integration {
         Ok(Measurements { pairs: vec![a, b] })
     }
 
-    fn analyse(_run: &RunOf<Self>) {}
-
-    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
-        let m = &run.measurements;
-        let (a, b) = (&m.pairs[0], &m.pairs[1]);
-        // The three estimators of a pair share their runs (one seed each):
-        // resampled together.
-        let ratio = |pr: &Pair, win: usize, lose: usize| {
-            let (a, b) = (pr.errors(win), pr.errors(lose));
-            paired_efficiency_ratio(&a, &b)
-                .above(1.0)
-                .unless(off_regime((ESTIMATORS[win], &a), (ESTIMATORS[lose], &b)))
-        };
-        let evidence = |pr: &Pair, win: usize, lose: usize| {
-            format!(
-                "efficiency 1/(MSE·t) of {} over that of {}, each fitted over the last decade of its curve",
-                ESTIMATORS[win], ESTIMATORS[lose]
-            ) + &format!(" ({} runs)", pr.runs.len())
-        };
-        let mut claims = vec![
-            Claim::new(
-                "With f concentrated and g smooth, the Metropolis estimator with known I(f) beats standard MC at equal time (slide 33)",
-                ratio(a, KNOWN, MC),
-                evidence(a, KNOWN, MC),
-            )
-            .timed(),
-            Claim::new(
-                "With f smooth and g concentrated the opposite holds: standard MC beats the Metropolis estimator at equal time, even with I(f) known",
-                ratio(b, MC, KNOWN),
-                evidence(b, MC, KNOWN),
-            )
-            .timed(),
-            Claim::new(
-                "The Metropolis estimator needs I(f): estimated by standard MC, it inherits MC's error and loses to plain MC on the concentrated f at equal time",
-                ratio(a, MC, EST),
-                evidence(a, MC, EST),
-            )
-            .timed(),
-        ];
-        let from = run.params.samples / 100;
-        let slopes = |level: f64| -> Vec<(String, Estimate)> {
-            m.pairs
-                .iter()
-                .flat_map(|pr| {
-                    ESTIMATORS.iter().enumerate().map(move |(k, est)| {
-                        (
-                            format!("{} / {est}", pr.name),
-                            pr.errors(k).steps_slope(from, level),
-                        )
-                    })
-                })
-                .collect()
-        };
-        let shown: Vec<String> = slopes(interval::LEVEL)
-            .iter()
-            .map(|(name, s)| format!("{name}: {}", s.show()))
-            .collect();
-        claims.push(Claim::every(
-            "Every estimator converges as N^(−1/2): fitted slopes of ln RMSE vs ln N over the last two decades are within −0.5 ± 0.1",
-            |level| slopes(level).into_iter().map(|(_, s)| s.within(-0.6, -0.4)).collect(),
-            format!("{} (jackknife over runs)", shown.join("; ")),
-        ));
-        claims
+    fn analyse(run: &RunOf<Self>) -> Analysis {
+        analyse(run)
     }
 
-    fn draw(
-        run: &RunOf<Self>,
-        _analysis: &(),
-        _claims: &[Claim],
-        report: &mut Report,
-    ) -> Result<()> {
-        let (p, m) = (&run.params, &run.measurements);
-        let dir = report.dir().to_path_buf();
-        report.text(&format!(
-            "Domain [0, 1]. Pair 1: f(x) = exp(−(x − {fc})²/(2σ²)), g(x) = 1 + x. Pair 2: f = f1 = (x − 0.5)², \
-             g(x) = exp(−(x − {gc})²/(2σ²)); σ = {s}. Standard MC draws x uniformly. The chain mixes mutate1 \
-             (probability {pu}) with the exponential mutation of slide 44 (r from {rmin} to {rmax}), starts from \
-             a resampled x0 ({n0} candidates, slide 37) and records expected values. \"I(f) by standard MC\" \
-             multiplies the chain's mean of g by (1/N) Σ f(y_j)/p(y_j) over N more uniform samples; its run \
-             time includes them. The truth and I(f) come from adaptive quadrature. RMSE over {runs} \
-             independent runs with its 95% band; run time is the median over runs. Within each run the \
-             three parts (standard MC, I(f)'s estimate, the chain) run in an order rotated from run to run, \
-             so that none is always timed first; each part's numbers do not depend on the order. Efficiency is \
-             1/(MSE·t), fitted over the last decade of each curve, with a jackknife-t interval over runs (the three estimators of a run left out together).",
-            fc = p.f_center,
-            gc = p.g_center,
-            s = p.sigma,
-            pu = p.p_uniform,
-            rmin = p.exp_rmin,
-            rmax = p.exp_rmax,
-            n0 = p.start_candidates,
-            runs = p.runs
-        ));
-        let from = p.samples / 100;
-        for (k, pr) in m.pairs.iter().enumerate() {
-            let mut vs_t = LineChart::new(
-                format!(
-                    "{}: relative RMSE vs run time ({} runs, 95% band)",
-                    pr.name, p.runs
-                ),
-                "run time of one run (s, median over runs)",
-                "relative RMSE  RMSE / ∫f·g",
-            )
-            .log_log()
-            .legend_at(Corner::LowerLeft);
-            let mut vs_n = LineChart::new(
-                format!(
-                    "{}: relative RMSE vs samples ({} runs, 95% band)",
-                    pr.name, p.runs
-                ),
-                "samples N (chain steps)",
-                "relative RMSE  RMSE / ∫f·g",
-            )
-            .log_log()
-            .legend_at(Corner::LowerLeft);
-            let mut rows = Vec::new();
-            for (e, est) in ESTIMATORS.iter().enumerate() {
-                let runs = pr.errors(e);
-                let rms = runs.rms();
-                vs_t = vs_t.line(Line::mean_vs_time(*est, &rms));
-                vs_n = vs_n.line(Line::mean_vs_steps(*est, &rms));
-                report.series(&format!("error_vs_time:{}:{est}", pr.name), &vs_time(&rms));
-                report.series(
-                    &format!("error_vs_samples:{}:{est}", pr.name),
-                    &vs_steps(&rms),
-                );
-                let last = rms.last().expect("checkpoints");
-                let eff = runs.efficiency();
-                let slope = runs.steps_slope(from, interval::LEVEL);
-                rows.push(vec![
-                    est.to_string(),
-                    last.error.show(),
-                    num(last.seconds.0),
-                    eff.show(),
-                    runs.time_slope().show(),
-                    slope.show(),
-                ]);
-            }
-            let ft = vs_t.save(&dir, &format!("rmse_vs_time_{k}"))?;
-            let fnn = vs_n.save(&dir, &format!("rmse_vs_samples_{k}"))?;
-            report.heading(&pr.name);
-            report.figures_side_by_side(&[
-                (ft, "relative RMSE vs run time".into()),
-                (fnn, "relative RMSE vs samples".into()),
-            ]);
-            report.table(
-                &[
-                    "estimator",
-                    &format!("relative RMSE at N = {} [95%]", p.samples),
-                    "run time (s)",
-                    "efficiency 1/(rel. MSE·s), last decade [95%]",
-                    "slope of ln MSE vs ln t (−1 where efficiency is constant)",
-                    &format!("slope of ln RMSE vs ln N from N = {from}"),
-                ],
-                &rows,
-            );
-            let acc = metro::stats::mean(&pr.runs.iter().map(|r| r.acceptance).collect::<Vec<_>>());
-            report.text(&format!(
-                "∫f·g = {}, I(f) = {}, chain acceptance {} (mean over runs).",
-                num(pr.truth),
-                num(pr.i_f),
-                num(acc)
-            ));
+    fn judge(run: &RunOf<Self>, a: &Analysis) -> Vec<Claim> {
+        judge(run, a)
+    }
+
+    fn draw(run: &RunOf<Self>, a: &Analysis, _claims: &[Claim], report: &mut Report) -> Result<()> {
+        intro(&run.params, report);
+        for (k, pa) in a.pairs.iter().enumerate() {
+            pair(&run.params, k, pa, report)?;
         }
         Ok(())
     }
+}
+
+/// One estimator on one pair.
+#[derive(Debug, Clone, Serialize)]
+pub struct EstimatorAnalysis {
+    pub estimator: String,
+    /// Relative RMSE over runs (95% band) and median run time at every checkpoint.
+    pub rms: Vec<CurvePoint>,
+    /// 1/(relative MSE·s) over the last decade.
+    pub efficiency: Estimate,
+    /// Slope of ln MSE against ln t over the last decade.
+    pub time_slope: Estimate,
+    /// Slope of ln RMSE against ln N from N = samples/100, at 95%.
+    pub steps_slope: Estimate,
+}
+
+/// One pair (f, g).
+#[derive(Debug, Clone, Serialize)]
+pub struct PairAnalysis {
+    pub name: String,
+    pub truth: f64,
+    pub i_f: f64,
+    /// The chain's acceptance, mean over runs.
+    pub acceptance: f64,
+    pub estimators: Vec<EstimatorAnalysis>,
+}
+
+/// An efficiency ratio of two estimators sharing their runs, and why it is
+/// outside its regime, if it is.
+#[derive(Debug, Clone, Serialize)]
+pub struct EfficiencyRatio {
+    pub ratio: Estimate,
+    pub off_regime: Option<String>,
+    pub runs: usize,
+}
+
+/// Every statistic `integration` states.
+#[derive(Debug, Clone, Serialize)]
+pub struct Analysis {
+    /// "f concentrated, g smooth", then "f smooth, g concentrated".
+    pub pairs: Vec<PairAnalysis>,
+    pub efficiency_known_over_mc_concentrated_f: EfficiencyRatio,
+    pub efficiency_mc_over_known_concentrated_g: EfficiencyRatio,
+    pub efficiency_mc_over_estimated_concentrated_f: EfficiencyRatio,
+    /// Slopes of ln RMSE vs ln N of every pair's estimators, pair by pair.
+    pub steps_slopes: Parts,
+}
+
+fn analyse(run: &RunOf<Integration>) -> Analysis {
+    let m = &run.measurements;
+    let from = run.params.samples / 100;
+    let errors: Vec<Vec<Runs>> = m
+        .pairs
+        .iter()
+        .map(|pr| (0..ESTIMATORS.len()).map(|k| pr.errors(k)).collect())
+        .collect();
+    let steps_slopes = Parts::of(|level| {
+        errors
+            .iter()
+            .flatten()
+            .map(|r| r.steps_slope(from, level))
+            .collect()
+    });
+    let pairs = m
+        .pairs
+        .iter()
+        .zip(&errors)
+        .enumerate()
+        .map(|(i, (pr, errs))| PairAnalysis {
+            name: pr.name.clone(),
+            truth: pr.truth,
+            i_f: pr.i_f,
+            acceptance: metro::stats::mean(
+                &pr.runs.iter().map(|r| r.acceptance).collect::<Vec<_>>(),
+            ),
+            estimators: errs
+                .iter()
+                .enumerate()
+                .map(|(e, runs)| EstimatorAnalysis {
+                    estimator: ESTIMATORS[e].to_string(),
+                    rms: runs.rms(),
+                    efficiency: runs.efficiency(),
+                    time_slope: runs.time_slope(),
+                    steps_slope: steps_slopes.at_95[i * ESTIMATORS.len() + e],
+                })
+                .collect(),
+        })
+        .collect();
+    // The three estimators of a pair share their runs (one seed each):
+    // resampled together.
+    let ratio = |pair: usize, win: usize, lose: usize| {
+        let (a, b) = (&errors[pair][win], &errors[pair][lose]);
+        EfficiencyRatio {
+            ratio: paired_efficiency_ratio(a, b),
+            off_regime: off_regime((ESTIMATORS[win], a), (ESTIMATORS[lose], b)),
+            runs: m.pairs[pair].runs.len(),
+        }
+    };
+    Analysis {
+        efficiency_known_over_mc_concentrated_f: ratio(0, KNOWN, MC),
+        efficiency_mc_over_known_concentrated_g: ratio(1, MC, KNOWN),
+        efficiency_mc_over_estimated_concentrated_f: ratio(0, MC, EST),
+        pairs,
+        steps_slopes,
+    }
+}
+
+fn judge(_run: &RunOf<Integration>, a: &Analysis) -> Vec<Claim> {
+    let claim = |text: &str, r: &EfficiencyRatio, win: usize, lose: usize| {
+        Claim::new(
+            text,
+            r.ratio.above(1.0).unless(r.off_regime.clone()),
+            format!(
+                "efficiency 1/(MSE·t) of {} over that of {}, each fitted over the last decade of its curve",
+                ESTIMATORS[win], ESTIMATORS[lose]
+            ) + &format!(" ({} runs)", r.runs),
+        )
+        .timed()
+    };
+    let shown: Vec<String> = a
+        .pairs
+        .iter()
+        .flat_map(|pa| {
+            pa.estimators
+                .iter()
+                .map(move |e| format!("{} / {}: {}", pa.name, e.estimator, e.steps_slope.show()))
+        })
+        .collect();
+    vec![
+        claim(
+            "With f concentrated and g smooth, the Metropolis estimator with known I(f) beats standard MC at equal time (slide 33)",
+            &a.efficiency_known_over_mc_concentrated_f,
+            KNOWN,
+            MC,
+        )
+        .id("slide33-concentrated-f-metropolis-beats-mc"),
+        claim(
+            "With f smooth and g concentrated the opposite holds: standard MC beats the Metropolis estimator at equal time, even with I(f) known",
+            &a.efficiency_mc_over_known_concentrated_g,
+            MC,
+            KNOWN,
+        )
+        .id("concentrated-g-mc-beats-metropolis"),
+        claim(
+            "The Metropolis estimator needs I(f): estimated by standard MC, it inherits MC's error and loses to plain MC on the concentrated f at equal time",
+            &a.efficiency_mc_over_estimated_concentrated_f,
+            MC,
+            EST,
+        )
+        .id("estimated-if-loses-to-mc"),
+        Claim::every_of(
+            "Every estimator converges as N^(−1/2): fitted slopes of ln RMSE vs ln N over the last two decades are within −0.5 ± 0.1",
+            &a.steps_slopes,
+            |_, s| s.within(-0.6, -0.4),
+            format!("{} (jackknife over runs)", shown.join("; ")),
+        )
+        .id("every-estimator-converges-as-root-n"),
+    ]
+}
+
+fn intro(p: &Params, report: &mut Report) {
+    report.text(&format!(
+        "Domain [0, 1]. Pair 1: f(x) = exp(−(x − {fc})²/(2σ²)), g(x) = 1 + x. Pair 2: f = f1 = (x − 0.5)², \
+         g(x) = exp(−(x − {gc})²/(2σ²)); σ = {s}. Standard MC draws x uniformly. The chain mixes mutate1 \
+         (probability {pu}) with the exponential mutation of slide 44 (r from {rmin} to {rmax}), starts from \
+         a resampled x0 ({n0} candidates, slide 37) and records expected values. \"I(f) by standard MC\" \
+         multiplies the chain's mean of g by (1/N) Σ f(y_j)/p(y_j) over N more uniform samples; its run \
+         time includes them. The truth and I(f) come from adaptive quadrature. RMSE over {runs} \
+         independent runs with its 95% band; run time is the median over runs. Within each run the \
+         three parts (standard MC, I(f)'s estimate, the chain) run in an order rotated from run to run, \
+         so that none is always timed first; each part's numbers do not depend on the order. Efficiency is \
+         1/(MSE·t), fitted over the last decade of each curve, with a jackknife-t interval over runs (the three estimators of a run left out together).",
+        fc = p.f_center,
+        gc = p.g_center,
+        s = p.sigma,
+        pu = p.p_uniform,
+        rmin = p.exp_rmin,
+        rmax = p.exp_rmax,
+        n0 = p.start_candidates,
+        runs = p.runs
+    ));
+}
+
+/// One pair's curves against run time and samples, and its table.
+fn pair(p: &Params, k: usize, pa: &PairAnalysis, report: &mut Report) -> Result<()> {
+    let dir = report.dir().to_path_buf();
+    let from = p.samples / 100;
+    let mut vs_t = LineChart::new(
+        format!(
+            "{}: relative RMSE vs run time ({} runs, 95% band)",
+            pa.name, p.runs
+        ),
+        "run time of one run (s, median over runs)",
+        "relative RMSE  RMSE / ∫f·g",
+    )
+    .log_log()
+    .legend_at(Corner::LowerLeft);
+    let mut vs_n = LineChart::new(
+        format!(
+            "{}: relative RMSE vs samples ({} runs, 95% band)",
+            pa.name, p.runs
+        ),
+        "samples N (chain steps)",
+        "relative RMSE  RMSE / ∫f·g",
+    )
+    .log_log()
+    .legend_at(Corner::LowerLeft);
+    let mut rows = Vec::new();
+    for e in &pa.estimators {
+        let (est, rms) = (e.estimator.as_str(), &e.rms);
+        vs_t = vs_t.line(Line::mean_vs_time(est, rms));
+        vs_n = vs_n.line(Line::mean_vs_steps(est, rms));
+        report.series(&format!("error_vs_time:{}:{est}", pa.name), &vs_time(rms));
+        report.series(
+            &format!("error_vs_samples:{}:{est}", pa.name),
+            &vs_steps(rms),
+        );
+        let last = rms.last().expect("checkpoints");
+        rows.push(vec![
+            est.to_string(),
+            last.error.show(),
+            num(last.seconds.0),
+            e.efficiency.show(),
+            e.time_slope.show(),
+            e.steps_slope.show(),
+        ]);
+    }
+    let ft = vs_t.save(&dir, &format!("rmse_vs_time_{k}"))?;
+    let fnn = vs_n.save(&dir, &format!("rmse_vs_samples_{k}"))?;
+    report.heading(&pa.name);
+    report.figures_side_by_side(&[
+        (ft, "relative RMSE vs run time".into()),
+        (fnn, "relative RMSE vs samples".into()),
+    ]);
+    report.table(
+        &[
+            "estimator",
+            &format!("relative RMSE at N = {} [95%]", p.samples),
+            "run time (s)",
+            "efficiency 1/(rel. MSE·s), last decade [95%]",
+            "slope of ln MSE vs ln t (−1 where efficiency is constant)",
+            &format!("slope of ln RMSE vs ln N from N = {from}"),
+        ],
+        &rows,
+    );
+    report.text(&format!(
+        "∫f·g = {}, I(f) = {}, chain acceptance {} (mean over runs).",
+        num(pa.truth),
+        num(pa.i_f),
+        num(pa.acceptance)
+    ));
+    Ok(())
 }
 
 #[cfg(test)]
