@@ -16,7 +16,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use metro::curve::{checkpoints, vs_time};
+use metro::curve::{CurvePoint, checkpoints, vs_time};
 use metro::engine::{Chain, Mutation, Recorder};
 use metro::error::Result;
 use metro::experiment::{Ctx, Experiment, RunOf};
@@ -28,10 +28,10 @@ use metro::oned::{
 use metro::params::{in_range, left_open, list, open, probability};
 use metro::plot::{Corner, HistPanel, Line, LineChart, save_histograms};
 use metro::report::{Report, num, pm};
-use metro::stats::interval::{self, Scale, mean_at};
+use metro::stats::interval::{self, Estimate, Scale, mean_at};
 use metro::stats::{Histogram, l1_error, mean};
 use metro::targets::{F1Gap, f1, f1_gap, f1_gap_integral, f1_mass};
-use metro::verdict::{Claim, Test};
+use metro::verdict::{Claim, Parts, Test};
 
 use crate::mutate_mix::{MIXING_HEADERS, mixing_row, mixing_text};
 
@@ -213,7 +213,7 @@ impl Experiment for Ergodicity {
     const SUMMARY: &'static str = "mutate2 alone: ergodic but slow on f1, not ergodic on a target with a zero gap; periodic uniform x' (slide 30) fixes it — side masses, crossings, rank R̂ and bulk/tail ESS of chains started apart, L1 error vs time for the mutate1 probability";
     type Params = Params;
     type Measurements = Measurements;
-    type Analysis = ();
+    type Analysis = Analysis;
 
     fn work(p: &Params) -> Option<f64> {
         let cases = 1.0 + p.sweep.len() as f64;
@@ -330,283 +330,22 @@ impl Experiment for Ergodicity {
         Ok(Measurements { panels, cases })
     }
 
-    fn analyse(_run: &RunOf<Self>) {}
-
-    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
-        let (p, m) = (&run.params, &run.measurements);
-        let a = &m.cases[0];
-        let runs = &a.outcome.runs;
-        let (i_panel, i_goal) = (
-            runs.index_of(p.panel_mutations).expect("checkpoint"),
-            runs.index_of(p.goal_mutations).expect("checkpoint"),
-        );
-        let i_last = runs.steps().len() - 1;
-        let n_last = runs.steps()[i_last];
-        let mut claims = Vec::new();
-
-        let panel = interval::mean(&a.masses(i_panel));
-        claims.push(Claim::new(
-            format!(
-                "mutate2 alone on f1 is inefficient (slides 28–29): after {} mutations the start side still holds more than its true 0.5",
-                p.panel_mutations
-            ),
-            panel.above(0.5),
-            format!(
-                "start-side mass over runs; {} crossings per run on average, {} of {} runs never crossed",
-                num(a.crossings(i_panel)),
-                a.sides.len() - a.crossed(i_panel),
-                a.sides.len()
-            ),
-        ));
-        // How much of the start-up excess is left at the end: a ratio of two
-        // means of the same runs, so one group: each left-out run leaves both.
-        let (early, late) = (a.masses(i_panel), a.masses(i_last));
-        let left = interval::jackknife(&[early.len()], Scale::Log, |ix| {
-            let m = |v: &[f64]| interval::mean_of(v, ix[0]);
-            (m(&late) - 0.5).abs() / (m(&early) - 0.5).abs()
-        });
-        claims.push(Claim::all(
-            "…but ergodic, so \"still unbiased in the limit\" (slide 29): the start-side excess over 0.5 shrinks below half of what it was at the panel's length, and every run crosses",
-            vec![left.below(0.5), Test::fact(a.crossed(i_last) == a.sides.len(), a.sides.len())],
-            format!(
-                "|mass − 0.5| at {n_last} over that at {}: {}; start-side mass {} at {n_last}; {} crossings per run; {} of {} runs crossed",
-                p.panel_mutations,
-                left.show(),
-                interval::mean(&late).show(),
-                num(a.crossings(i_last)),
-                a.crossed(i_last),
-                a.sides.len()
-            ),
-        ));
-
-        let gap_cases: Vec<&Case> = m.cases.iter().skip(1).collect();
-        let fixed: Vec<&&Case> = gap_cases.iter().filter(|c| c.p_uniform > 0.0).collect();
-        if !fixed.is_empty() {
-            let t = p.mass_tolerance;
-            claims.push(Claim::every(
-                format!(
-                    "Slide 30's fix works for every swept P(mutate1) > 0: by {n_last} mutations the start-side mass is within {t} of 0.5"
-                ),
-                |level| {
-                    fixed
-                        .iter()
-                        .map(|c| mean_at(&c.masses(i_last), level).equals(0.5, t))
-                        .collect()
-                },
-                format!(
-                    "start-side mass per P(mutate1): {} ({} intervals)",
-                    fixed
-                        .iter()
-                        .map(|c| format!("{}: {}", c.p_uniform, interval::mean(&c.masses(i_last)).show()))
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                    fixed.len()
-                ),
-            ));
-        }
-        let big: Vec<&&Case> = fixed
-            .iter()
-            .copied()
-            .filter(|c| c.p_uniform >= 0.01)
-            .collect();
-        if !big.is_empty() {
-            let l1 = |c: &Case, level: f64| mean_at(&c.outcome.runs.errors_at(i_goal), level);
-            claims.push(Claim::every(
-                format!(
-                    "With P(mutate1) ≥ 0.01 the L1 error falls below {} by {} mutations",
-                    p.l1_goal, p.goal_mutations
-                ),
-                |level| big.iter().map(|c| l1(c, level).below(p.l1_goal)).collect(),
-                format!(
-                    "mean L1 per P(mutate1): {} ({} intervals)",
-                    big.iter()
-                        .map(|c| format!("{}: {}", c.p_uniform, l1(c, interval::LEVEL).show()))
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                    big.len()
-                ),
-            ));
-        }
-        claims
+    fn analyse(run: &RunOf<Self>) -> Analysis {
+        analyse(run)
     }
 
-    fn draw(
-        run: &RunOf<Self>,
-        _analysis: &(),
-        _claims: &[Claim],
-        report: &mut Report,
-    ) -> Result<()> {
-        let (p, m) = (&run.params, &run.measurements);
-        let dir = report.dir().to_path_buf();
-        let h = p.gap_half_width;
-        let i_gap = f1_gap_integral(0.0, 1.0, h);
-        let fine: Vec<f64> = (0..=400).map(|i| i as f64 / 400.0).collect();
-        let panels: Vec<HistPanel> = m
-            .panels
-            .iter()
-            .map(|pn| {
-                let title = match (pn.target, pn.p_uniform > 0.0) {
-                    (Target::F1, _) => "f1, mutate2 only".to_string(),
-                    (Target::Gap, false) => "gap target, mutate2 only".to_string(),
-                    (Target::Gap, true) => {
-                        format!("gap target, {}% mutate1", num(100.0 * pn.p_uniform))
-                    }
-                };
-                HistPanel {
-                    title: format!("{title}: {} crossings, L1 = {:.2}", pn.crossings, pn.l1),
-                    edges: edges(p.panel_bins),
-                    density: pn.density.clone(),
-                    reference: fine
-                        .iter()
-                        .map(|&x| {
-                            let y = match pn.target {
-                                Target::F1 => 12.0 * f1(x),
-                                Target::Gap => f1_gap(x, h) / i_gap,
-                            };
-                            (x, y)
-                        })
-                        .collect(),
-                    reference_name: "exact pdf".into(),
-                }
-            })
-            .collect();
-        let fig_hist = save_histograms(
-            &dir,
-            "histograms",
-            &format!(
-                "{} mutations from x0 = {} (one run each, expected-values recording)",
-                p.panel_mutations, p.x0
-            ),
-            &panels,
-            3,
-        )?;
+    fn judge(run: &RunOf<Self>, a: &Analysis) -> Vec<Claim> {
+        judge(&run.params, a)
+    }
 
-        let steps = m.cases[0].outcome.runs.steps();
-        let mut mass_fig = LineChart::new(
-            format!(
-                "Distance of the start-side mass from its true 0.5 (mean of {} runs, 95% band)",
-                p.runs
-            ),
-            "mutations",
-            "mean over runs of |start-side mass − 0.5|",
-        )
-        .log_log()
-        .legend_at(Corner::LowerLeft);
-        let mut cross_fig = LineChart::new(
-            format!(
-                "Crossings of x = 0.5 vs chain length (mean of {} runs)",
-                p.runs
-            ),
-            "mutations",
-            "crossings per run",
-        )
-        .log_log()
-        .legend_at(Corner::UpperLeft);
-        let mut l1_fig = LineChart::new(
-            format!(
-                "L1 error vs run time per P(mutate1) on the gap target (mean of {} runs, 95% band)",
-                p.runs
-            ),
-            "run time of one chain (s)",
-            format!("L1 error, {} bins", p.error_bins),
-        )
-        .log_log()
-        .legend_at(Corner::LowerLeft);
-        for (k, c) in m.cases.iter().enumerate() {
-            let distance: Vec<(f64, f64, f64, f64)> = steps
-                .iter()
-                .enumerate()
-                .map(|(i, &n)| {
-                    let d: Vec<f64> = c.masses(i).iter().map(|m| (m - 0.5).abs()).collect();
-                    let e = interval::mean(&d);
-                    (n as f64, e.value, e.lo.max(e.value / 20.0), e.hi)
-                })
-                .collect();
-            let crossings: Vec<(f64, f64)> = steps
-                .iter()
-                .enumerate()
-                .map(|(i, &n)| (n as f64, c.crossings(i)))
-                .collect();
-            let never = crossings.iter().all(|&(_, v)| v == 0.0);
-            let name = c.name();
-            let mean_curve = c.outcome.runs.mean();
-            let mut line = Line::new(name.clone(), distance.iter().map(|d| (d.0, d.1)).collect())
-                .with_band(distance.iter().map(|d| (d.0, d.2, d.3)).collect());
-            let mut l1_line = Line::mean_vs_time(
-                if k == 0 {
-                    "f1 (no gap), mutate2 only".to_string()
-                } else {
-                    name.replace("gap, ", "")
-                },
-                &mean_curve,
-            );
-            let mut cline = Line::new(
-                if never {
-                    format!("{name} (0 crossings: not drawn)")
-                } else {
-                    name.clone()
-                },
-                crossings.clone(),
-            );
-            if k == 0 {
-                line = line.dashed();
-                cline = cline.dashed();
-                l1_line = l1_line.dashed();
-            }
-            mass_fig = mass_fig.line(line);
-            cross_fig = cross_fig.line(cline);
-            l1_fig = l1_fig.line(l1_line);
-            report.series(&format!("error_vs_time:{name}"), &vs_time(&mean_curve));
-            report.series(
-                &format!("start_side_distance:{name}"),
-                &distance.iter().map(|d| (d.0, d.1)).collect::<Vec<_>>(),
-            );
-            report.series(&format!("crossings:{name}"), &crossings);
-        }
-        let fig_mass = mass_fig.save(&dir, "start_side_mass")?;
-        let fig_cross = cross_fig.save(&dir, "crossings")?;
-        let fig_l1 = l1_fig.save(&dir, "gap_l1_vs_time")?;
-
-        report.text(&format!(
-            "f1(x) = (x − 0.5)² on [0, 1]; the gap target is f1 set to 0 where |x − 0.5| < {h}. \
-             mutate2: x' = x + {w}(ξ − 0.5), reach ±{r}, less than the gap's width {gw}; mutate1: x' = ξ. \
-             Every chain starts at x0 = {x0} and records expected values (slide 15). On both targets the \
-             true mass left of 0.5 is 0.5. A crossing is a step whose new state is on the other side of \
-             0.5. The L1 error is Σ_k |p̂_k − p_k| over {b} bins against the exact bin probabilities; \
-             run time is the median over runs, the cases timed in interleaved rounds (round k runs run k \
-             of each case, in an order rotated from round to round). Intervals are 95% (Student's t over \
-             runs; Bonferroni where a claim rests on several).",
-            w = p.walk_width,
-            r = p.walk_width / 2.0,
-            gw = 2.0 * h,
-            x0 = p.x0,
-            b = p.error_bins
-        ));
-        // A fact of the mutation, not a verdict: a step of at most ±r never
-        // crosses a gap wider than 2r, so no run can say otherwise.
-        if let Some(c0) = m.cases.iter().skip(1).find(|c| c.p_uniform == 0.0) {
-            let kept = c0
-                .sides
-                .iter()
-                .filter(|r| r.iter().all(|&(m, n)| m == 1.0 && n == 0))
-                .count();
-            let last = c0.outcome.runs.steps().len() - 1;
-            report.text(&format!(
-                "On the gap target mutate2 alone cannot be ergodic, by construction: its reach ±{r} is less \
-                 than the gap's width {gw}, so a chain never leaves the side it starts on. The runs show it \
-                 ({} of {} runs keep mass 1.0 on the start side at every one of {} checkpoints, {} crossings per \
-                 run), which is why it is stated here and not judged below.",
-                kept,
-                c0.sides.len(),
-                c0.sides.first().map_or(0, Vec::len),
-                num(c0.crossings(last)),
-                r = p.walk_width / 2.0,
-                gw = 2.0 * h,
-            ));
-        }
+    fn draw(run: &RunOf<Self>, a: &Analysis, _claims: &[Claim], report: &mut Report) -> Result<()> {
+        let fig_hist = histograms(run, report)?;
+        let figs = curves(run, a, report)?;
+        intro(&run.params, a, report);
         report.heading("Slides 28–30: one chain each");
         report.figure(&fig_hist, "histograms of the three cases");
         report.heading("Mass on the start side and crossings");
+        let [fig_mass, fig_cross, fig_l1] = figs;
         report.figures_side_by_side(&[
             (
                 fig_mass,
@@ -616,97 +355,494 @@ impl Experiment for Ergodicity {
         ]);
         report.heading("Slide 30's fix: L1 error against run time");
         report.figure(&fig_l1, "L1 vs run time for each P(mutate1)");
-
-        let runs0 = &m.cases[0].outcome.runs;
-        let i_panel = runs0.index_of(p.panel_mutations).expect("checkpoint");
-        let i_goal = runs0.index_of(p.goal_mutations).expect("checkpoint");
-        let i_last = steps.len() - 1;
-        let n_last = steps[i_last];
-        let show_goal = i_goal != i_last;
-        let rows: Vec<Vec<String>> = m
-            .cases
-            .iter()
-            .map(|c| {
-                let (m1, m2) = (
-                    interval::mean(&c.masses(i_panel)),
-                    interval::mean(&c.masses(i_last)),
-                );
-                let l1 = |i: usize| {
-                    let e = interval::mean(&c.outcome.runs.errors_at(i));
-                    pm(e.value, e.half_width())
-                };
-                let last = c.outcome.runs.mean();
-                let lp = last.last().expect("checkpoints");
-                let mut row = vec![
-                    c.name(),
-                    pm(m1.value, m1.half_width()),
-                    pm(m2.value, m2.half_width()),
-                    format!(
-                        "{} / {}",
-                        num(c.crossings(i_panel)),
-                        num(c.crossings(i_last))
-                    ),
-                    format!("{} of {}", c.crossed(i_panel), c.sides.len()),
-                ];
-                if show_goal {
-                    row.push(l1(i_goal));
-                }
-                row.extend([
-                    l1(i_last),
-                    num(c.outcome.total_acceptance().rate()),
-                    num(lp.steps as f64 / lp.seconds.0),
-                ]);
-                row
-            })
-            .collect();
-        let mut headers: Vec<String> = vec![
-            "case".into(),
-            format!("start-side mass at {} (± 95%)", p.panel_mutations),
-            format!("start-side mass at {n_last}"),
-            format!("crossings at {} / {n_last}", p.panel_mutations),
-            format!("runs crossed by {}", p.panel_mutations),
-        ];
-        if show_goal {
-            headers.push(format!("L1 at {}", p.goal_mutations));
-        }
-        headers.extend([
-            format!("L1 at {n_last}"),
-            "acceptance".into(),
-            "mutations/s".into(),
-        ]);
-        let hdr: Vec<&str> = headers.iter().map(|h| h.as_str()).collect();
-        report.table(&hdr, &rows);
-
-        report.heading("Mixing: chains started apart");
-        let mut headers = MIXING_HEADERS;
-        headers[0] = "case";
-        let rows: Vec<Vec<String>> = m
-            .cases
-            .iter()
-            .map(|c| mixing_row(c.name(), &c.mixing, p.error_bins))
-            .collect();
-        report.table(&headers, &rows);
-        let (flagged, clear): (Vec<&Case>, Vec<&Case>) = m
-            .cases
-            .iter()
-            .partition(|c| !c.mixing.flagged_by().is_empty());
-        let names = |cs: &[&Case]| {
-            if cs.is_empty() {
-                "none".to_string()
-            } else {
-                cs.iter().map(|c| c.name()).collect::<Vec<_>>().join("; ")
-            }
-        };
-        report.text(&format!(
-            "Every run above starts at x0 = {x0}, so those runs agree with one another even where none \
-             has crossed: a stuck chain can hide behind others stuck the same way. These chains start \
-             at stratified points of [0, 1], on both sides of 0.5, so chains that cannot or do not cross \
-             disagree. Flagged: {f}. Not flagged: {c}.",
-            x0 = p.x0,
-            f = names(&flagged),
-            c = names(&clear),
-        ));
-        report.text(&mixing_text(&m.cases[0].mixing));
+        cases_table(&run.params, a, report);
+        mixing(&run.params, a, report);
         Ok(())
     }
+}
+
+/// One case, summarised at the panel's length, the goal's and the last
+/// checkpoint.
+#[derive(Debug, Clone, Serialize)]
+pub struct CaseAnalysis {
+    pub name: String,
+    pub p_uniform: f64,
+    pub runs: usize,
+    /// Mean start-side mass over runs (truth 0.5).
+    pub start_side_mass_at_panel: Estimate,
+    pub start_side_mass_final: Estimate,
+    /// Mean crossings per run, and runs that crossed at least once.
+    pub crossings_at_panel: f64,
+    pub crossings_final: f64,
+    pub crossed_at_panel: usize,
+    pub crossed_final: usize,
+    pub l1_at_goal: Estimate,
+    pub l1_final: Estimate,
+    /// Mean L1 error (95% band) and median run time at every checkpoint.
+    pub l1_curve: Vec<CurvePoint>,
+    /// Mean over runs of |start-side mass − 0.5| at every checkpoint.
+    pub start_side_distance: Vec<(u64, Estimate)>,
+    /// Mean crossings per run at every checkpoint.
+    pub crossings_curve: Vec<(f64, f64)>,
+    pub acceptance: f64,
+    pub mutations_per_second: f64,
+    pub mixing: Mixing,
+    pub flagged_by: Vec<String>,
+}
+
+/// Estimates of one claim over several swept P(mutate1).
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepParts {
+    pub p_uniform: Vec<f64>,
+    pub parts: Parts,
+}
+
+/// mutate2 alone on the gap target, a fact of the mutation (never judged).
+#[derive(Debug, Clone, Serialize)]
+pub struct NeverCrosses {
+    /// Runs whose start side kept mass 1.0 and that never crossed, at every checkpoint.
+    pub kept: usize,
+    pub runs: usize,
+    pub checkpoints: usize,
+    pub crossings_final: f64,
+}
+
+/// Every statistic `ergodicity` states.
+#[derive(Debug, Clone, Serialize)]
+pub struct Analysis {
+    /// f1 with mutate2 only, then the gap target for each swept P(mutate1).
+    pub cases: Vec<CaseAnalysis>,
+    /// f1, mutate2 alone: |mass − 0.5| at the last checkpoint over that at
+    /// the panel's length (jackknife, log scale).
+    pub excess_left_f1: Estimate,
+    /// Start-side mass at the last checkpoint of every gap case with P(mutate1) > 0.
+    pub fix_mass_final: Option<SweepParts>,
+    /// L1 error at `goal_mutations` of every gap case with P(mutate1) ≥ 0.01.
+    pub l1_at_goal: Option<SweepParts>,
+    pub gap_mutate2_alone: Option<NeverCrosses>,
+    pub steps: Vec<u64>,
+}
+
+fn analyse_case(p: &Params, c: &Case) -> CaseAnalysis {
+    let runs = &c.outcome.runs;
+    let steps = runs.steps();
+    let i_panel = runs.index_of(p.panel_mutations).expect("checkpoint");
+    let i_goal = runs.index_of(p.goal_mutations).expect("checkpoint");
+    let i_last = steps.len() - 1;
+    let l1_curve = runs.mean();
+    let lp = l1_curve.last().expect("checkpoints");
+    CaseAnalysis {
+        name: c.name(),
+        p_uniform: c.p_uniform,
+        runs: c.sides.len(),
+        start_side_mass_at_panel: interval::mean(&c.masses(i_panel)),
+        start_side_mass_final: interval::mean(&c.masses(i_last)),
+        crossings_at_panel: c.crossings(i_panel),
+        crossings_final: c.crossings(i_last),
+        crossed_at_panel: c.crossed(i_panel),
+        crossed_final: c.crossed(i_last),
+        l1_at_goal: interval::mean(&runs.errors_at(i_goal)),
+        l1_final: interval::mean(&runs.errors_at(i_last)),
+        mutations_per_second: lp.steps as f64 / lp.seconds.0,
+        l1_curve,
+        start_side_distance: steps
+            .iter()
+            .enumerate()
+            .map(|(i, &n)| {
+                let d: Vec<f64> = c.masses(i).iter().map(|m| (m - 0.5).abs()).collect();
+                (n, interval::mean(&d))
+            })
+            .collect(),
+        crossings_curve: steps
+            .iter()
+            .enumerate()
+            .map(|(i, &n)| (n as f64, c.crossings(i)))
+            .collect(),
+        acceptance: c.outcome.total_acceptance().rate(),
+        mixing: c.mixing,
+        flagged_by: c.mixing.flagged_by(),
+    }
+}
+
+fn analyse(run: &RunOf<Ergodicity>) -> Analysis {
+    let (p, m) = (&run.params, &run.measurements);
+    let a = &m.cases[0];
+    let runs = &a.outcome.runs;
+    let i_panel = runs.index_of(p.panel_mutations).expect("checkpoint");
+    let i_goal = runs.index_of(p.goal_mutations).expect("checkpoint");
+    let i_last = runs.steps().len() - 1;
+    // How much of the start-up excess is left at the end: a ratio of two
+    // means of the same runs, so one group: each left-out run leaves both.
+    let (early, late) = (a.masses(i_panel), a.masses(i_last));
+    let excess_left_f1 = interval::jackknife(&[early.len()], Scale::Log, |ix| {
+        let m = |v: &[f64]| interval::mean_of(v, ix[0]);
+        (m(&late) - 0.5).abs() / (m(&early) - 0.5).abs()
+    });
+    let fixed: Vec<&Case> = m
+        .cases
+        .iter()
+        .skip(1)
+        .filter(|c| c.p_uniform > 0.0)
+        .collect();
+    let sweep_parts = |cases: &[&Case], at: &dyn Fn(&Case, f64) -> Estimate| {
+        (!cases.is_empty()).then(|| SweepParts {
+            p_uniform: cases.iter().map(|c| c.p_uniform).collect(),
+            parts: Parts::of(|level| cases.iter().map(|c| at(c, level)).collect()),
+        })
+    };
+    let big: Vec<&Case> = fixed
+        .iter()
+        .copied()
+        .filter(|c| c.p_uniform >= 0.01)
+        .collect();
+    let gap_mutate2_alone = m
+        .cases
+        .iter()
+        .skip(1)
+        .find(|c| c.p_uniform == 0.0)
+        .map(|c0| NeverCrosses {
+            kept: c0
+                .sides
+                .iter()
+                .filter(|r| r.iter().all(|&(m, n)| m == 1.0 && n == 0))
+                .count(),
+            runs: c0.sides.len(),
+            checkpoints: c0.sides.first().map_or(0, Vec::len),
+            crossings_final: c0.crossings(c0.outcome.runs.steps().len() - 1),
+        });
+    Analysis {
+        cases: m.cases.iter().map(|c| analyse_case(p, c)).collect(),
+        excess_left_f1,
+        fix_mass_final: sweep_parts(&fixed, &|c, level| mean_at(&c.masses(i_last), level)),
+        l1_at_goal: sweep_parts(&big, &|c, level| {
+            mean_at(&c.outcome.runs.errors_at(i_goal), level)
+        }),
+        gap_mutate2_alone,
+        steps: runs.steps(),
+    }
+}
+
+fn judge(p: &Params, an: &Analysis) -> Vec<Claim> {
+    let a = &an.cases[0];
+    let n_last = *an.steps.last().expect("checkpoints");
+    let mut claims = Vec::new();
+
+    claims.push(Claim::new(
+        format!(
+            "mutate2 alone on f1 is inefficient (slides 28–29): after {} mutations the start side still holds more than its true 0.5",
+            p.panel_mutations
+        ),
+        a.start_side_mass_at_panel.above(0.5),
+        format!(
+            "start-side mass over runs; {} crossings per run on average, {} of {} runs never crossed",
+            num(a.crossings_at_panel),
+            a.runs - a.crossed_at_panel,
+            a.runs
+        ),
+    ).id("slide28-mutate2-inefficient-on-f1"));
+    let left = an.excess_left_f1;
+    claims.push(Claim::all(
+        "…but ergodic, so \"still unbiased in the limit\" (slide 29): the start-side excess over 0.5 shrinks below half of what it was at the panel's length, and every run crosses",
+        vec![left.below(0.5), Test::fact(a.crossed_final == a.runs, a.runs)],
+        format!(
+            "|mass − 0.5| at {n_last} over that at {}: {}; start-side mass {} at {n_last}; {} crossings per run; {} of {} runs crossed",
+            p.panel_mutations,
+            left.show(),
+            a.start_side_mass_final.show(),
+            num(a.crossings_final),
+            a.crossed_final,
+            a.runs
+        ),
+    ).id("slide29-mutate2-ergodic-on-f1"));
+
+    let per_p = |sp: &SweepParts| {
+        sp.p_uniform
+            .iter()
+            .zip(&sp.parts.at_95)
+            .map(|(pu, e)| format!("{pu}: {}", e.show()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if let Some(fix) = &an.fix_mass_final {
+        let t = p.mass_tolerance;
+        claims.push(Claim::every_of(
+            format!(
+                "Slide 30's fix works for every swept P(mutate1) > 0: by {n_last} mutations the start-side mass is within {t} of 0.5"
+            ),
+            &fix.parts,
+            |_, e| e.equals(0.5, t),
+            format!(
+                "start-side mass per P(mutate1): {} ({} intervals)",
+                per_p(fix),
+                fix.parts.len()
+            ),
+        ).id("slide30-fix-balances-sides"));
+    }
+    if let Some(goal) = &an.l1_at_goal {
+        claims.push(
+            Claim::every_of(
+                format!(
+                    "With P(mutate1) ≥ 0.01 the L1 error falls below {} by {} mutations",
+                    p.l1_goal, p.goal_mutations
+                ),
+                &goal.parts,
+                |_, e| e.below(p.l1_goal),
+                format!(
+                    "mean L1 per P(mutate1): {} ({} intervals)",
+                    per_p(goal),
+                    goal.parts.len()
+                ),
+            )
+            .id("slide30-fix-reaches-l1-goal"),
+        );
+    }
+    claims
+}
+
+/// The three panels of slides 28–30, one run each.
+fn histograms(run: &RunOf<Ergodicity>, report: &mut Report) -> Result<String> {
+    let (p, m) = (&run.params, &run.measurements);
+    let dir = report.dir().to_path_buf();
+    let h = p.gap_half_width;
+    let i_gap = f1_gap_integral(0.0, 1.0, h);
+    let fine: Vec<f64> = (0..=400).map(|i| i as f64 / 400.0).collect();
+    let panels: Vec<HistPanel> = m
+        .panels
+        .iter()
+        .map(|pn| {
+            let title = match (pn.target, pn.p_uniform > 0.0) {
+                (Target::F1, _) => "f1, mutate2 only".to_string(),
+                (Target::Gap, false) => "gap target, mutate2 only".to_string(),
+                (Target::Gap, true) => {
+                    format!("gap target, {}% mutate1", num(100.0 * pn.p_uniform))
+                }
+            };
+            HistPanel {
+                title: format!("{title}: {} crossings, L1 = {:.2}", pn.crossings, pn.l1),
+                edges: edges(p.panel_bins),
+                density: pn.density.clone(),
+                reference: fine
+                    .iter()
+                    .map(|&x| {
+                        let y = match pn.target {
+                            Target::F1 => 12.0 * f1(x),
+                            Target::Gap => f1_gap(x, h) / i_gap,
+                        };
+                        (x, y)
+                    })
+                    .collect(),
+                reference_name: "exact pdf".into(),
+            }
+        })
+        .collect();
+    save_histograms(
+        &dir,
+        "histograms",
+        &format!(
+            "{} mutations from x0 = {} (one run each, expected-values recording)",
+            p.panel_mutations, p.x0
+        ),
+        &panels,
+        3,
+    )
+}
+
+/// Start-side distance, crossings and L1 error against run time, one line
+/// per case.
+fn curves(run: &RunOf<Ergodicity>, a: &Analysis, report: &mut Report) -> Result<[String; 3]> {
+    let p = &run.params;
+    let dir = report.dir().to_path_buf();
+    let mut mass_fig = LineChart::new(
+        format!(
+            "Distance of the start-side mass from its true 0.5 (mean of {} runs, 95% band)",
+            p.runs
+        ),
+        "mutations",
+        "mean over runs of |start-side mass − 0.5|",
+    )
+    .log_log()
+    .legend_at(Corner::LowerLeft);
+    let mut cross_fig = LineChart::new(
+        format!(
+            "Crossings of x = 0.5 vs chain length (mean of {} runs)",
+            p.runs
+        ),
+        "mutations",
+        "crossings per run",
+    )
+    .log_log()
+    .legend_at(Corner::UpperLeft);
+    let mut l1_fig = LineChart::new(
+        format!(
+            "L1 error vs run time per P(mutate1) on the gap target (mean of {} runs, 95% band)",
+            p.runs
+        ),
+        "run time of one chain (s)",
+        format!("L1 error, {} bins", p.error_bins),
+    )
+    .log_log()
+    .legend_at(Corner::LowerLeft);
+    for (k, c) in a.cases.iter().enumerate() {
+        let distance: Vec<(f64, f64, f64, f64)> = c
+            .start_side_distance
+            .iter()
+            .map(|&(n, e)| (n as f64, e.value, e.lo.max(e.value / 20.0), e.hi))
+            .collect();
+        let crossings = &c.crossings_curve;
+        let never = crossings.iter().all(|&(_, v)| v == 0.0);
+        let name = c.name.clone();
+        let mut line = Line::new(name.clone(), distance.iter().map(|d| (d.0, d.1)).collect())
+            .with_band(distance.iter().map(|d| (d.0, d.2, d.3)).collect());
+        let mut l1_line = Line::mean_vs_time(
+            if k == 0 {
+                "f1 (no gap), mutate2 only".to_string()
+            } else {
+                name.replace("gap, ", "")
+            },
+            &c.l1_curve,
+        );
+        let mut cline = Line::new(
+            if never {
+                format!("{name} (0 crossings: not drawn)")
+            } else {
+                name.clone()
+            },
+            crossings.clone(),
+        );
+        if k == 0 {
+            line = line.dashed();
+            cline = cline.dashed();
+            l1_line = l1_line.dashed();
+        }
+        mass_fig = mass_fig.line(line);
+        cross_fig = cross_fig.line(cline);
+        l1_fig = l1_fig.line(l1_line);
+        report.series(&format!("error_vs_time:{name}"), &vs_time(&c.l1_curve));
+        report.series(
+            &format!("start_side_distance:{name}"),
+            &distance.iter().map(|d| (d.0, d.1)).collect::<Vec<_>>(),
+        );
+        report.series(&format!("crossings:{name}"), crossings);
+    }
+    Ok([
+        mass_fig.save(&dir, "start_side_mass")?,
+        cross_fig.save(&dir, "crossings")?,
+        l1_fig.save(&dir, "gap_l1_vs_time")?,
+    ])
+}
+
+fn intro(p: &Params, a: &Analysis, report: &mut Report) {
+    let h = p.gap_half_width;
+    report.text(&format!(
+        "f1(x) = (x − 0.5)² on [0, 1]; the gap target is f1 set to 0 where |x − 0.5| < {h}. \
+         mutate2: x' = x + {w}(ξ − 0.5), reach ±{r}, less than the gap's width {gw}; mutate1: x' = ξ. \
+         Every chain starts at x0 = {x0} and records expected values (slide 15). On both targets the \
+         true mass left of 0.5 is 0.5. A crossing is a step whose new state is on the other side of \
+         0.5. The L1 error is Σ_k |p̂_k − p_k| over {b} bins against the exact bin probabilities; \
+         run time is the median over runs, the cases timed in interleaved rounds (round k runs run k \
+         of each case, in an order rotated from round to round). Intervals are 95% (Student's t over \
+         runs; Bonferroni where a claim rests on several).",
+        w = p.walk_width,
+        r = p.walk_width / 2.0,
+        gw = 2.0 * h,
+        x0 = p.x0,
+        b = p.error_bins
+    ));
+    // A fact of the mutation, not a verdict: a step of at most ±r never
+    // crosses a gap wider than 2r, so no run can say otherwise.
+    if let Some(c0) = &a.gap_mutate2_alone {
+        report.text(&format!(
+            "On the gap target mutate2 alone cannot be ergodic, by construction: its reach ±{r} is less \
+             than the gap's width {gw}, so a chain never leaves the side it starts on. The runs show it \
+             ({} of {} runs keep mass 1.0 on the start side at every one of {} checkpoints, {} crossings per \
+             run), which is why it is stated here and not judged below.",
+            c0.kept,
+            c0.runs,
+            c0.checkpoints,
+            num(c0.crossings_final),
+            r = p.walk_width / 2.0,
+            gw = 2.0 * h,
+        ));
+    }
+}
+
+/// Each case at the panel's length, the goal's and the last checkpoint.
+fn cases_table(p: &Params, a: &Analysis, report: &mut Report) {
+    let n_last = *a.steps.last().expect("checkpoints");
+    let show_goal = p.goal_mutations != n_last;
+    let show = |e: Estimate| pm(e.value, e.half_width());
+    let rows: Vec<Vec<String>> = a
+        .cases
+        .iter()
+        .map(|c| {
+            let mut row = vec![
+                c.name.clone(),
+                show(c.start_side_mass_at_panel),
+                show(c.start_side_mass_final),
+                format!("{} / {}", num(c.crossings_at_panel), num(c.crossings_final)),
+                format!("{} of {}", c.crossed_at_panel, c.runs),
+            ];
+            if show_goal {
+                row.push(show(c.l1_at_goal));
+            }
+            row.extend([
+                show(c.l1_final),
+                num(c.acceptance),
+                num(c.mutations_per_second),
+            ]);
+            row
+        })
+        .collect();
+    let mut headers: Vec<String> = vec![
+        "case".into(),
+        format!("start-side mass at {} (± 95%)", p.panel_mutations),
+        format!("start-side mass at {n_last}"),
+        format!("crossings at {} / {n_last}", p.panel_mutations),
+        format!("runs crossed by {}", p.panel_mutations),
+    ];
+    if show_goal {
+        headers.push(format!("L1 at {}", p.goal_mutations));
+    }
+    headers.extend([
+        format!("L1 at {n_last}"),
+        "acceptance".into(),
+        "mutations/s".into(),
+    ]);
+    let hdr: Vec<&str> = headers.iter().map(|h| h.as_str()).collect();
+    report.table(&hdr, &rows);
+}
+
+/// How chains started apart mixed, case by case.
+fn mixing(p: &Params, a: &Analysis, report: &mut Report) {
+    report.heading("Mixing: chains started apart");
+    let mut headers = MIXING_HEADERS;
+    headers[0] = "case";
+    let rows: Vec<Vec<String>> = a
+        .cases
+        .iter()
+        .map(|c| mixing_row(c.name.clone(), &c.mixing, p.error_bins))
+        .collect();
+    report.table(&headers, &rows);
+    let (flagged, clear): (Vec<&CaseAnalysis>, Vec<&CaseAnalysis>) =
+        a.cases.iter().partition(|c| !c.flagged_by.is_empty());
+    let names = |cs: &[&CaseAnalysis]| {
+        if cs.is_empty() {
+            "none".to_string()
+        } else {
+            cs.iter()
+                .map(|c| c.name.clone())
+                .collect::<Vec<_>>()
+                .join("; ")
+        }
+    };
+    report.text(&format!(
+        "Every run above starts at x0 = {x0}, so those runs agree with one another even where none \
+         has crossed: a stuck chain can hide behind others stuck the same way. These chains start \
+         at stratified points of [0, 1], on both sides of 0.5, so chains that cannot or do not cross \
+         disagree. Flagged: {f}. Not flagged: {c}.",
+        x0 = p.x0,
+        f = names(&flagged),
+        c = names(&clear),
+    ));
+    report.text(&mixing_text(&a.cases[0].mixing));
 }
