@@ -19,8 +19,9 @@
 //! 8 px with the ratio rmax/rmin varied from 1 (a fixed radius) up.
 //!
 //! Lab notebook: parameters and the measured types here, [`measure`],
-//! [`judge`], [`draw`].
+//! [`analysis`], [`judge`], [`draw`].
 
+mod analysis;
 mod draw;
 mod judge;
 mod measure;
@@ -123,7 +124,7 @@ impl Experiment for ExponentialMutation {
     const SUMMARY: &'static str = "Exponentially distributed perturbation sizes (density ∝ 1/r on [rmin, rmax]) vs slide 41's fixed box on the motion-blur scene, replicated: slide 45's images, error vs time, acceptance, and robustness to the choice of sizes (fixed 0.5…80 px vs exponential windows)";
     type Params = Params;
     type Measurements = Measurements;
-    type Analysis = ();
+    type Analysis = analysis::Analysis;
 
     fn work(p: &Params) -> Option<f64> {
         // Camera samples: the reference and every configuration's seeds.
@@ -136,18 +137,20 @@ impl Experiment for ExponentialMutation {
         measure::measure(p, ctx)
     }
 
-    fn analyse(_run: &RunOf<Self>) {}
+    fn analyse(run: &RunOf<Self>) -> analysis::Analysis {
+        analysis::analyse(run)
+    }
 
-    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
-        judge::claims(run)
+    fn judge(run: &RunOf<Self>, analysis: &analysis::Analysis) -> Vec<Claim> {
+        judge::claims(run, analysis)
     }
 
     fn draw(
         run: &RunOf<Self>,
-        _analysis: &(),
+        analysis: &analysis::Analysis,
         _claims: &[Claim],
         report: &mut Report,
     ) -> Result<()> {
-        draw::page(run, report)
+        draw::page(run, analysis, report)
     }
 }

@@ -4,15 +4,53 @@
 
 use std::path::Path;
 
+use super::ImageSetup;
+use metro::artefact::Image;
 use metro::error::{Error, Result};
-use metro::image_mlt::{MotionField, Mover};
+use metro::image_mlt::{MotionField, Mover, filter_from_radius};
 use metro::plot::{Corner, LineChart, Strip, Tone};
-use metro::render::{Film, Scene};
+use metro::render::{Film, Filter, Scene};
 use metro::report::{Report, pm};
-use metro::stats::interval;
+use metro::stats::{Estimate, interval};
 
 /// A rectangle of pixels: left, top, width, height.
 pub type Crop = (usize, usize, usize, usize);
+
+/// What every image section of a page shares: the pixel filter, the
+/// reference film, the scene at the set-up's size, and the streak crop with
+/// its magnification.
+pub struct Frame {
+    pub filter: Filter,
+    pub reference: Film,
+    pub scene: Scene,
+    pub crop: Crop,
+    pub zoom: u32,
+}
+
+impl Frame {
+    pub fn new(setup: &ImageSetup, reference: &Image) -> Frame {
+        let filter = filter_from_radius(setup.filter_radius);
+        let scene = Scene::default_motion_blur(setup.width, setup.height);
+        let crop = streak_crop(&scene);
+        Frame {
+            filter,
+            reference: reference.to_film(filter),
+            scene,
+            crop,
+            zoom: zoom_of(crop),
+        }
+    }
+
+    /// A measured image as a film.
+    pub fn film(&self, image: &Image) -> Film {
+        image.to_film(self.filter)
+    }
+
+    /// The width of a zoom on the page.
+    pub fn zoom_width(&self) -> usize {
+        self.crop.2 * self.zoom as usize
+    }
+}
 
 fn written<E: std::fmt::Display>(stem: &str, r: std::result::Result<(), E>) -> Result<String> {
     let file = format!("{stem}.png");
@@ -194,6 +232,12 @@ pub fn whole_rmse_vs_time(seeds: usize, time_axis: String) -> LineChart {
     )
     .log_log()
     .legend_at(Corner::LowerLeft)
+}
+
+/// `mean ± half-width` of an estimate (a mean over replicates, computed in
+/// the analysis), "—" for none.
+pub fn cell<'a>(e: impl Into<Option<&'a Estimate>>) -> String {
+    e.into().map_or("—".into(), |e| pm(e.value, e.half_width()))
 }
 
 /// `mean ± half-width` of the Student-t interval over replicates.
