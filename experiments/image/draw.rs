@@ -11,7 +11,7 @@ use metro::image_mlt::{MotionField, Mover, filter_from_radius};
 use metro::plot::{Corner, LineChart, Strip, Tone};
 use metro::render::{Film, Filter, Scene};
 use metro::report::{Report, pm};
-use metro::stats::{Estimate, interval};
+use metro::stats::Estimate;
 
 /// A rectangle of pixels: left, top, width, height.
 pub type Crop = (usize, usize, usize, usize);
@@ -238,13 +238,4 @@ pub fn whole_rmse_vs_time(seeds: usize, time_axis: String) -> LineChart {
 /// the analysis), "—" for none.
 pub fn cell<'a>(e: impl Into<Option<&'a Estimate>>) -> String {
     e.into().map_or("—".into(), |e| pm(e.value, e.half_width()))
-}
-
-/// `mean ± half-width` of the Student-t interval over replicates.
-pub fn mean_cell(values: &[f64]) -> String {
-    if values.is_empty() {
-        return "—".into();
-    }
-    let e = interval::mean(values);
-    pm(e.value, e.half_width())
 }

@@ -1,254 +1,141 @@
-//! The page: images at native size and zooms, error curves, slide 43's
-//! studies, the regime map, the mechanism and the motion-following
+//! The page, one function a section: how it was measured, slide 42's images
+//! at native size and zooms, error curves and the methods' table, slide
+//! 43's studies, the regime map, the mechanism and the motion-following
 //! perturbation.
 
-use crate::image::draw::{self, mean_cell};
-use crate::image::study::mean_luminance;
-use crate::image::{MethodRuns, Region, height_for};
+use crate::image::draw::{self, Frame, cell};
+use crate::image::{Region, height_for};
 use metro::curve::vs_time;
 use metro::error::Result;
 use metro::experiment::RunOf;
-use metro::image_mlt::{MechanismSummary, MotionField};
+use metro::image_mlt::MotionField;
 use metro::plot::{Corner, Line, LineChart, RatioMap, format_number as short};
-use metro::render::Scene;
+use metro::render::Film;
 use metro::report::{Report, num};
 use metro::stats::Estimate;
-use metro::stats::interval::{self, ratio_of_means};
 
-use super::mechanism::{per_chain, travel_frac, travel_px};
+use super::analysis::{Analysis, CellSummary};
 use super::{MotionBlur, box_label};
 
-pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
+type Run = RunOf<MotionBlur>;
+
+pub(super) fn page(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
+    let frame = Frame::new(&run.params.setup, &run.measurements.reference_image);
+    let images = Images::write(run, &frame, report)?;
+    intro(run, a, report);
+    slide42_images(run, &frame, &images, report)?;
+    error_curves(run, a, report)?;
+    slide43_studies(run, &frame, &images, report)?;
+    regime_map(run, a, report)?;
+    regime_table(run, a, report);
+    let fig_parts = regime_acceptance_parts(run, a, report)?;
+    let fig_follow = regime_follow_vs_dt(run, a, report)?;
+    report.figures_side_by_side(&[
+        (
+            fig_parts,
+            format!(
+                "acceptance of slide 41's parts on the moving objects vs film width, ±{} t",
+                short(run.params.dt)
+            ),
+        ),
+        (
+            fig_follow,
+            "bright MSE ratio vs time step: slide 41's box vs following the motion".into(),
+        ),
+    ]);
+    mechanism(run, a, &frame, report);
+    follow(run, &frame, &images, report)
+}
+
+/// The files of one method's first-replicate image.
+#[derive(Clone)]
+struct Shown {
+    key: String,
+    main: String,
+    error: String,
+    dim: String,
+    zoom: String,
+}
+
+/// Every method's image at native size (at both exposures), its error map
+/// and its zoom, and the reference's.
+struct Images {
+    methods: Vec<Shown>,
+    reference: String,
+    reference_dim: String,
+    reference_zoom: String,
+}
+
+impl Images {
+    fn write(run: &Run, frame: &Frame, report: &Report) -> Result<Images> {
+        let (p, m) = (&run.params, &run.measurements);
+        let s = &p.setup;
+        let dir = report.dir();
+        let (reference, crop, zoom) = (&frame.reference, frame.crop, frame.zoom);
+        let mut methods = Vec::new();
+        for x in &m.methods {
+            let Some(img) = x.image() else { continue };
+            let f = frame.film(img);
+            methods.push(Shown {
+                key: x.key.clone(),
+                main: draw::png(dir, &x.key, &f, s.exposure)?,
+                error: draw::error_png(
+                    dir,
+                    &format!("error_{}", x.key),
+                    &f,
+                    reference,
+                    s.error_map_max,
+                )?,
+                dim: draw::png(dir, &format!("{}_dim", x.key), &f, p.dim_exposure)?,
+                zoom: draw::zoom_png(dir, &format!("{}_zoom", x.key), &f, s.exposure, crop, zoom)?,
+            });
+        }
+        Ok(Images {
+            methods,
+            reference: draw::png(dir, "reference", reference, s.exposure)?,
+            reference_dim: draw::png(dir, "reference_dim", reference, p.dim_exposure)?,
+            reference_zoom: draw::zoom_png(
+                dir,
+                "reference_zoom",
+                reference,
+                s.exposure,
+                crop,
+                zoom,
+            )?,
+        })
+    }
+
+    /// The files `which` of methods `a` and `b` with their captions, those
+    /// that were drawn.
+    fn pair(
+        &self,
+        (a, b): (&str, &str),
+        which: fn(&Shown) -> String,
+        (ca, cb): (String, String),
+    ) -> Vec<(String, String)> {
+        let get = |key: &str| self.methods.iter().find(|x| x.key == key);
+        let mut v = Vec::new();
+        if let Some(x) = get(a) {
+            v.push((which(x), ca));
+        }
+        if let Some(x) = get(b) {
+            v.push((which(x), cb));
+        }
+        v
+    }
+}
+
+/// The first-replicate films of the methods `keys`, labelled.
+fn films_of(run: &Run, frame: &Frame, labelled: &[(&str, String)]) -> Vec<(String, Film)> {
+    labelled
+        .iter()
+        .filter_map(|(k, l)| Some((l.clone(), frame.film(run.measurements.method(k).image()?))))
+        .collect()
+}
+
+fn intro(run: &Run, a: &Analysis, report: &mut Report) {
     let (p, m) = (&run.params, &run.measurements);
     let s = &p.setup;
-    let dir = report.dir().to_path_buf();
-    let filter = metro::image_mlt::filter_from_radius(s.filter_radius);
-    let reference = m.reference_image.to_film(filter);
-    let scene = Scene::default_motion_blur(s.width, s.height);
-    let crop = draw::streak_crop(&scene);
-    let zoom = draw::zoom_of(crop);
-    let emax = s.error_map_max;
-    let (strat, mlt) = (m.method("stratified"), m.method("metropolis"));
-    let img =
-        |x: &MethodRuns| -> Option<metro::render::Film> { x.image().map(|i| i.to_film(filter)) };
-
-    // --- Images at native size.
-    let mut shown = Vec::new();
-    for x in &m.methods {
-        let Some(f) = img(x) else { continue };
-        let main = draw::png(&dir, &x.key, &f, s.exposure)?;
-        let err = draw::error_png(&dir, &format!("error_{}", x.key), &f, &reference, emax)?;
-        let dim = draw::png(&dir, &format!("{}_dim", x.key), &f, p.dim_exposure)?;
-        let z = draw::zoom_png(&dir, &format!("{}_zoom", x.key), &f, s.exposure, crop, zoom)?;
-        shown.push((x.key.clone(), main, err, dim, z));
-    }
-    let get = |key: &str| shown.iter().find(|x| x.0 == key).cloned();
-    let img_ref = draw::png(&dir, "reference", &reference, s.exposure)?;
-    let dim_ref = draw::png(&dir, "reference_dim", &reference, p.dim_exposure)?;
-    let zoom_ref = draw::zoom_png(&dir, "reference_zoom", &reference, s.exposure, crop, zoom)?;
-
-    // --- Curves: means over replicates with 95% bands.
-    let threads = draw::time_axis(run.threads);
-    let mut region_time = LineChart::new(
-        format!(
-            "RMSE by region vs run time (mean of {} seeds, 95% band)",
-            s.seeds
-        ),
-        threads.clone(),
-        "RMSE of pixel luminance in the region",
-    )
-    .log_log()
-    .legend_at(Corner::UpperRight);
-    for (x, name) in [(strat, "stratified"), (mlt, "Metropolis (slide 41)")] {
-        for region in [Region::Bright, Region::Dim] {
-            let curve = x.curve(region).mean();
-            let line = Line::mean_vs_time(format!("{name} — {}", region.name()), &curve);
-            region_time = region_time.line(if region == Region::Dim {
-                line.dashed()
-            } else {
-                line
-            });
-            report.series(
-                &format!(
-                    "rmse_{}_vs_time:{}",
-                    if region == Region::Dim {
-                        "dim"
-                    } else {
-                        "bright"
-                    },
-                    x.key
-                ),
-                &vs_time(&curve),
-            );
-        }
-    }
-    let fig_region = region_time.save(&dir, "rmse_by_region_vs_time")?;
-    let mut whole_time = draw::whole_rmse_vs_time(s.seeds, threads.clone());
-    let mut bright_samples = LineChart::new(
-        format!(
-            "Bright-region RMSE vs camera samples (mean of {} seeds, 95% band)",
-            s.seeds
-        ),
-        "camera samples (Metropolis: start-up included)",
-        "RMSE of pixel luminance, bright streaks",
-    )
-    .log_log()
-    .legend_at(Corner::LowerLeft);
-    for x in &m.methods {
-        let whole = x.curve(Region::Whole).mean();
-        whole_time = whole_time.line(Line::mean_vs_time(&x.label, &whole));
-        let bright = x.curve(Region::Bright).mean();
-        bright_samples = bright_samples.line(Line::mean_vs_steps(&x.label, &bright));
-        report.series(&format!("rmse_vs_time:{}", x.key), &vs_time(&whole));
-        report.series(
-            &format!("rmse_bright_vs_samples:{}", x.key),
-            &metro::curve::vs_steps(&bright),
-        );
-    }
-    let fig_whole = whole_time.save(&dir, "rmse_vs_time")?;
-    let fig_samples = bright_samples.save(&dir, "rmse_bright_vs_samples")?;
-
-    // --- The regime map.
-    let widths = &p.regime_widths;
-    let dts = &p.regime_dts;
-    let cells: Vec<Vec<Option<Estimate>>> = dts
-        .iter()
-        .map(|&dt| {
-            widths
-                .iter()
-                .map(|&w| m.cell_ratio("perturb", w, dt))
-                .collect()
-        })
-        .collect();
-    let mark = widths
-        .iter()
-        .position(|&w| w == s.width)
-        .zip(dts.iter().position(|&d| d == p.dt))
-        .map(|(c, r)| {
-            (
-                r,
-                c,
-                format!("slide 41's setting at {}×{}", s.width, s.height),
-            )
-        });
-    let map = RatioMap {
-        title: format!(
-            "Bright-region MSE ratio Metropolis / stratified at {} spp, ±{} px step",
-            s.spp,
-            short(p.du)
-        ),
-        x_label: "film width in pixels (ball radius in pixels)".into(),
-        y_label: "time step ± dt (fraction of the shutter)".into(),
-        columns: widths
-            .iter()
-            .map(|&w| {
-                let r = m.scale(w).map_or(f64::NAN, |x| x.ball_radius);
-                format!("{w} ({} px)", short(r))
-            })
-            .collect(),
-        rows: dts.iter().map(|&d| format!("±{}", short(d))).collect(),
-        cells: cells.clone(),
-        mark,
-    };
-    let fig_map = map.save(&dir, "regime_map")?;
-    for (r, &dt) in dts.iter().enumerate() {
-        let pts: Vec<(f64, f64)> = widths
-            .iter()
-            .zip(&cells[r])
-            .filter_map(|(&w, e)| e.map(|e| (w as f64, e.value)))
-            .collect();
-        report.series(&format!("regime_bright_mse_ratio_vs_width:dt={dt}"), &pts);
-    }
-    let follow_pts: Vec<(f64, f64, f64, f64)> = dts
-        .iter()
-        .filter_map(|&dt| {
-            m.cell_ratio("follow", s.width, dt)
-                .map(|e| (dt, e.value, e.lo, e.hi))
-        })
-        .collect();
-    let perturb_pts: Vec<(f64, f64, f64, f64)> = dts
-        .iter()
-        .filter_map(|&dt| {
-            m.cell_ratio("perturb", s.width, dt)
-                .map(|e| (dt, e.value, e.lo, e.hi))
-        })
-        .collect();
-    report.series(
-        "regime_follow_bright_mse_ratio_vs_dt",
-        &follow_pts.iter().map(|x| (x.0, x.1)).collect::<Vec<_>>(),
-    );
-    report.series(
-        "regime_perturb_bright_mse_ratio_vs_dt",
-        &perturb_pts.iter().map(|x| (x.0, x.1)).collect::<Vec<_>>(),
-    );
-    let band = |v: &[(f64, f64, f64, f64)]| -> Vec<(f64, f64, f64)> {
-        v.iter()
-            .filter(|x| x.3.is_finite())
-            .map(|x| (x.0, x.2.max(x.1 / 20.0), x.3))
-            .collect()
-    };
-    let fig_follow = LineChart::new(
-        format!(
-            "Bright MSE ratio to stratified vs time step at {}×{} (95% band)",
-            s.width, s.height
-        ),
-        "time step ± dt (fraction of the shutter)",
-        "bright-region MSE, Metropolis / stratified",
-    )
-    .log_log()
-    .line(
-        Line::new(
-            format!("slide 41's box, ±{} px", short(p.du)),
-            perturb_pts.iter().map(|x| (x.0, x.1)).collect(),
-        )
-        .with_band(band(&perturb_pts))
-        .markers(),
-    )
-    .line(
-        Line::new(
-            format!("following the motion, v·Δt ± {} px", short(p.follow_du)),
-            follow_pts.iter().map(|x| (x.0, x.1)).collect(),
-        )
-        .with_band(band(&follow_pts))
-        .markers(),
-    )
-    .hline(1.0, "ratio = 1 (stratified)")
-    .save(&dir, "regime_follow_vs_dt")?;
-
-    // Mechanism over the map: acceptance of the parts and travel.
-    let mut parts_chart = LineChart::new(
-        format!(
-            "Slide 41's perturbation on the moving objects, ±{} px ±{} t (mean over chains, 95% band)",
-            short(p.du),
-            short(p.dt)
-        ),
-        "film width in pixels",
-        "mean acceptance probability",
-    )
-    .legend_at(Corner::LowerRight);
-    type Pick = fn(&MechanismSummary) -> f64;
-    let picks: [(&str, Pick); 3] = [
-        ("(u, v) part alone", |c| c.accept_uv),
-        ("t part alone", |c| c.accept_t),
-        ("both (slide 41's move)", |c| c.accept_both),
-    ];
-    for (name, f) in picks {
-        let mut pts = Vec::new();
-        let mut band = Vec::new();
-        for &w in widths {
-            if let Some(c) = m.cell("perturb", w, p.dt) {
-                let e = interval::mean(&per_chain(&c.mechanism, f));
-                pts.push((w as f64, e.value));
-                band.push((w as f64, e.lo, e.hi));
-            }
-        }
-        report.series(&format!("regime_acceptance_vs_width:{name}"), &pts);
-        parts_chart = parts_chart.line(Line::new(name, pts).with_band(band).markers());
-    }
-    let fig_parts = parts_chart.save(&dir, "regime_acceptance_parts")?;
-
-    // --- The page.
-    let px = s.pixels();
     let info = &m.reference;
     report.text(&format!(
         "Scene `default_motion_blur` at {w}×{h}: five emissive balls (image radius ≈ {rad} px) moving at \
@@ -272,14 +159,14 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
          as lossless EXR.",
         w = s.width,
         h = s.height,
-        rad = num(m.scale(s.width).map_or(f64::NAN, |x| x.ball_radius)),
+        rad = num(a.scale(s.width).map_or(f64::NAN, |x| x.ball_radius_px)),
         filter = if s.filter_radius > 0.0 { format!("tent, radius {} px", s.filter_radius) } else { "box".into() },
         rs = s.reference_spp,
         rb = num(info.mse_bright),
         rd = num(info.mse_dim),
-        rbf = 100.0 * info.mse_bright / metro::stats::mean(&strat.mse(Region::Bright)),
+        rbf = a.reference_share_bright_percent,
         spp = s.spp,
-        n = s.spp as u64 * px,
+        n = s.spp as u64 * s.pixels(),
         su = s.startup_spp,
         chains = s.chains,
         pn = s.p_new,
@@ -290,30 +177,18 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
         threads = run.threads,
         ex = s.exposure,
         ex2 = p.dim_exposure,
+        emax = s.error_map_max,
     ));
+}
+
+/// Slide 42's pair against the reference, their zooms, and the dim floor
+/// at a brighter exposure.
+fn slide42_images(run: &Run, frame: &Frame, images: &Images, report: &mut Report) -> Result<()> {
+    let p = &run.params;
+    let s = &p.setup;
+    let (zoom, keys) = (frame.zoom, ("stratified", "metropolis"));
     report
         .heading("Slide 42: stratified (left) vs Metropolis (right), same total number of samples");
-    let pair = |a: &str,
-                b: &str,
-                which: fn(&(String, String, String, String, String)) -> String,
-                ca: String,
-                cb: String|
-     -> Vec<(String, String)> {
-        let mut v = Vec::new();
-        if let Some(x) = get(a) {
-            v.push((which(&x), ca));
-        }
-        if let Some(x) = get(b) {
-            v.push((which(&x), cb));
-        }
-        v
-    };
-    let films_of = |labelled: &[(&str, String)]| -> Vec<(String, metro::render::Film)> {
-        labelled
-            .iter()
-            .filter_map(|(k, l)| Some((l.clone(), img(m.method(k))?)))
-            .collect()
-    };
     let (cs, cm) = (
         format!("stratified, {} spp", s.spp),
         format!(
@@ -322,49 +197,119 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
             s.spp
         ),
     );
+    let ref_caption = format!("reference, {} spp", s.reference_spp);
     draw::compared(
         report,
         "equal_samples",
         &format!("Slide 42: the same {} samples per pixel", s.spp),
-        &films_of(&[("stratified", cs.clone()), ("metropolis", cm.clone())]),
-        &reference,
-        Some(format!("reference, {} spp", s.reference_spp)),
-        (s.exposure, emax),
+        &films_of(
+            run,
+            frame,
+            &[("stratified", cs.clone()), ("metropolis", cm.clone())],
+        ),
+        &frame.reference,
+        Some(ref_caption.clone()),
+        (s.exposure, s.error_map_max),
         (
             &[
-                vec![(img_ref, format!("reference, {} spp", s.reference_spp))],
-                pair(
-                    "stratified",
-                    "metropolis",
-                    |x| x.1.clone(),
-                    cs.clone(),
-                    cm.clone(),
-                ),
+                vec![(images.reference.clone(), ref_caption)],
+                images.pair(keys, |x| x.main.clone(), (cs.clone(), cm.clone())),
             ]
             .concat(),
-            &pair("stratified", "metropolis", |x| x.2.clone(), cs, cm),
+            &images.pair(keys, |x| x.error.clone(), (cs, cm)),
         ),
     )?;
-    let zw = crop.2 * zoom as usize;
-    let mut zooms = vec![(zoom_ref, draw::reference_zoom_caption(crop, zoom))];
-    zooms.extend(pair(
-        "stratified",
-        "metropolis",
-        |x| x.4.clone(),
-        format!("stratified, zoom ×{zoom}"),
-        format!("Metropolis, zoom ×{zoom}"),
+    let mut zooms = vec![(
+        images.reference_zoom.clone(),
+        draw::reference_zoom_caption(frame.crop, zoom),
+    )];
+    zooms.extend(images.pair(
+        keys,
+        |x| x.zoom.clone(),
+        (
+            format!("stratified, zoom ×{zoom}"),
+            format!("Metropolis, zoom ×{zoom}"),
+        ),
     ));
-    report.images_side_by_side(&zooms, zw);
-    let mut dims = vec![(dim_ref, format!("reference, exposure {}", p.dim_exposure))];
-    dims.extend(pair(
-        "stratified",
-        "metropolis",
-        |x| x.3.clone(),
-        format!("stratified, exposure {}", p.dim_exposure),
-        format!("Metropolis, exposure {}", p.dim_exposure),
+    report.images_side_by_side(&zooms, frame.zoom_width());
+    let mut dims = vec![(
+        images.reference_dim.clone(),
+        format!("reference, exposure {}", p.dim_exposure),
+    )];
+    dims.extend(images.pair(
+        keys,
+        |x| x.dim.clone(),
+        (
+            format!("stratified, exposure {}", p.dim_exposure),
+            format!("Metropolis, exposure {}", p.dim_exposure),
+        ),
     ));
     report.text("The dim floor at a brighter exposure (Metropolis puts few samples there):");
     report.images_side_by_side(&dims, s.width);
+    Ok(())
+}
+
+/// RMSE by region against run time, whole-image RMSE against run time,
+/// bright RMSE against samples, and the methods' table.
+fn error_curves(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
+    let s = &run.params.setup;
+    let dir = report.dir().to_path_buf();
+    let threads = draw::time_axis(run.threads);
+    let mut region_time = LineChart::new(
+        format!(
+            "RMSE by region vs run time (mean of {} seeds, 95% band)",
+            s.seeds
+        ),
+        threads.clone(),
+        "RMSE of pixel luminance in the region",
+    )
+    .log_log()
+    .legend_at(Corner::UpperRight);
+    for (key, name) in [
+        ("stratified", "stratified"),
+        ("metropolis", "Metropolis (slide 41)"),
+    ] {
+        let x = a.method(key);
+        for (region, short_name) in [(Region::Bright, "bright"), (Region::Dim, "dim")] {
+            let curve = x.curves.of(region);
+            let line = Line::mean_vs_time(format!("{name} — {}", region.name()), curve);
+            region_time = region_time.line(if region == Region::Dim {
+                line.dashed()
+            } else {
+                line
+            });
+            report.series(
+                &format!("rmse_{short_name}_vs_time:{}", x.key),
+                &vs_time(curve),
+            );
+        }
+    }
+    let fig_region = region_time.save(&dir, "rmse_by_region_vs_time")?;
+    let mut whole_time = draw::whole_rmse_vs_time(s.seeds, threads);
+    let mut bright_samples = LineChart::new(
+        format!(
+            "Bright-region RMSE vs camera samples (mean of {} seeds, 95% band)",
+            s.seeds
+        ),
+        "camera samples (Metropolis: start-up included)",
+        "RMSE of pixel luminance, bright streaks",
+    )
+    .log_log()
+    .legend_at(Corner::LowerLeft);
+    for x in &a.methods {
+        whole_time = whole_time.line(Line::mean_vs_time(&x.label, &x.curves.whole));
+        bright_samples = bright_samples.line(Line::mean_vs_steps(&x.label, &x.curves.bright));
+        report.series(
+            &format!("rmse_vs_time:{}", x.key),
+            &vs_time(&x.curves.whole),
+        );
+        report.series(
+            &format!("rmse_bright_vs_samples:{}", x.key),
+            &metro::curve::vs_steps(&x.curves.bright),
+        );
+    }
+    let fig_whole = whole_time.save(&dir, "rmse_vs_time")?;
+    let fig_samples = bright_samples.save(&dir, "rmse_bright_vs_samples")?;
 
     report.heading("Error against run time and samples");
     report.figures_side_by_side(&[
@@ -375,45 +320,30 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
         (fig_whole, "whole-image RMSE vs run time".into()),
     ]);
     report.figure(&fig_samples, "bright-region RMSE vs camera samples");
-    let mut rows = Vec::new();
-    for x in &m.methods {
-        let b = ratio_of_means(&x.mse(Region::Bright), &strat.mse(Region::Bright));
-        let d = ratio_of_means(&x.mse(Region::Dim), &strat.mse(Region::Dim));
-        rows.push(vec![
-            x.label.clone(),
-            mean_cell(&x.rmse(Region::Whole)),
-            mean_cell(&x.rmse(Region::Bright)),
-            mean_cell(&x.rmse(Region::Dim)),
-            if x.key == "stratified" {
-                "1".into()
-            } else {
-                b.show()
-            },
-            if x.key == "stratified" {
-                "1".into()
-            } else {
-                d.show()
-            },
-            mean_cell(&x.acceptance(0)),
-            mean_cell(&x.acceptance(1)),
-            num(x.seconds()),
-        ]);
-        report.result(
-            &x.key,
-            serde_json::json!({
-                "label": x.label,
-                "rmse": interval::mean(&x.rmse(Region::Whole)),
-                "rmse_bright": interval::mean(&x.rmse(Region::Bright)),
-                "rmse_dim": interval::mean(&x.rmse(Region::Dim)),
-                "bright_mse_ratio_vs_stratified": b,
-                "dim_mse_ratio_vs_stratified": d,
-                "acceptance_new": x.acceptance(0),
-                "acceptance_local": x.acceptance(1),
-                "seconds_median": x.seconds(),
-                "b_hat": x.runs.iter().filter_map(|r| r.b_hat).collect::<Vec<f64>>(),
-            }),
-        );
-    }
+    let one = |x: &crate::image::MethodSummary, e: &Estimate| {
+        if x.key == "stratified" {
+            "1".into()
+        } else {
+            e.show()
+        }
+    };
+    let rows: Vec<Vec<String>> = a
+        .methods
+        .iter()
+        .map(|x| {
+            vec![
+                x.label.clone(),
+                cell(&x.rmse),
+                cell(&x.rmse_bright),
+                cell(&x.rmse_dim),
+                one(x, &x.bright_mse_ratio_vs_stratified),
+                one(x, &x.dim_mse_ratio_vs_stratified),
+                cell(x.acceptance_new_mean.as_ref()),
+                cell(x.acceptance_local_mean.as_ref()),
+                num(x.seconds_median),
+            ]
+        })
+        .collect();
     report.table(
         &[
             "method",
@@ -428,57 +358,117 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
         ],
         &rows,
     );
-    let totals: Vec<f64> = mlt
-        .image()
-        .iter()
-        .map(|i| mean_luminance(i) / reference.mean_luminance() - 1.0)
-        .collect();
     report.text(&format!(
         "At {} samples per pixel, mean ± 95% over {} seeds. The first replicate's Metropolis image total \
          differs from the reference's by {}.",
         s.spp,
         s.seeds,
-        totals.first().map_or("—".into(), |t| format!("{:+.2}%", 100.0 * t))
+        a.metropolis_total_offset
+            .map_or("—".into(), |t| format!("{:+.2}%", 100.0 * t))
     ));
+    Ok(())
+}
 
+/// Slide 43's large and small steps at the same samples.
+fn slide43_studies(run: &Run, frame: &Frame, images: &Images, report: &mut Report) -> Result<()> {
+    let (s, m) = (&run.params.setup, &run.measurements);
+    let emax = s.error_map_max;
     report.heading("Slide 43: parameter studies");
-    let studies = |which: fn(&(String, String, String, String, String)) -> String,
-                   err: bool|
-     -> Vec<(String, String)> {
-        ["big", "small"]
+    let labelled: Vec<(&str, String)> = ["big", "small"]
+        .iter()
+        .map(|&k| (k, m.method(k).label.clone()))
+        .collect();
+    let studies = |which: fn(&Shown) -> String, err: bool| -> Vec<(String, String)> {
+        labelled
             .iter()
-            .filter_map(|k| {
-                let x = get(k)?;
-                let label = m.method(k).label.clone();
+            .filter_map(|(k, label)| {
+                let x = images.methods.iter().find(|x| x.key == *k)?;
                 Some((
-                    which(&x),
+                    which(x),
                     if err {
                         format!("|error| {label} (0 … {emax})")
                     } else {
-                        label
+                        label.clone()
                     },
                 ))
             })
             .collect()
     };
-    let labelled: Vec<(&str, String)> = ["big", "small"]
-        .iter()
-        .map(|&k| (k, m.method(k).label.clone()))
-        .collect();
     draw::compared(
         report,
         "studies",
         "Slide 43: a large and a small step at the same samples",
-        &films_of(&labelled),
-        &reference,
+        &films_of(run, frame, &labelled),
+        &frame.reference,
         None,
         (s.exposure, emax),
         (
-            &studies(|x| x.1.clone(), false),
-            &studies(|x| x.2.clone(), true),
+            &studies(|x| x.main.clone(), false),
+            &studies(|x| x.error.clone(), true),
         ),
-    )?;
+    )
+}
 
+/// The regime map's cells, `cells[dt][width]`.
+fn map_cells(run: &Run, a: &Analysis) -> Vec<Vec<Option<Estimate>>> {
+    let p = &run.params;
+    p.regime_dts
+        .iter()
+        .map(|&dt| {
+            p.regime_widths
+                .iter()
+                .map(|&w| a.cell_ratio("perturb", w, dt))
+                .collect()
+        })
+        .collect()
+}
+
+/// Slide 42's bright MSE ratio over film width × time step, and where it
+/// holds.
+fn regime_map(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
+    let p = &run.params;
+    let s = &p.setup;
+    let (widths, dts) = (&p.regime_widths, &p.regime_dts);
+    let cells = map_cells(run, a);
+    let mark = widths
+        .iter()
+        .position(|&w| w == s.width)
+        .zip(dts.iter().position(|&d| d == p.dt))
+        .map(|(c, r)| {
+            (
+                r,
+                c,
+                format!("slide 41's setting at {}×{}", s.width, s.height),
+            )
+        });
+    let map = RatioMap {
+        title: format!(
+            "Bright-region MSE ratio Metropolis / stratified at {} spp, ±{} px step",
+            s.spp,
+            short(p.du)
+        ),
+        x_label: "film width in pixels (ball radius in pixels)".into(),
+        y_label: "time step ± dt (fraction of the shutter)".into(),
+        columns: widths
+            .iter()
+            .map(|&w| {
+                let r = a.scale(w).map_or(f64::NAN, |x| x.ball_radius_px);
+                format!("{w} ({} px)", short(r))
+            })
+            .collect(),
+        rows: dts.iter().map(|&d| format!("±{}", short(d))).collect(),
+        cells: cells.clone(),
+        mark,
+    };
+    let fig_map = map.save(report.dir(), "regime_map")?;
+    for (r, &dt) in dts.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = widths
+            .iter()
+            .zip(&cells[r])
+            .filter_map(|(&w, e)| e.map(|e| (w as f64, e.value)))
+            .collect();
+        report.series(&format!("regime_bright_mse_ratio_vs_width:dt={dt}"), &pts);
+    }
     report.heading("Where slide 42 holds: the regime map");
     report.text(&format!(
         "Slide 41's step is ± {du} px whatever the film's size, while the balls' image radius grows with \
@@ -497,65 +487,53 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
         &fig_map,
         "regime map: bright MSE ratio over film width × time step",
     );
-    let mut verdict = Vec::new();
-    for (r, &dt) in dts.iter().enumerate() {
-        let state = |e: &Option<Estimate>| match e {
-            Some(e) if e.hi < 1.0 => "holds",
-            Some(e) if e.lo > 1.0 => "fails",
-            Some(_) => "unresolved",
-            None => "—",
-        };
-        let line: Vec<String> = widths
-            .iter()
-            .zip(&cells[r])
-            .map(|(w, e)| format!("{w}: {}", state(e)))
-            .collect();
-        verdict.push(format!("±{} t — {}", short(dt), line.join(", ")));
-    }
+    let state = |e: &Option<Estimate>| match e {
+        Some(e) if e.hi < 1.0 => "holds",
+        Some(e) if e.lo > 1.0 => "fails",
+        Some(_) => "unresolved",
+        None => "—",
+    };
+    let verdict: Vec<String> = dts
+        .iter()
+        .zip(&cells)
+        .map(|(&dt, row)| {
+            let line: Vec<String> = widths
+                .iter()
+                .zip(row)
+                .map(|(w, e)| format!("{w}: {}", state(e)))
+                .collect();
+            format!("±{} t — {}", short(dt), line.join(", "))
+        })
+        .collect();
     report.text(&format!(
         "**Where slide 42's bright-region claim holds** (ratio's 95% interval below 1), fails (above 1) or \
          is unresolved, by film width: {}.",
         verdict.join("; ")
     ));
-    report.result(
-        "regime",
-        m.regime
-            .iter()
-            .filter(|c| c.strategy == "perturb")
-            .map(|c| {
-                serde_json::json!({
-                    "width": c.width,
-                    "dt": c.dt,
-                    "du": p.du,
-                    "ball_radius_px": m.scale(c.width).map(|x| x.ball_radius),
-                    "bright_mse_ratio": m.cell_ratio("perturb", c.width, c.dt),
-                })
-            })
-            .collect::<Vec<_>>(),
-    );
+    Ok(())
+}
+
+/// Every cell of the map with its mechanism.
+fn regime_table(run: &Run, a: &Analysis, report: &mut Report) {
+    let p = &run.params;
     let mut rows = Vec::new();
-    for &w in widths {
-        let sc = m.scale(w);
-        for &dt in dts {
-            let Some(c) = m.cell("perturb", w, dt) else {
+    for &w in &p.regime_widths {
+        let sc = a.scale(w);
+        for &dt in &p.regime_dts {
+            let Some(c) = a.cell("perturb", w, dt) else {
                 continue;
             };
             rows.push(vec![
                 format!("{w}×{}", height_for(w)),
-                sc.map_or("—".into(), |x| num(x.ball_radius)),
+                sc.map_or("—".into(), |x| num(x.ball_radius_px)),
                 format!("±{} t", short(dt)),
-                m.cell_ratio("perturb", w, dt)
-                    .map_or("—".into(), |e| e.show()),
-                mean_cell(&c.runs.acceptance(1)),
-                mean_cell(&per_chain(&c.mechanism, |c| c.accept_uv)),
-                mean_cell(&per_chain(&c.mechanism, |c| c.accept_t)),
-                mean_cell(&travel_px(&c.mechanism)),
+                c.bright_mse_ratio.map_or("—".into(), |e| e.show()),
+                cell(c.acceptance.as_ref()),
+                cell(c.accept_uv.as_ref()),
+                cell(c.accept_t.as_ref()),
+                cell(c.travel_px_rms.as_ref()),
                 sc.map_or("—".into(), |x| {
-                    format!(
-                        "{:.1}%",
-                        100.0 * x.reference.mse_bright
-                            / metro::stats::mean(&x.stratified.mse(Region::Bright))
-                    )
+                    format!("{:.1}%", x.reference_share_bright_percent)
                 }),
             ]);
         }
@@ -574,22 +552,103 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
         ],
         &rows,
     );
-    report.figures_side_by_side(&[
-        (
-            fig_parts,
-            format!(
-                "acceptance of slide 41's parts on the moving objects vs film width, ±{} t",
-                short(p.dt)
-            ),
-        ),
-        (
-            fig_follow,
-            "bright MSE ratio vs time step: slide 41's box vs following the motion".into(),
-        ),
-    ]);
+}
 
+/// Acceptance of slide 41's parts on the moving objects against the film
+/// width.
+fn regime_acceptance_parts(run: &Run, a: &Analysis, report: &mut Report) -> Result<String> {
+    let p = &run.params;
+    let mut chart = LineChart::new(
+        format!(
+            "Slide 41's perturbation on the moving objects, ±{} px ±{} t (mean over chains, 95% band)",
+            short(p.du),
+            short(p.dt)
+        ),
+        "film width in pixels",
+        "mean acceptance probability",
+    )
+    .legend_at(Corner::LowerRight);
+    type Pick = fn(&CellSummary) -> Option<Estimate>;
+    let picks: [(&str, Pick); 3] = [
+        ("(u, v) part alone", |c| c.accept_uv),
+        ("t part alone", |c| c.accept_t),
+        ("both (slide 41's move)", |c| c.accept_both),
+    ];
+    for (name, f) in picks {
+        let mut pts = Vec::new();
+        let mut band = Vec::new();
+        for &w in &p.regime_widths {
+            if let Some(e) = a.cell("perturb", w, p.dt).and_then(f) {
+                pts.push((w as f64, e.value));
+                band.push((w as f64, e.lo, e.hi));
+            }
+        }
+        report.series(&format!("regime_acceptance_vs_width:{name}"), &pts);
+        chart = chart.line(Line::new(name, pts).with_band(band).markers());
+    }
+    chart.save(report.dir(), "regime_acceptance_parts")
+}
+
+/// Bright MSE ratio to stratified against the time step at the set-up's
+/// size: slide 41's box and the motion-following step.
+fn regime_follow_vs_dt(run: &Run, a: &Analysis, report: &mut Report) -> Result<String> {
+    let p = &run.params;
+    let s = &p.setup;
+    let sweep = |strategy: &str| -> Vec<(f64, f64, f64, f64)> {
+        p.regime_dts
+            .iter()
+            .filter_map(|&dt| {
+                a.cell_ratio(strategy, s.width, dt)
+                    .map(|e| (dt, e.value, e.lo, e.hi))
+            })
+            .collect()
+    };
+    let (follow_pts, perturb_pts) = (sweep("follow"), sweep("perturb"));
+    let xy = |v: &[(f64, f64, f64, f64)]| v.iter().map(|x| (x.0, x.1)).collect::<Vec<_>>();
+    report.series("regime_follow_bright_mse_ratio_vs_dt", &xy(&follow_pts));
+    report.series("regime_perturb_bright_mse_ratio_vs_dt", &xy(&perturb_pts));
+    let band = |v: &[(f64, f64, f64, f64)]| -> Vec<(f64, f64, f64)> {
+        v.iter()
+            .filter(|x| x.3.is_finite())
+            .map(|x| (x.0, x.2.max(x.1 / 20.0), x.3))
+            .collect()
+    };
+    LineChart::new(
+        format!(
+            "Bright MSE ratio to stratified vs time step at {}×{} (95% band)",
+            s.width, s.height
+        ),
+        "time step ± dt (fraction of the shutter)",
+        "bright-region MSE, Metropolis / stratified",
+    )
+    .log_log()
+    .line(
+        Line::new(
+            format!("slide 41's box, ±{} px", short(p.du)),
+            xy(&perturb_pts),
+        )
+        .with_band(band(&perturb_pts))
+        .markers(),
+    )
+    .line(
+        Line::new(
+            format!("following the motion, v·Δt ± {} px", short(p.follow_du)),
+            xy(&follow_pts),
+        )
+        .with_band(band(&follow_pts))
+        .markers(),
+    )
+    .hline(1.0, "ratio = 1 (stratified)")
+    .save(report.dir(), "regime_follow_vs_dt")
+}
+
+/// The tube in (u, v, t), and each perturbation's acceptance of the probe's
+/// parts and travel along the streak.
+fn mechanism(run: &Run, a: &Analysis, frame: &Frame, report: &mut Report) {
+    let p = &run.params;
+    let s = &p.setup;
     report.heading("Why: the mechanism at the set-up's size");
-    let streaks: Vec<f64> = MotionField::of(&scene)
+    let streaks: Vec<f64> = MotionField::of(&frame.scene)
         .movers
         .iter()
         .map(|m| m.streak().0.hypot(m.streak().1))
@@ -603,7 +662,7 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
          steps started ∝ Y), on the moving balls: the mean acceptance probability of the probe box's (u, v) \
          part alone, its t part alone and both (slide 41's move), the chain's own acceptance, and the RMS \
          travel along the streak per {lag} steps (windows that start and end on the same ball).",
-        rad = short(m.scale(s.width).map_or(f64::NAN, |x| x.ball_radius)),
+        rad = short(a.scale(s.width).map_or(f64::NAN, |x| x.ball_radius_px)),
         slow = short(streaks.iter().copied().fold(f64::INFINITY, f64::min)),
         fast = short(fast),
         du = short(p.du),
@@ -613,45 +672,23 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
         st = p.mechanism_steps,
         lag = p.travel_lag,
     ));
-    let mut rows = Vec::new();
-    for c in &m.mechanism {
-        rows.push(vec![
-            c.label.clone(),
-            box_label(c.probe.0, c.probe.1),
-            mean_cell(&per_chain(&c.chains, |x| x.accept_own)),
-            mean_cell(&per_chain(&c.chains, |x| x.accept_uv)),
-            mean_cell(&per_chain(&c.chains, |x| x.accept_t)),
-            mean_cell(&per_chain(&c.chains, |x| x.accept_both)),
-            mean_cell(&travel_px(&c.chains)),
-            format!(
-                "{}%",
-                mean_cell(
-                    &travel_frac(&c.chains)
-                        .iter()
-                        .map(|x| 100.0 * x)
-                        .collect::<Vec<_>>()
-                )
-            ),
-            format!(
-                "{}/{}",
-                c.chains.iter().map(|x| x.windows).sum::<u64>(),
-                c.chains.iter().map(|x| x.windows_started).sum::<u64>()
-            ),
-        ]);
-        report.result(
-            &format!("mechanism_{}", c.key),
-            serde_json::json!({
-                "label": c.label,
-                "probe": c.probe,
-                "accept_own": interval::mean(&per_chain(&c.chains, |x| x.accept_own)),
-                "accept_uv": interval::mean(&per_chain(&c.chains, |x| x.accept_uv)),
-                "accept_t": interval::mean(&per_chain(&c.chains, |x| x.accept_t)),
-                "accept_both": interval::mean(&per_chain(&c.chains, |x| x.accept_both)),
-                "travel_px_rms": interval::mean(&travel_px(&c.chains)),
-                "travel_streak_fraction_rms": interval::mean(&travel_frac(&c.chains)),
-            }),
-        );
-    }
+    let rows: Vec<Vec<String>> = a
+        .mechanism
+        .iter()
+        .map(|c| {
+            vec![
+                c.label.clone(),
+                box_label(c.probe.0, c.probe.1),
+                cell(c.accept_own.as_ref()),
+                cell(c.accept_uv.as_ref()),
+                cell(c.accept_t.as_ref()),
+                cell(c.accept_both.as_ref()),
+                cell(c.travel_px_rms.as_ref()),
+                format!("{}%", cell(c.travel_streak_percent_rms.as_ref())),
+                format!("{}/{}", c.windows, c.windows_started),
+            ]
+        })
+        .collect();
     report.table(
         &[
             "perturbation (alone)",
@@ -666,7 +703,14 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
         ],
         &rows,
     );
+}
 
+/// Beyond the lecture: the motion-following perturbation's images beside
+/// slide 41's.
+fn follow(run: &Run, frame: &Frame, images: &Images, report: &mut Report) -> Result<()> {
+    let p = &run.params;
+    let s = &p.setup;
+    let (zoom, keys) = (frame.zoom, ("metropolis", "follow"));
     report.heading("Beyond the lecture: following the motion");
     report.text(&format!(
         "The motion-following perturbation draws Δt within ± {fdt} and moves (u, v) by v(x)·Δt + ε, ε within \
@@ -681,36 +725,35 @@ pub(super) fn page(run: &RunOf<MotionBlur>, report: &mut Report) -> Result<()> {
     ));
     let (c41, cf) = (
         format!("slide 41, {}", box_label(p.du, p.dt)),
-        m.method("follow").label.clone(),
+        run.measurements.method("follow").label.clone(),
     );
     draw::compared(
         report,
         "follow",
         "Slide 41's box and the motion-following step at the same samples",
-        &films_of(&[("metropolis", c41.clone()), ("follow", cf.clone())]),
-        &reference,
+        &films_of(
+            run,
+            frame,
+            &[("metropolis", c41.clone()), ("follow", cf.clone())],
+        ),
+        &frame.reference,
         None,
-        (s.exposure, emax),
+        (s.exposure, s.error_map_max),
         (
-            &pair(
-                "metropolis",
-                "follow",
-                |x| x.1.clone(),
-                c41.clone(),
-                cf.clone(),
-            ),
-            &pair("metropolis", "follow", |x| x.2.clone(), c41, cf),
+            &images.pair(keys, |x| x.main.clone(), (c41.clone(), cf.clone())),
+            &images.pair(keys, |x| x.error.clone(), (c41, cf)),
         ),
     )?;
     report.images_side_by_side(
-        &pair(
-            "metropolis",
-            "follow",
-            |x| x.4.clone(),
-            format!("slide 41, zoom ×{zoom}"),
-            format!("following the motion, zoom ×{zoom}"),
+        &images.pair(
+            keys,
+            |x| x.zoom.clone(),
+            (
+                format!("slide 41, zoom ×{zoom}"),
+                format!("following the motion, zoom ×{zoom}"),
+            ),
         ),
-        zw,
+        frame.zoom_width(),
     );
     Ok(())
 }

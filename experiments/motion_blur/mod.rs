@@ -25,8 +25,9 @@
 //! follows the motion, `Δ(u, v) = v·Δt + ε`.
 //!
 //! Lab notebook: parameters and the measured types here, [`measure`] (with
-//! [`mechanism`] and [`regime`]), [`judge`], [`draw`].
+//! [`mechanism`] and [`regime`]), [`analysis`], [`judge`], [`draw`].
 
+mod analysis;
 mod draw;
 mod judge;
 mod measure;
@@ -175,7 +176,7 @@ impl Experiment for MotionBlur {
     const SUMMARY: &'static str = "Metropolis over (u,v,t) with slide 41's new-sample + ±8 px/±0.01 t mutations vs stratified distribution ray tracing on a motion-blur scene, replicated: error vs samples and time by region, slide 43's step-size studies, the regime map over resolution × time step, the mechanism (acceptance of the u,v and t parts, travel along a streak) and a motion-following perturbation";
     type Params = Params;
     type Measurements = Measurements;
-    type Analysis = ();
+    type Analysis = analysis::Analysis;
 
     fn work(p: &Params) -> Option<f64> {
         // Camera samples: the reference, every method's seeds, the regime
@@ -197,10 +198,12 @@ impl Experiment for MotionBlur {
         measure::measure(p, ctx)
     }
 
-    fn analyse(_run: &RunOf<Self>) {}
+    fn analyse(run: &RunOf<Self>) -> analysis::Analysis {
+        analysis::analyse(run)
+    }
 
-    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
-        judge::claims(run)
+    fn judge(run: &RunOf<Self>, analysis: &analysis::Analysis) -> Vec<Claim> {
+        judge::claims(run, analysis)
     }
 
     fn outside_regime(run: &RunOf<Self>) -> Vec<String> {
@@ -222,10 +225,10 @@ impl Experiment for MotionBlur {
 
     fn draw(
         run: &RunOf<Self>,
-        _analysis: &(),
+        analysis: &analysis::Analysis,
         _claims: &[Claim],
         report: &mut Report,
     ) -> Result<()> {
-        draw::page(run, report)
+        draw::page(run, analysis, report)
     }
 }

@@ -2,14 +2,12 @@
 //! width (the balls' image size against the fixed ± du px step) × time
 //! step, and the motion-following perturbation's sweep over the time step.
 
-use crate::image::{ImageStudy, MethodRuns, Region, RunRecord, height_for};
+use crate::image::{ImageStudy, MethodRuns, RunRecord, height_for};
 use metro::engine::Mutation;
 use metro::error::Result;
 use metro::experiment::Ctx;
 use metro::image_mlt::{Follow, Local, MotionField, Strategy, measure_mechanism};
 use metro::plot::format_number as short;
-use metro::stats::Estimate;
-use metro::stats::interval;
 
 use super::{Measurements, MechanismCase, Params, RegimeCell, RegimeScale, box_label};
 
@@ -200,25 +198,5 @@ impl Measurements {
         self.regime
             .iter()
             .find(|c| c.strategy == strategy && c.width == width && c.dt == dt)
-    }
-    /// Bright-region MSE ratio Metropolis / stratified of a regime cell.
-    pub(super) fn cell_ratio(&self, strategy: &str, width: usize, dt: f64) -> Option<Estimate> {
-        self.cell_ratio_at(strategy, width, dt, interval::LEVEL)
-    }
-    /// [`Measurements::cell_ratio`] at another two-sided level.
-    pub(super) fn cell_ratio_at(
-        &self,
-        strategy: &str,
-        width: usize,
-        dt: f64,
-        level: f64,
-    ) -> Option<Estimate> {
-        let c = self.cell(strategy, width, dt)?;
-        let s = self.scale(width)?;
-        Some(interval::ratio_of_means_at(
-            &c.runs.mse(Region::Bright),
-            &s.stratified.mse(Region::Bright),
-            level,
-        ))
     }
 }
