@@ -35,8 +35,9 @@ use metro::experiment::{Ctx, Experiment, RunOf};
 use metro::mutations::{Mixture, Step1D};
 use metro::params::{above, in_range, left_open, list, open, positive, probability};
 use metro::report::Report;
+use metro::stats::Estimate;
 use metro::targets::f1_mass;
-use metro::verdict::{Claim, Status, Test};
+use metro::verdict::{Claim, Status, Test, Threshold};
 
 metro::params! {
     /// Parameters of `stability`.
@@ -163,11 +164,13 @@ metro::params! {
 
 /// One row of the cases table: what a correct sampler gives, what was
 /// measured, and the tests that judge it.
+#[derive(Debug, Clone, Serialize)]
 pub struct Row {
     pub group: &'static str,
     pub case: String,
     pub expected: String,
     pub measured: String,
+    #[serde(serialize_with = "tests_as_records")]
     pub tests: Vec<Test>,
 }
 
@@ -177,33 +180,71 @@ impl Row {
     }
 }
 
-/// The groups of cases, each judged as one claim.
-const GROUPS: [(&str, &str); 7] = [
+/// A test as `results.json` shows it: its estimate (none for a fact),
+/// threshold, replicates and outcome.
+fn tests_as_records<S: serde::Serializer>(
+    tests: &[Test],
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    #[derive(Serialize)]
+    struct Record {
+        status: Status,
+        replicates: usize,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        estimate: Option<Estimate>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        threshold: Option<Threshold>,
+    }
+    s.collect_seq(tests.iter().map(|t| Record {
+        status: t.status,
+        replicates: t.replicates,
+        estimate: t.estimate,
+        threshold: t.threshold,
+    }))
+}
+
+/// Every case measured, with the estimates and tests that judge it (each
+/// computed once, here), and what the stiff-peak sweep draws.
+#[derive(Debug, Clone, Serialize)]
+pub struct Analysis {
+    pub cases: Vec<Row>,
+    pub stiffness_sweep: Vec<stiffness::PeakSummary>,
+}
+
+/// Each group's id, name in the table and claim.
+const GROUPS: [(&str, &str, &str); 7] = [
     (
+        "scale-c-times-f1",
         "scale",
         "Scaling f1 by 1e-300, 1e300 and into denormals (1e-320) leaves its histogram as it was, without NaN or inf",
     ),
     (
+        "stiff-peaks",
         "stiffness",
         "On stiff peaks a fixed-width walk collapses and is flagged stuck, while exponential steps keep sampling correctly",
     ),
     (
+        "support-boundary-step-gap",
         "support",
         "Boundary mass, a discontinuity and a zero start are sampled right; a zero gap without uniform restarts is detected as non-ergodic",
     ),
     (
+        "long-chain-total-and-l1",
         "long chain",
         "A long expected-values chain keeps its histogram total equal to its steps and its L1 error falling",
     ),
     (
+        "mutation-extremes",
         "mutation extremes",
         "Extreme exponential steps stay in [rmin, rmax] without NaN, and wrap-around never gives 1.0",
     ),
     (
+        "images-black-and-bright-pixel",
         "images",
         "Metropolis images stay finite: an all-black scene (b̂ = 0) gives an exactly black image, and a single very bright pixel matches its stratified reference with the dark pixels left at 0",
     ),
     (
+        "photons-no-visible-path",
         "photons",
         "V_c = 0 is a clear one-line error after exactly start_tries tries, not an endless loop",
     ),
@@ -269,7 +310,7 @@ impl Experiment for Stability {
     const SUMMARY: &'static str = "Numerical stability: targets scaled by 1e±300 and into denormals, stiff peaks, boundary mass, discontinuities, zero gaps, 1e9-step chains, extreme mutations — expected, measured, verdict";
     type Params = Params;
     type Measurements = Measurements;
-    type Analysis = ();
+    type Analysis = Analysis;
 
     fn work(p: &Params) -> Option<f64> {
         let widths = (p.stiff_widths.len() + p.sweep_widths.len()) as f64;
@@ -311,14 +352,19 @@ impl Experiment for Stability {
         })
     }
 
-    fn analyse(_run: &RunOf<Self>) {}
+    fn analyse(run: &RunOf<Self>) -> Analysis {
+        let (p, m) = (&run.params, &run.measurements);
+        Analysis {
+            cases: all_rows(p, m),
+            stiffness_sweep: stiffness::summaries(&m.stiffness),
+        }
+    }
 
-    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
-        let rows = all_rows(&run.params, &run.measurements);
+    fn judge(_run: &RunOf<Self>, a: &Analysis) -> Vec<Claim> {
         GROUPS
             .iter()
-            .map(|(group, claim)| {
-                let mine: Vec<&Row> = rows.iter().filter(|r| r.group == *group).collect();
+            .map(|(id, group, claim)| {
+                let mine: Vec<&Row> = a.cases.iter().filter(|r| r.group == *group).collect();
                 let held = mine.iter().filter(|r| r.status() == Status::Holds).count();
                 let others: Vec<String> = mine
                     .iter()
@@ -335,17 +381,12 @@ impl Experiment for Stability {
                     )
                 };
                 let tests: Vec<Test> = mine.iter().flat_map(|r| r.tests.iter().cloned()).collect();
-                Claim::all(*claim, tests, evidence)
+                Claim::all(*claim, tests, evidence).id(id)
             })
             .collect()
     }
 
-    fn draw(
-        run: &RunOf<Self>,
-        _analysis: &(),
-        _claims: &[Claim],
-        report: &mut Report,
-    ) -> Result<()> {
+    fn draw(run: &RunOf<Self>, a: &Analysis, _claims: &[Claim], report: &mut Report) -> Result<()> {
         let (p, m) = (&run.params, &run.measurements);
         report.text(&format!(
             "Each case states what a correct sampler gives, measures it and judges it. Unless said \
@@ -367,7 +408,8 @@ impl Experiment for Stability {
             rh = p.rhat_limit
         ));
         report.heading("Cases");
-        let rows: Vec<Vec<String>> = all_rows(p, m)
+        let rows: Vec<Vec<String>> = a
+            .cases
             .iter()
             .map(|r| {
                 vec![
@@ -381,7 +423,7 @@ impl Experiment for Stability {
             .collect();
         report.table(&["group", "case", "expected", "measured", "verdict"], &rows);
         report.text(&photon::clock(&m.photon));
-        stiffness::draw(p, &m.stiffness, report)?;
+        stiffness::draw(p, &m.stiffness, &a.stiffness_sweep, report)?;
         support::draw(p, &m.support, report)?;
         long_chain::draw(p, &m.long_chain, report)?;
         report.heading("Images and photons");

@@ -31,6 +31,29 @@ pub struct Measured {
     pub peaks: Vec<Peak>,
 }
 
+/// What the sweep over peak widths draws of one peak and mutation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PeakSummary {
+    pub sigma: f64,
+    pub mutation: String,
+    pub pooled_acceptance: f64,
+    /// Mean over runs.
+    pub ess_per_step: f64,
+}
+
+/// Every peak of the sweep, in measured order.
+pub fn summaries(m: &Measured) -> Vec<PeakSummary> {
+    m.peaks
+        .iter()
+        .map(|pk| PeakSummary {
+            sigma: pk.sigma,
+            mutation: pk.mutation.clone(),
+            pooled_acceptance: pk.outcome.pooled_acceptance(),
+            ess_per_step: mean(&pk.outcome.ess_per_step),
+        })
+        .collect()
+}
+
 fn widths(p: &Params) -> Vec<f64> {
     let mut w: Vec<f64> = p.sweep_widths.clone();
     w.extend(&p.stiff_widths);
@@ -127,22 +150,22 @@ pub fn rows(p: &Params, m: &Measured) -> Vec<Row> {
 
 /// Acceptance and ESS against the peak width, and the histograms of the
 /// narrowest tabulated width.
-pub fn draw(p: &Params, m: &Measured, report: &mut Report) -> Result<()> {
+pub fn draw(p: &Params, m: &Measured, sweep: &[PeakSummary], report: &mut Report) -> Result<()> {
     let dir = report.dir().to_path_buf();
     let proposals = (p.stiff_runs as u64 * p.mutations) as f64;
-    let series = |name: &str, f: &dyn Fn(&Outcome) -> f64| -> Vec<(f64, f64)> {
-        m.peaks
+    let series = |name: &str, f: &dyn Fn(&PeakSummary) -> f64| -> Vec<(f64, f64)> {
+        sweep
             .iter()
             .filter(|pk| pk.mutation == name)
-            .map(|pk| (pk.sigma, f(&pk.outcome)))
+            .map(|pk| (pk.sigma, f(pk)))
             .collect()
     };
     // A rate of 0 is drawn at half a proposal, so the log axis shows it.
-    let acc = |o: &Outcome| {
-        let a = o.pooled_acceptance();
+    let acc = |o: &PeakSummary| {
+        let a = o.pooled_acceptance;
         if a > 0.0 { a } else { 0.5 / proposals }
     };
-    let ess = |o: &Outcome| mean(&o.ess_per_step);
+    let ess = |o: &PeakSummary| o.ess_per_step;
     let fig_acc = LineChart::new(
         "Stiff peak: acceptance collapses for a fixed-width walk",
         "peak width σ (Gaussian on [0, 1])",
@@ -193,7 +216,7 @@ pub fn draw(p: &Params, m: &Measured, report: &mut Report) -> Result<()> {
     for name in ["walk", "exp"] {
         report.series(
             &format!("acceptance_vs_width:{name}"),
-            &series(name, &|o: &Outcome| o.pooled_acceptance()),
+            &series(name, &|o: &PeakSummary| o.pooled_acceptance),
         );
         report.series(&format!("ess_vs_width:{name}"), &series(name, &ess));
     }
