@@ -10,10 +10,9 @@ use metro::mutations::{Step1D, WrapWalk, wrap01};
 use metro::report::num;
 use metro::rng::uniform;
 use metro::stats::{chi_square, interval};
-use metro::verdict::Test;
 
 use super::chains::{Interval01, Outcome};
-use super::{Params, Row, f1_bins, sci, slide_mix};
+use super::{Check, Params, Row, f1_bins, sci, slide_mix};
 
 /// What the proposals of an exponential step from x = 0 (where x ± r is
 /// exact) looked like.
@@ -229,7 +228,7 @@ pub fn rows(p: &Params, m: &Measured) -> Vec<Row> {
                 d.density_sane,
                 l1.show()
             ),
-            tests: vec![Test::fact(shape_ok && sane, 1), l1.below(p.l1_limit)],
+            checks: vec![Check::fact(shape_ok && sane, 1), Check::below(l1, p.l1_limit)],
         });
     }
     let w = m.wrap;
@@ -241,7 +240,7 @@ pub fn rows(p: &Params, m: &Measured) -> Vec<Row> {
             "{} of {} wrapped values outside [0, 1) ({} of them WrapWalk proposals); naive x − floor(x): {} equal 1.0",
             w.bad, w.tried, w.walk_tried, w.naive_ones
         ),
-        tests: vec![Test::fact(w.bad == 0 && w.naive_ones > 0, 1)],
+        checks: vec![Check::fact(w.bad == 0 && w.naive_ones > 0, 1)],
     });
     rows
 }

@@ -14,9 +14,8 @@ use metro::image_mlt::{
 use metro::render::{Film, Scene, luminance, render_stratified};
 use metro::report::num;
 use metro::rng::{derive_seed, stream};
-use metro::verdict::Test;
 
-use super::{Params, Row, sci};
+use super::{Check, Params, Row, sci};
 
 /// Pixels of `film` with a NaN or infinite channel, and pixels not exactly 0.
 fn pixel_counts(film: &Film) -> (usize, usize) {
@@ -208,7 +207,7 @@ pub fn rows(p: &Params, m: &Measured) -> Vec<Row> {
                 "b̂ = {}; {} of {} steps ran (acceptance {}); pixels ≠ 0: {} of {}, NaN/inf: {}; unguarded splat: {} NaN/inf pixels",
                 num(b.b_hat), b.steps, b.steps_asked, num(b.acceptance), b.nonzero, b.pixels, b.nonfinite, b.unguarded_nonfinite
             ),
-            tests: vec![Test::fact(
+            checks: vec![Check::fact(
                 b.b_hat == 0.0 && b.steps == b.steps_asked && b.nonzero == 0 && b.nonfinite == 0 && b.unguarded_nonfinite > 0,
                 1,
             )],
@@ -238,7 +237,7 @@ pub fn rows(p: &Params, m: &Measured) -> Vec<Row> {
                 num(100.0 * c.pixel_error),
                 if passes(&c) { "passed (the check is too weak)" } else { "rejected" }
             ),
-            tests: vec![Test::fact(passes(&r) && !passes(&c), 1)],
+            checks: vec![Check::fact(passes(&r) && !passes(&c), 1)],
         },
     ]
 }

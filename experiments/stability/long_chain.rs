@@ -14,10 +14,9 @@ use metro::report::{Report, num};
 use metro::rng::uniform;
 use metro::stats::{Histogram, l1_error};
 use metro::targets::f1;
-use metro::verdict::Test;
 
 use super::chains::Interval01;
-use super::{Params, Row, f1_bins, sci, slide_mix};
+use super::{Check, Params, Row, f1_bins, sci, slide_mix};
 
 /// The same bins as the histogram, each a plain f64 running sum: the naive
 /// accumulation its blocked, compensated sums are compared with. (A running
@@ -123,7 +122,7 @@ pub fn rows(p: &Params, m: &Measured) -> Vec<Row> {
                 last.records,
                 last.steps
             ),
-            tests: vec![Test::fact(
+            checks: vec![Check::fact(
                 drift < p.long_drift_limit && last.records == 2 * last.steps,
                 1,
             )],
@@ -141,7 +140,7 @@ pub fn rows(p: &Params, m: &Measured) -> Vec<Row> {
                     .join(", "),
                 num(s)
             ),
-            tests: vec![Test::fact(falling && decades.len() >= 2, 1)],
+            checks: vec![Check::fact(falling && decades.len() >= 2, 1)],
         },
     ]
 }

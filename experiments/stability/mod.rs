@@ -37,7 +37,7 @@ use metro::params::{above, in_range, left_open, list, open, positive, probabilit
 use metro::report::Report;
 use metro::stats::Estimate;
 use metro::targets::f1_mass;
-use metro::verdict::{Claim, Status, Test, Threshold};
+use metro::verdict::{Claim, Status, Test};
 
 metro::params! {
     /// Parameters of `stability`.
@@ -163,47 +163,86 @@ metro::params! {
 }
 
 /// One row of the cases table: what a correct sampler gives, what was
-/// measured, and the tests that judge it.
+/// measured, and the checks that judge it.
 #[derive(Debug, Clone, Serialize)]
 pub struct Row {
     pub group: &'static str,
     pub case: String,
     pub expected: String,
     pub measured: String,
-    #[serde(serialize_with = "tests_as_records")]
-    pub tests: Vec<Test>,
+    pub checks: Vec<Check>,
 }
 
 impl Row {
+    fn tests(&self) -> impl Iterator<Item = Test> + '_ {
+        self.checks.iter().map(Check::test)
+    }
+
     fn status(&self) -> Status {
-        Status::all(self.tests.iter().map(|t| t.status))
+        Status::all(self.tests().map(|t| t.status))
     }
 }
 
-/// A test as `results.json` shows it: its estimate (none for a fact),
-/// threshold, replicates and outcome.
-fn tests_as_records<S: serde::Serializer>(
-    tests: &[Test],
-    s: S,
-) -> std::result::Result<S::Ok, S::Error> {
-    #[derive(Serialize)]
-    struct Record {
-        status: Status,
+/// What a case checks: a fact, or a measured estimate against the limit
+/// its "expected" states. The analysis measures; [`Check::test`] compares.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Check {
+    /// Checked exactly over `replicates` runs.
+    Fact {
+        ok: bool,
         replicates: usize,
-        #[serde(skip_serializing_if = "Option::is_none")]
-        estimate: Option<Estimate>,
-        #[serde(skip_serializing_if = "Option::is_none")]
-        threshold: Option<Threshold>,
-    }
-    s.collect_seq(tests.iter().map(|t| Record {
-        status: t.status,
-        replicates: t.replicates,
-        estimate: t.estimate,
-        threshold: t.threshold,
-    }))
+    },
+    Below {
+        estimate: Estimate,
+        limit: f64,
+    },
+    Above {
+        estimate: Estimate,
+        limit: f64,
+    },
+    /// `target` to within ± `tolerance` ([`Estimate::equals`]).
+    Equals {
+        estimate: Estimate,
+        target: f64,
+        tolerance: f64,
+    },
 }
 
-/// Every case measured, with the estimates and tests that judge it (each
+impl Check {
+    fn fact(ok: bool, replicates: usize) -> Check {
+        Check::Fact { ok, replicates }
+    }
+    fn below(estimate: Estimate, limit: f64) -> Check {
+        Check::Below { estimate, limit }
+    }
+    fn above(estimate: Estimate, limit: f64) -> Check {
+        Check::Above { estimate, limit }
+    }
+    fn equals(estimate: Estimate, target: f64, tolerance: f64) -> Check {
+        Check::Equals {
+            estimate,
+            target,
+            tolerance,
+        }
+    }
+
+    /// The comparison with the limit.
+    fn test(&self) -> Test {
+        match *self {
+            Check::Fact { ok, replicates } => Test::fact(ok, replicates),
+            Check::Below { estimate, limit } => estimate.below(limit),
+            Check::Above { estimate, limit } => estimate.above(limit),
+            Check::Equals {
+                estimate,
+                target,
+                tolerance,
+            } => estimate.equals(target, tolerance),
+        }
+    }
+}
+
+/// Every case measured, with the estimates its checks compare (each
 /// computed once, here), and what the stiff-peak sweep draws.
 #[derive(Debug, Clone, Serialize)]
 pub struct Analysis {
@@ -380,7 +419,7 @@ impl Experiment for Stability {
                         others.join("; ")
                     )
                 };
-                let tests: Vec<Test> = mine.iter().flat_map(|r| r.tests.iter().cloned()).collect();
+                let tests: Vec<Test> = mine.iter().flat_map(|r| r.tests()).collect();
                 Claim::all(*claim, tests, evidence).id(id)
             })
             .collect()

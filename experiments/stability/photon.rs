@@ -12,9 +12,8 @@ use metro::photon::{
 };
 use metro::report::num;
 use metro::rng::stream;
-use metro::verdict::Test;
 
-use super::{Params, Row};
+use super::{Check, Params, Row};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Measured {
@@ -90,7 +89,7 @@ pub fn rows(m: &Measured) -> Vec<Row> {
             m.uniform_visible,
             m.uniform_paths
         ),
-        tests: vec![Test::fact(
+        checks: vec![Check::fact(
             m.kind == "BadInput" && one_line && m.tries == Some(bound) && m.uniform_visible == 0,
             1,
         )],

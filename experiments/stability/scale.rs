@@ -11,10 +11,9 @@ use metro::report::num;
 use metro::rng::uniform;
 use metro::stats::{interval, l1_error, mean};
 use metro::targets::f1;
-use metro::verdict::Test;
 
 use super::chains::{Case, Interval01, Outcome, own_masses};
-use super::{Params, Row, f1_bins, sci, slide_mix};
+use super::{Check, Params, Row, f1_bins, sci, slide_mix};
 
 /// One factor c with one mixture.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -132,9 +131,9 @@ pub fn rows(p: &Params, m: &Measured) -> Vec<Row> {
                     num(s.representation),
                     s.outcome.nonfinite
                 ),
-                tests: vec![
-                    diff.equals(0.0, p.equal_tolerance * l0),
-                    Test::fact(finite, p.runs),
+                checks: vec![
+                    Check::equals(diff, 0.0, p.equal_tolerance * l0),
+                    Check::fact(finite, p.runs),
                 ],
             }
         })

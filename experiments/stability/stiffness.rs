@@ -14,7 +14,7 @@ use metro::report::{Report, num};
 use metro::stats::{Histogram, interval, mean, reference_masses};
 
 use super::chains::{Case, Interval01, Outcome};
-use super::{Params, Row, sci};
+use super::{Check, Params, Row, sci};
 
 /// One peak width with one mutation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -118,7 +118,7 @@ pub fn rows(p: &Params, m: &Measured) -> Vec<Row> {
                         sci(p.stuck_acceptance)
                     ),
                     measured,
-                    tests: vec![acc.below(p.stuck_acceptance)],
+                    checks: vec![Check::below(acc, p.stuck_acceptance)],
                 }
             } else {
                 Row {
@@ -136,10 +136,10 @@ pub fn rows(p: &Params, m: &Measured) -> Vec<Row> {
                         p.l1_limit
                     ),
                     measured,
-                    tests: vec![
-                        acc.above(p.stuck_acceptance),
-                        ess.above(p.stuck_ess_per_step),
-                        l1.below(p.l1_limit),
+                    checks: vec![
+                        Check::above(acc, p.stuck_acceptance),
+                        Check::above(ess, p.stuck_ess_per_step),
+                        Check::below(l1, p.l1_limit),
                     ],
                 }
             });

@@ -12,10 +12,9 @@ use metro::report::{Report, num};
 use metro::rng::{Generator, uniform};
 use metro::stats::{Histogram, interval, mean};
 use metro::targets::f1;
-use metro::verdict::Test;
 
 use super::chains::{Case, Interval01, Outcome};
-use super::{Params, Row, f1_bins, sci, slide_mix};
+use super::{Check, Params, Row, f1_bins, sci, slide_mix};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Measured {
@@ -165,9 +164,9 @@ pub fn rows(p: &Params, m: &Measured, uniform_start: &Outcome) -> Vec<Row> {
             o.nonfinite,
             num(o.pooled_acceptance())
         ),
-        tests: vec![
-            l1.below(p.l1_limit),
-            Test::fact(
+        checks: vec![
+            Check::below(l1, p.l1_limit),
+            Check::fact(
                 o.states_outside == 0 && o.weight_outside == 0.0 && o.nonfinite == 0,
                 p.runs,
             ),
@@ -194,10 +193,10 @@ pub fn rows(p: &Params, m: &Measured, uniform_start: &Outcome) -> Vec<Row> {
             l1.show(),
             o.nonfinite
         ),
-        tests: vec![
-            left.equals(left_exact, tol * left_exact),
-            l1.below(p.l1_limit),
-            Test::fact(o.nonfinite == 0, p.runs),
+        checks: vec![
+            Check::equals(left, left_exact, tol * left_exact),
+            Check::below(l1, p.l1_limit),
+            Check::fact(o.nonfinite == 0, p.runs),
         ],
     });
 
@@ -226,9 +225,9 @@ pub fn rows(p: &Params, m: &Measured, uniform_start: &Outcome) -> Vec<Row> {
             num(l0),
             d.show()
         ),
-        tests: vec![
-            Test::fact(o.first_accepted == p.runs as u64 && first_weight == 0.0, p.runs),
-            d.equals(0.0, tol * l0),
+        checks: vec![
+            Check::fact(o.first_accepted == p.runs as u64 && first_weight == 0.0, p.runs),
+            Check::equals(d, 0.0, tol * l0),
         ],
     });
 
@@ -239,7 +238,7 @@ pub fn rows(p: &Params, m: &Measured, uniform_start: &Outcome) -> Vec<Row> {
         let left = interval::mean(&o.left);
         let crossings: u64 = o.crossings.iter().sum();
         let flagged = o.rhat.is_nan() || o.rhat > p.rhat_limit;
-        let (expected, tests) = if restarts {
+        let (expected, checks) = if restarts {
             (
                 format!(
                     "ergodic: R̂ <= {}, mass left of the gap {} to within ±{}%",
@@ -248,8 +247,8 @@ pub fn rows(p: &Params, m: &Measured, uniform_start: &Outcome) -> Vec<Row> {
                     num(100.0 * tol)
                 ),
                 vec![
-                    Test::fact(!flagged, p.runs),
-                    left.equals(left_gap, tol * left_gap),
+                    Check::fact(!flagged, p.runs),
+                    Check::equals(left, left_gap, tol * left_gap),
                 ],
             )
         } else {
@@ -258,7 +257,7 @@ pub fn rows(p: &Params, m: &Measured, uniform_start: &Outcome) -> Vec<Row> {
                     "not ergodic, and detected: R̂ > {} for chains started on either side",
                     p.rhat_limit
                 ),
-                vec![Test::fact(flagged, p.runs)],
+                vec![Check::fact(flagged, p.runs)],
             )
         };
         rows.push(Row {
@@ -276,7 +275,7 @@ pub fn rows(p: &Params, m: &Measured, uniform_start: &Outcome) -> Vec<Row> {
                     "mixing"
                 }
             ),
-            tests,
+            checks,
         });
     }
     rows
