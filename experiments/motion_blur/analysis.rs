@@ -156,6 +156,37 @@ fn slide43(x: &MethodRuns, mlt: &MethodRuns) -> Parts {
     })
 }
 
+/// A film size of the regime map.
+fn scale_summary(x: &RegimeScale) -> ScaleSummary {
+    ScaleSummary {
+        width: x.width,
+        height: x.height,
+        ball_radius_px: x.ball_radius,
+        reference_share_bright_percent: 100.0 * x.reference.mse_bright
+            / metro::stats::mean(&x.stratified.mse(Region::Bright)),
+    }
+}
+
+/// A cell of the regime map (or of the motion-following sweep).
+fn cell_summary(run: &RunOf<MotionBlur>, c: &RegimeCell) -> CellSummary {
+    let m = &run.measurements;
+    CellSummary {
+        strategy: c.strategy.clone(),
+        width: c.width,
+        dt: c.dt,
+        du: run.params.du,
+        ball_radius_px: m.scale(c.width).map(|x| x.ball_radius),
+        bright_mse_ratio: m
+            .scale(c.width)
+            .map(|sc| cell_ratio(c, sc, interval::LEVEL)),
+        acceptance: mean_of(&c.runs.acceptance(1)),
+        accept_uv: chains_mean(&c.mechanism, |x| x.accept_uv),
+        accept_t: chains_mean(&c.mechanism, |x| x.accept_t),
+        accept_both: chains_mean(&c.mechanism, |x| x.accept_both),
+        travel_px_rms: mean_of(&travel_px(&c.mechanism)),
+    }
+}
+
 pub(super) fn analyse(run: &RunOf<MotionBlur>) -> Analysis {
     let (p, m) = (&run.params, &run.measurements);
     let s = &p.setup;
@@ -230,36 +261,8 @@ pub(super) fn analyse(run: &RunOf<MotionBlur>) -> Analysis {
         slide43_big: slide43(m.method("big"), mlt),
         slide43_small: slide43(m.method("small"), mlt),
         regime_claim,
-        scales: m
-            .scales
-            .iter()
-            .map(|x| ScaleSummary {
-                width: x.width,
-                height: x.height,
-                ball_radius_px: x.ball_radius,
-                reference_share_bright_percent: 100.0 * x.reference.mse_bright
-                    / metro::stats::mean(&x.stratified.mse(Region::Bright)),
-            })
-            .collect(),
-        regime: m
-            .regime
-            .iter()
-            .map(|c| CellSummary {
-                strategy: c.strategy.clone(),
-                width: c.width,
-                dt: c.dt,
-                du: p.du,
-                ball_radius_px: m.scale(c.width).map(|x| x.ball_radius),
-                bright_mse_ratio: m
-                    .scale(c.width)
-                    .map(|sc| cell_ratio(c, sc, interval::LEVEL)),
-                acceptance: mean_of(&c.runs.acceptance(1)),
-                accept_uv: chains_mean(&c.mechanism, |x| x.accept_uv),
-                accept_t: chains_mean(&c.mechanism, |x| x.accept_t),
-                accept_both: chains_mean(&c.mechanism, |x| x.accept_both),
-                travel_px_rms: mean_of(&travel_px(&c.mechanism)),
-            })
-            .collect(),
+        scales: m.scales.iter().map(scale_summary).collect(),
+        regime: m.regime.iter().map(|c| cell_summary(run, c)).collect(),
         mechanism: m.mechanism.iter().map(mechanism_row).collect(),
         uv_minus_t_acceptance: interval::mean(&d_parts),
         travel_ratio_follow_over_slide41: ratio_of_means(&travel_frac(cf), &travel_frac(c41)),

@@ -25,6 +25,7 @@ pub(super) fn page(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
     intro(run, a, report);
     slide42_images(run, &frame, &images, report)?;
     error_curves(run, a, report)?;
+    methods_table(run, a, report);
     slide43_studies(run, &frame, &images, report)?;
     regime_map(run, a, report)?;
     regime_table(run, a, report);
@@ -250,7 +251,7 @@ fn slide42_images(run: &Run, frame: &Frame, images: &Images, report: &mut Report
 }
 
 /// RMSE by region against run time, whole-image RMSE against run time,
-/// bright RMSE against samples, and the methods' table.
+/// and bright RMSE against samples.
 fn error_curves(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
     let s = &run.params.setup;
     let dir = report.dir().to_path_buf();
@@ -320,6 +321,13 @@ fn error_curves(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
         (fig_whole, "whole-image RMSE vs run time".into()),
     ]);
     report.figure(&fig_samples, "bright-region RMSE vs camera samples");
+    Ok(())
+}
+
+/// Every method's errors, MSE ratios, acceptance and run time at the same
+/// samples.
+fn methods_table(run: &Run, a: &Analysis, report: &mut Report) {
+    let s = &run.params.setup;
     let one = |x: &crate::image::MethodSummary, e: &Estimate| {
         if x.key == "stratified" {
             "1".into()
@@ -366,7 +374,6 @@ fn error_curves(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
         a.metropolis_total_offset
             .map_or("—".into(), |t| format!("{:+.2}%", 100.0 * t))
     ));
-    Ok(())
 }
 
 /// Slide 43's large and small steps at the same samples.

@@ -13,10 +13,17 @@ use super::analysis::Analysis;
 use super::{MotionBlur, box_label};
 
 pub(super) fn claims(run: &RunOf<MotionBlur>, a: &Analysis) -> Vec<Claim> {
-    let p = &run.params;
-    let s = &p.setup;
+    let mut claims = slide42(run, a);
+    claims.extend(slide43(run, a));
+    claims.extend(regime(run, a));
+    claims.extend(mechanism_and_follow(run, a));
+    claims
+}
+
+/// Slide 42 at equal samples and at equal time, by region.
+fn slide42(run: &RunOf<MotionBlur>, a: &Analysis) -> Vec<Claim> {
+    let s = &run.params.setup;
     let (strat, mlt) = (a.method("stratified"), a.method("metropolis"));
-    let follow = a.method("follow");
     let mut claims = Vec::new();
     let n = s.spp;
 
@@ -84,9 +91,16 @@ pub(super) fn claims(run: &RunOf<MotionBlur>, a: &Analysis) -> Vec<Claim> {
             .id(id),
         );
     }
-    // Slide 43's parameter studies: one claim per side, acceptance against
-    // slide 41's (below half for the big box, above for the small), image
-    // worse.
+    claims
+}
+
+/// Slide 43's parameter studies: one claim per side, acceptance against
+/// slide 41's (below half for the big box, above for the small), image
+/// worse.
+fn slide43(run: &RunOf<MotionBlur>, a: &Analysis) -> Vec<Claim> {
+    let p = &run.params;
+    let mlt = a.method("metropolis");
+    let mut claims = Vec::new();
     for (side, key, label, what, more) in [
         (
             "left",
@@ -134,37 +148,48 @@ pub(super) fn claims(run: &RunOf<MotionBlur>, a: &Analysis) -> Vec<Claim> {
             .id(&format!("slide43-{key}-step")),
         );
     }
+    claims
+}
 
-    // The regime: where slide 42 holds.
-    if let Some(r) = &a.regime_claim {
+/// Where slide 42 holds: the win fails at the narrowest film and holds at
+/// the set-up's.
+fn regime(run: &RunOf<MotionBlur>, a: &Analysis) -> Option<Claim> {
+    let p = &run.params;
+    let s = &p.setup;
+    a.regime_claim.as_ref().map(|r| {
         let w0 = r.narrowest_width;
         let (lo, hi) = (r.bright_mse_ratio.at_95[0], r.bright_mse_ratio.at_95[1]);
-        claims.push(
-            Claim::every_of(
-                format!(
-                    "Slide 42's bright-region win depends on the objects' size against the ±{} px step: at {} it fails at {w0} px wide (balls ≈ {} px in radius) and holds at the set-up's {} px (≈ {} px)",
-                    short(p.du),
-                    box_label(p.du, p.dt),
-                    short(r.ball_radius_narrowest),
-                    s.width,
-                    short(r.ball_radius_setup)
-                ),
-                &r.bright_mse_ratio,
-                |i, e| if i == 0 { e.above(1.0) } else { e.below(1.0) },
-                format!(
-                    "bright MSE ratio Metropolis / stratified {} at {w0} px and {} at {} px, over {} and {} seeds (regime map below)",
-                    lo.show(),
-                    hi.show(),
-                    s.width,
-                    lo.n,
-                    hi.n
-                ),
-            )
-            .id("regime-object-size-vs-step"),
-        );
-    }
+        Claim::every_of(
+            format!(
+                "Slide 42's bright-region win depends on the objects' size against the ±{} px step: at {} it fails at {w0} px wide (balls ≈ {} px in radius) and holds at the set-up's {} px (≈ {} px)",
+                short(p.du),
+                box_label(p.du, p.dt),
+                short(r.ball_radius_narrowest),
+                s.width,
+                short(r.ball_radius_setup)
+            ),
+            &r.bright_mse_ratio,
+            |i, e| if i == 0 { e.above(1.0) } else { e.below(1.0) },
+            format!(
+                "bright MSE ratio Metropolis / stratified {} at {w0} px and {} at {} px, over {} and {} seeds (regime map below)",
+                lo.show(),
+                hi.show(),
+                s.width,
+                lo.n,
+                hi.n
+            ),
+        )
+        .id("regime-object-size-vs-step")
+    })
+}
 
-    // The mechanism at the set-up's size.
+/// The mechanism at the set-up's size, and the perturbation that follows
+/// the motion.
+fn mechanism_and_follow(run: &RunOf<MotionBlur>, a: &Analysis) -> Vec<Claim> {
+    let p = &run.params;
+    let s = &p.setup;
+    let (mlt, follow) = (a.method("metropolis"), a.method("follow"));
+    let mut claims = Vec::new();
     let (c41, cf) = (a.mechanism("metropolis"), a.mechanism("follow"));
     claims.push(Claim::new(
         format!(
