@@ -256,7 +256,9 @@ fn quick_run_writes_a_complete_report() {
             "V_c range {vcs:?}"
         );
     }
-    assert!(results["results"]["speedup_vs_vc"]["slopes"]["per-point"]["value"].is_number());
+    // `slopes` is indexed as `metric::NAMES`.
+    let per_point = metro::photon::metric::PER_POINT;
+    assert!(results["results"]["slopes"][per_point]["value"].is_number());
     assert!(shown >= 20, "{shown} images");
     // `metro report` re-draws the same page from measurements.json.
     let readme = std::fs::read(dir.join("README.md")).unwrap();

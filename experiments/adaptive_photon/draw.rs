@@ -1,17 +1,17 @@
 //! Draw: the speed-up against V_c on every metric, the family's table and
 //! images, the θ member's images at equal time with per-point error maps,
-//! the θ study's panels, `two-slits` and `open`.
+//! the θ study's panels, `two-slits` and `open`. `draw` lists the
+//! sections; each formats what the analysis holds.
 
-use metro::curve::{efficiency_ratio, vs_time};
+use metro::curve::vs_time;
 use metro::error::{Error, Result};
 use metro::experiment::RunOf;
 use metro::photon::metric::{BRIGHT_EXCLUDED, GLOBAL, PER_POINT, SCALE_FITTED};
 use metro::plot::{Corner, ERROR_MAP_BAR, ErrorMap, Line, LineChart, Strip, Tone};
 use metro::render::{Film, Filter};
 use metro::report::{Report, num};
-use metro::stats::interval::{self, Estimate};
 
-use super::judge::{Point, crossing, point_speedups, speedup_slope, sweep_points};
+use super::analyse::{Analysis, Point, SceneStats};
 use super::*;
 
 fn save_png(
@@ -44,9 +44,11 @@ fn curve_line(name: String, runs: &Runs) -> Line {
 }
 
 /// An error-vs-time panel (per-point metric) of some methods of a scene,
+/// An error-vs-time panel (per-point metric) of some methods of a scene,
 /// the reference's own error drawn as its own line.
 fn panel(
     s: &SceneRuns,
+    stats: &SceneStats,
     title: &str,
     lines: Vec<Line>,
     dir: &std::path::Path,
@@ -60,7 +62,7 @@ fn panel(
     .log_log()
     .legend_at(Corner::UpperRight)
     .hline(
-        s.reference.noise(PER_POINT).value,
+        stats.reference_noise.value,
         "reference's own per-point rRMSE",
     );
     for l in lines {
@@ -69,10 +71,20 @@ fn panel(
     chart.save(dir, stem)
 }
 
-pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report) -> Result<()> {
+pub fn draw(run: &RunOf<AdaptivePhoton>, a: &Analysis, report: &mut Report) -> Result<()> {
+    intro(run, report);
+    speedup_vs_vc(run, a, report)?;
+    family_table(run, a, report);
+    family_references(run, report)?;
+    theta_member(run, a, report)?;
+    adaptation(run, report)?;
+    two_slits(run, a, report)?;
+    open(run, a, report)
+}
+
+/// The scenes, the chain, the metrics and the run sizes.
+fn intro(run: &RunOf<AdaptivePhoton>, report: &mut Report) {
     let (p, m) = (&run.params, &run.measurements);
-    let dir = report.dir().to_path_buf();
-    let theta = m.theta_scene(p);
     report.text(&format!(
         "**Scenes.** Every scene shares the camera room (a Cornell-like box, red and green side walls); the \
          {res}×{res} pixels' first camera hits are the measurement points. The `spot` family lights it through \
@@ -131,10 +143,29 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
         eb = p.ess_batches,
         er = p.ess_runs,
     ));
+}
 
-    // --- Speed-up against visibility.
+/// The speed-up against V_c on every metric, beside the per-point
+/// efficiencies behind it.
+fn speedup_vs_vc(run: &RunOf<AdaptivePhoton>, a: &Analysis, report: &mut Report) -> Result<()> {
     report.heading("Speed-up against visibility (the `spot` family)");
-    let points = sweep_points(run);
+    let fig_speedup = speedup_chart(run, a, report)?;
+    let fig_eff = efficiency_chart(a, report)?;
+    report.figures_side_by_side(&[
+        (
+            fig_speedup,
+            "speed-up against V_c on every metric, log–log, fitted slopes in the legend".into(),
+        ),
+        (fig_eff, "the per-point efficiencies behind it".into()),
+    ]);
+    Ok(())
+}
+
+/// The speed-up on every metric against V_c, its curves saved as series.
+fn speedup_chart(run: &RunOf<AdaptivePhoton>, a: &Analysis, report: &mut Report) -> Result<String> {
+    let p = &run.params;
+    let dir = report.dir().to_path_buf();
+    let points = &a.points;
     let line_of = |f: &dyn Fn(&Point) -> Estimate| -> Vec<(f64, f64)> {
         points.iter().map(|pt| (pt.vc.value, f(pt).value)).collect()
     };
@@ -145,25 +176,20 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
             .map(|pt| (pt.vc.value, f(pt).lo.max(1e-3), f(pt).hi))
             .collect()
     };
-    let quartiles: Vec<(f64, f64, f64)> = m
-        .sweep
-        .iter()
-        .map(|s| point_speedups(s, ADAPTIVE))
-        .collect();
     let median_line: Vec<(f64, f64)> = points
         .iter()
-        .zip(&quartiles)
-        .map(|(pt, q)| (pt.vc.value, q.1))
+        .zip(&a.members)
+        .map(|(pt, x)| (pt.vc.value, x.point_speedup_quartiles.1))
         .collect();
     let quartile_band: Vec<(f64, f64, f64)> = points
         .iter()
-        .zip(&quartiles)
-        .map(|(pt, q)| (pt.vc.value, q.0.max(1e-3), q.2))
+        .zip(&a.members)
+        .map(|(pt, x)| {
+            let q = x.point_speedup_quartiles;
+            (pt.vc.value, q.0.max(1e-3), q.2)
+        })
         .collect();
-    let slopes: Vec<Estimate> = (0..metric::NAMES.len())
-        .map(|k| speedup_slope(run, k, false))
-        .collect();
-    let slope_known = speedup_slope(run, PER_POINT, true);
+    let (slopes, slope_known) = (&a.slopes, a.slope_per_point_known);
     let own = |k: usize| move |pt: &Point| pt.speedup[k];
     let fig_speedup = LineChart::new(
         "Speed-up of adaptive MCMC over uniform photon tracing against V_c",
@@ -249,25 +275,21 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
         &line_of(&|pt| pt.known[PER_POINT]),
     );
     report.series("speedup_vs_vc:median_point", &median_line);
+    Ok(fig_speedup)
+}
 
-    // Efficiencies themselves (per-point metric).
-    let eff = |key: &str, known: bool| -> Vec<(f64, f64)> {
-        m.sweep
+/// The efficiencies themselves (per-point metric) against V_c.
+fn efficiency_chart(a: &Analysis, report: &mut Report) -> Result<String> {
+    let dir = report.dir().to_path_buf();
+    let points = &a.points;
+    let eff = |f: &dyn Fn(&(f64, f64, f64)) -> f64| -> Vec<(f64, f64)> {
+        points
             .iter()
-            .zip(&points)
-            .map(|(s, pt)| {
-                (
-                    pt.vc.value,
-                    s.runs(key, PER_POINT, known).efficiency().value,
-                )
-            })
+            .zip(&a.members)
+            .map(|(pt, x)| (pt.vc.value, f(&x.efficiency)))
             .collect()
     };
-    let (eu, ea, ek) = (
-        eff(UNIFORM, false),
-        eff(ADAPTIVE, false),
-        eff(ADAPTIVE, true),
-    );
+    let (eu, ea, ek) = (eff(&|e| e.0), eff(&|e| e.1), eff(&|e| e.2));
     let fig_eff = LineChart::new(
         "Per-point efficiency 1/(MSE·t) against V_c",
         "V_c",
@@ -286,95 +308,48 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
     report.series("efficiency_vs_vc:uniform", &eu);
     report.series("efficiency_vs_vc:adaptive", &ea);
     report.series("efficiency_vs_vc:adaptive_known_vc", &ek);
-    report.figures_side_by_side(&[
-        (
-            fig_speedup,
-            "speed-up against V_c on every metric, log–log, fitted slopes in the legend".into(),
-        ),
-        (fig_eff, "the per-point efficiencies behind it".into()),
-    ]);
+    Ok(fig_eff)
+}
 
-    let mut rows = Vec::new();
-    let mut results = Vec::new();
-    let mut caps = Vec::new();
-    for ((s, pt), q) in m.sweep.iter().zip(&points).zip(&quartiles) {
-        let (u, a) = (s.get(UNIFORM), s.get(ADAPTIVE));
-        let secs = |x: &MethodRuns| metro::stats::median(&x.final_seconds());
-        let (tu, ta) = (secs(u), secs(a));
-        let up = u.stats[0].counts.uniform_samples;
-        let it = a.stats[0].chain.last().map_or(0, |c| c.iterations);
-        let vis = |x: &MethodRuns| {
-            metro::stats::mean(
-                &x.stats
-                    .iter()
-                    .map(|r| r.counts.uniform_visible as f64)
-                    .collect::<Vec<_>>(),
-            )
-        };
-        // The global metric's cap: uniform tracing's squared global error
-        // times its visible paths (k_u), the chain's V̂_c error ε² ≈ 1/(n·V_c)
-        // adding ε²·G: the speed-up tends to k_u·c_u/(G·c_c·n/N), with n/N the
-        // replica samples per iteration.
-        let finals = s.runs(UNIFORM, GLOBAL, false).final_errors();
-        let k_u = metro::stats::mean(
-            &finals
-                .iter()
-                .zip(&u.stats)
-                .map(|(e, st)| e * e * st.counts.uniform_visible as f64)
-                .collect::<Vec<_>>(),
-        );
-        let c_u = tu / up as f64;
-        let c_c = ta / it.max(1) as f64;
-        let cap = k_u * c_u * a.uniform_per_iteration as f64 / (s.reference.g * c_c);
-        caps.push(cap);
-        rows.push(vec![
-            num(s.vc_target.unwrap_or(f64::NAN)),
-            format!("{:.2}°", s.cone_degrees.unwrap_or(f64::NAN)),
-            pt.vc.show(),
-            s.reference.vc_interval().show(),
-            num(s.reference.g),
-            format!("{} / {}", s.lit, s.bright),
-            a.uniform_per_iteration.to_string(),
-            format!("{} / {}", num(up as f64), num(it as f64)),
-            format!("{} / {}", num(vis(u)), num(vis(a))),
-            num(ta / tu),
-            num(c_c / c_u),
-            pt.speedup[PER_POINT].show(),
-            format!("{} [{}, {}]", num(q.1), num(q.0), num(q.2)),
-            pt.speedup[BRIGHT_EXCLUDED].show(),
-            pt.speedup[SCALE_FITTED].show(),
-            pt.speedup[GLOBAL].show(),
-            num(cap),
-            pt.known[PER_POINT].show(),
-        ]);
-        results.push(serde_json::json!({
-            "vc_target": s.vc_target,
-            "cone_degrees": s.cone_degrees,
-            "vc": pt.vc,
-            "vc_reference": s.reference.vc_interval(),
-            "g": s.reference.g,
-            "lit_points": s.lit,
-            "bright_points": s.bright,
-            "uniform_per_iteration": a.uniform_per_iteration,
-            "uniform_paths": up,
-            "chain_iterations": it,
-            "time_ratio_chain_over_uniform": ta / tu,
-            "speedup": (0..metric::NAMES.len()).map(|k| (metric_name(k), pt.speedup[k])).collect::<std::collections::BTreeMap<_, _>>(),
-            "speedup_known_vc": (0..metric::NAMES.len()).map(|k| (metric_name(k), pt.known[k])).collect::<std::collections::BTreeMap<_, _>>(),
-            "point_speedup_quartiles": [q.0, q.1, q.2],
-            "global_cap": cap,
-            "cost_iteration_over_path": c_c / c_u,
-        }));
-    }
-    report.result(
-        "speedup_vs_vc",
-        serde_json::json!({
-            "slopes": (0..metric::NAMES.len()).map(|k| (metric_name(k), slopes[k])).collect::<std::collections::BTreeMap<_, _>>(),
-            "slope_per_point_known_vc": slope_known,
-            "crossing_target_per_point": crossing(&points, p.speedup_target, |pt| pt.speedup[PER_POINT]),
-            "points": results,
-        }),
-    );
+/// The family's table: set-up, run sizes and every speed-up per member.
+fn family_table(run: &RunOf<AdaptivePhoton>, a: &Analysis, report: &mut Report) {
+    let p = &run.params;
+    let rows: Vec<Vec<String>> = a
+        .members
+        .iter()
+        .zip(&a.points)
+        .map(|(x, pt)| {
+            let q = x.point_speedup_quartiles;
+            vec![
+                num(x.vc_target.unwrap_or(f64::NAN)),
+                format!("{:.2}°", x.cone_degrees.unwrap_or(f64::NAN)),
+                pt.vc.show(),
+                x.vc_reference.show(),
+                num(x.g),
+                format!("{} / {}", x.lit_points, x.bright_points),
+                x.uniform_per_iteration.to_string(),
+                format!(
+                    "{} / {}",
+                    num(x.uniform_paths as f64),
+                    num(x.chain_iterations as f64)
+                ),
+                format!(
+                    "{} / {}",
+                    num(x.visible_per_run.0),
+                    num(x.visible_per_run.1)
+                ),
+                num(x.time_ratio_chain_over_uniform),
+                num(x.cost_iteration_over_path),
+                pt.speedup[PER_POINT].show(),
+                format!("{} [{}, {}]", num(q.1), num(q.0), num(q.2)),
+                pt.speedup[BRIGHT_EXCLUDED].show(),
+                pt.speedup[SCALE_FITTED].show(),
+                pt.speedup[GLOBAL].show(),
+                num(x.global_cap),
+                pt.known[PER_POINT].show(),
+            ]
+        })
+        .collect();
     report.table(
         &[
             "target V_c",
@@ -409,8 +384,12 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
          of the θ member below and `results.json`.",
         runs = p.runs
     ));
+}
 
-    // The family's references, at one exposure: the same image, by construction.
+/// The family's references, at one exposure: the same image, by construction.
+fn family_references(run: &RunOf<AdaptivePhoton>, report: &mut Report) -> Result<()> {
+    let m = &run.measurements;
+    let dir = report.dir().to_path_buf();
     let exposure = exposure_of(&m.sweep[0].reference_image.to_film(Filter::Box));
     let mut refs = Vec::new();
     for s in &m.sweep {
@@ -429,9 +408,16 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
         "The family's references, all at the first one's exposure (the same image whatever V_c):",
     );
     report.images_side_by_side(&refs, 2 * m.sweep[0].reference_image.width);
+    Ok(())
+}
 
-    // --- The θ member (slides 70–71).
-    scene_images(report, theta, p, &[UNIFORM, ADAPTIVE])?;
+/// The θ member (slides 70–71): images, error maps, the θ study's panels.
+fn theta_member(run: &RunOf<AdaptivePhoton>, a: &Analysis, report: &mut Report) -> Result<()> {
+    let p = &run.params;
+    let dir = report.dir().to_path_buf();
+    let theta = run.measurements.theta_scene(p);
+    let stats = &a.theta_scene;
+    scene_images(report, theta, stats, p, &[UNIFORM, ADAPTIVE])?;
     report.heading(&format!("{}: error against time", theta.label()));
     let line = |key: &str, known: bool| {
         let mr = theta.get(key);
@@ -446,6 +432,7 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
     };
     let f1 = panel(
         theta,
+        stats,
         "uniform vs adaptive",
         vec![
             line(UNIFORM, false).markers(),
@@ -463,6 +450,7 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
     }
     let f2 = panel(
         theta,
+        stats,
         "fixed θ vs adaptive (common uniform replica)",
         fixed_lines,
         &dir,
@@ -470,6 +458,7 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
     )?;
     let f3 = panel(
         theta,
+        stats,
         "target acceptance",
         vec![line(ADAPTIVE, false), line(ALT_TARGET, false).markers()],
         &dir,
@@ -489,9 +478,15 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
             &vs_time(&theta.runs(&mr.key, PER_POINT, false).rms()),
         );
     }
-    method_table(report, theta);
+    method_table(report, theta, stats);
+    Ok(())
+}
 
-    // θ and acceptance traces.
+/// θ and acceptance traces of the θ member's chains.
+fn adaptation(run: &RunOf<AdaptivePhoton>, report: &mut Report) -> Result<()> {
+    let p = &run.params;
+    let dir = report.dir().to_path_buf();
+    let theta = run.measurements.theta_scene(p);
     report.heading("Adaptation: θ and acceptance over iterations");
     let mut theta_chart = LineChart::new(
         format!(
@@ -555,10 +550,16 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
             "acceptance since the previous checkpoint (fixed θ: see the table)".into(),
         ),
     ]);
+    Ok(())
+}
 
-    // --- two-slits: the share of light 0 across runs.
-    let two = &m.two_slits;
-    scene_images(report, two, p, &[UNIFORM, ADAPTIVE, NO_RE])?;
+/// `two-slits`: the share of light 0 across runs.
+fn two_slits(run: &RunOf<AdaptivePhoton>, a: &Analysis, report: &mut Report) -> Result<()> {
+    let p = &run.params;
+    let dir = report.dir().to_path_buf();
+    let two = &run.measurements.two_slits;
+    let stats = &a.two_slits;
+    scene_images(report, two, stats, p, &[UNIFORM, ADAPTIVE, NO_RE])?;
     let share = |key: &str| -> Vec<(f64, f64)> {
         two.get(key)
             .stats
@@ -596,6 +597,7 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
     }
     let f_two = panel(
         two,
+        stats,
         "replica exchange",
         lines,
         &dir,
@@ -605,13 +607,20 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
         (f_share, "the light-0 share of every run: without replica exchange each chain keeps the light it started with".into()),
         (f_two, "error against time".into()),
     ]);
-    method_table(report, two);
+    method_table(report, two, stats);
+    Ok(())
+}
 
-    // --- open.
-    let open = &m.open;
-    scene_images(report, open, p, &[UNIFORM, ADAPTIVE])?;
+/// `open`: V_c near 1.
+fn open(run: &RunOf<AdaptivePhoton>, a: &Analysis, report: &mut Report) -> Result<()> {
+    let p = &run.params;
+    let dir = report.dir().to_path_buf();
+    let open = &run.measurements.open;
+    let stats = &a.open;
+    scene_images(report, open, stats, p, &[UNIFORM, ADAPTIVE])?;
     let f_open = panel(
         open,
+        stats,
         "V_c near 1",
         vec![
             curve_line(
@@ -628,14 +637,20 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
         "open_error_vs_time",
     )?;
     report.figure(&f_open, "open: error against time");
-    method_table(report, open);
+    method_table(report, open, stats);
     Ok(())
 }
 
 /// Reference and run 0's images of `keys` at their end (the runs are sized
 /// for about equal time), and the per-point relative RMSE over runs of each
 /// as a false-colour map with a colour bar (one scale for all).
-fn scene_images(report: &mut Report, s: &SceneRuns, p: &Params, keys: &[&str]) -> Result<()> {
+fn scene_images(
+    report: &mut Report,
+    s: &SceneRuns,
+    stats: &SceneStats,
+    p: &Params,
+    keys: &[&str],
+) -> Result<()> {
     let dir = report.dir().to_path_buf();
     let scale = p.image_scale;
     report.heading(&format!("Scene {}", s.label()));
@@ -654,8 +669,8 @@ fn scene_images(report: &mut Report, s: &SceneRuns, p: &Params, keys: &[&str]) -
         },
         s.reference.batches,
         num(s.reference.seconds.0),
-        s.reference.vc_interval().show(),
-        s.reference.noise(PER_POINT).show(),
+        stats.vc_reference.show(),
+        stats.reference_noise.show(),
         num(s.reference.g)
     ));
     let width = s.reference_image.width * scale;
@@ -710,7 +725,7 @@ fn scene_images(report: &mut Report, s: &SceneRuns, p: &Params, keys: &[&str]) -
     let mut out = Vec::new();
     for (mr, v) in &maps {
         let stem = format!("{}_{}_error", s.tag, mr.key);
-        let t = metro::stats::median(&mr.final_seconds());
+        let t = stats.row(&mr.key).median_seconds;
         let name = ErrorMap {
             title: format!("{} ({} s)", mr.label, num(t)),
             width: s.reference_image.width,
@@ -741,64 +756,37 @@ fn scene_images(report: &mut Report, s: &SceneRuns, p: &Params, keys: &[&str]) -
     ));
     Ok(())
 }
-
 /// The numbers of every method of a scene.
-fn method_table(report: &mut Report, s: &SceneRuns) {
-    let u_pp = s.runs(UNIFORM, PER_POINT, false);
-    let u_g = s.runs(UNIFORM, GLOBAL, false);
-    let mut rows = Vec::new();
-    for mr in &s.methods {
-        let pp = s.runs(&mr.key, PER_POINT, false);
-        let last = pp.rms().last().expect("checkpoints").error;
-        let speed = |a: &Runs, b: &Runs| {
-            if mr.key == UNIFORM {
-                "1".into()
-            } else {
-                efficiency_ratio(a, b).show()
-            }
-        };
-        let known = if mr.is_chain() {
-            efficiency_ratio(&s.runs(&mr.key, PER_POINT, true), &u_pp).show()
-        } else {
-            "–".into()
-        };
-        let chain = |f: &dyn Fn(&ChainPoint) -> Option<f64>| {
-            let v = mr.last_chain(f);
-            if v.is_empty() {
-                "–".into()
-            } else {
-                interval::mean(&v).show()
-            }
-        };
-        rows.push(vec![
-            mr.label.clone(),
-            if mr.is_chain() {
-                mr.uniform_per_iteration.to_string()
-            } else {
-                "–".into()
-            },
-            last.show(),
-            num(metro::stats::median(&mr.final_seconds())),
-            pp.efficiency().show(),
-            speed(&pp, &u_pp),
-            speed(&s.runs(&mr.key, GLOBAL, false), &u_g),
-            known,
-            pp.time_slope().show(),
-            chain(&|c| c.acceptance),
-            chain(&|c| Some(c.theta)),
-            num(metro::stats::mean(
-                &mr.stats
-                    .iter()
-                    .map(|s| s.counts.fraction_contributing())
-                    .collect::<Vec<_>>(),
-            )),
-            if mr.ess.is_empty() {
-                "–".into()
-            } else {
-                interval::mean(&mr.ess_rate(false)).show()
-            },
-        ]);
-    }
+fn method_table(report: &mut Report, s: &SceneRuns, stats: &SceneStats) {
+    let dash = || "–".to_string();
+    let show = |e: &Option<Estimate>| e.map_or_else(dash, |e| e.show());
+    let rows: Vec<Vec<String>> = s
+        .methods
+        .iter()
+        .map(|mr| {
+            let r = stats.row(&mr.key);
+            let speed = |e: &Option<Estimate>| e.map_or_else(|| "1".to_string(), |e| e.show());
+            vec![
+                mr.label.clone(),
+                if mr.is_chain() {
+                    mr.uniform_per_iteration.to_string()
+                } else {
+                    dash()
+                },
+                r.final_rmse.show(),
+                num(r.median_seconds),
+                r.efficiency.show(),
+                speed(&r.speedup_per_point),
+                speed(&r.speedup_global),
+                show(&r.speedup_known_vc),
+                r.time_slope.show(),
+                show(&r.acceptance),
+                show(&r.final_theta),
+                num(r.contributing),
+                show(&r.ess_per_second),
+            ]
+        })
+        .collect();
     report.table(
         &[
             "method",

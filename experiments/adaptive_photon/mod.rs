@@ -25,8 +25,9 @@
 //! (V_c near 1) the agreement with uniform tracing; `closed` (V_c = 0) the
 //! error path.
 //!
-//! Lab notebook: parameters here, [`measure`], [`judge`], [`draw`].
+//! Lab notebook: parameters here, [`measure`], [`analyse`], [`judge`], [`draw`].
 
+mod analyse;
 mod draw;
 mod judge;
 mod measure;
@@ -378,7 +379,7 @@ impl Experiment for AdaptivePhoton {
     const SUMMARY: &'static str = "Hachisuka & Jensen 2011: binary visibility target, replica exchange and adaptive θ against uniform photon tracing — per-point speed-up against V_c over a family that varies only V_c (1e-2 to 1e-5), the θ study with common random numbers, two-slits, open, closed";
     type Params = Params;
     type Measurements = Measurements;
-    type Analysis = ();
+    type Analysis = analyse::Analysis;
 
     fn work(p: &Params) -> Option<f64> {
         // Chain iterations (each several paths) and reference paths.
@@ -395,19 +396,21 @@ impl Experiment for AdaptivePhoton {
         measure::measure(p, ctx)
     }
 
-    fn analyse(_run: &RunOf<Self>) {}
+    fn analyse(run: &RunOf<Self>) -> analyse::Analysis {
+        analyse::analyse(run)
+    }
 
-    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
-        judge::judge(run)
+    fn judge(run: &RunOf<Self>, analysis: &analyse::Analysis) -> Vec<Claim> {
+        judge::judge(run, analysis)
     }
 
     fn draw(
         run: &RunOf<Self>,
-        _analysis: &(),
-        claims: &[Claim],
+        analysis: &analyse::Analysis,
+        _claims: &[Claim],
         report: &mut Report,
     ) -> metro::error::Result<()> {
-        draw::draw(run, claims, report)
+        draw::draw(run, analysis, report)
     }
 }
 
