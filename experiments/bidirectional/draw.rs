@@ -2,30 +2,29 @@
 
 use metro::error::Result;
 use metro::experiment::RunOf;
-use metro::light::Spread;
 use metro::plot::{Line, LineChart};
 use metro::report::{Report, num};
 use metro::stats::Estimate;
-use metro::stats::interval;
-use metro::verdict::Claim;
 
+use crate::light_transport::analyse::{Tables, spread};
 use crate::light_transport::draw::{
     images_and_maps, last_seconds, pssmlt_facts, show_ci, time_charts,
 };
 use crate::light_transport::metrics::Metric;
 use crate::light_transport::{Method, Setting};
 
-use super::judge::{PRIMARY, ratio, slides_budget, spread};
+use super::analyse::{Analysis, ranked};
+use super::judge::{PRIMARY, slides_budget};
 use super::{Bidirectional, IMAGES, Params, SAMPLERS};
 
 type Run = RunOf<Bidirectional>;
 
-pub fn page(run: &Run, _claims: &[Claim], report: &mut Report) -> Result<()> {
+pub fn page(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
     intro(run, report);
-    slide_pair(run, report)?;
-    four_samplers(run, report);
-    film_size(run, report)?;
-    gaps(run, report);
+    slide_pair(run, a, report)?;
+    four_samplers(run, a, report);
+    film_size(run, a, report)?;
+    gaps(run, a, report);
     Ok(())
 }
 
@@ -97,7 +96,7 @@ fn intro(run: &Run, report: &mut Report) {
     }
 }
 
-fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
+fn slide_pair(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
     let (p, m) = (&run.params, &run.measurements);
     let slide = p.slide();
     let last = p.spp.last().copied().unwrap_or(0);
@@ -110,7 +109,7 @@ fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
         mix(p, last),
         mix(p, last)
     ));
-    images_and_maps(m, report, slide, IMAGES, &SAMPLERS)?;
+    images_and_maps(m, &a.tables, report, slide, IMAGES, &SAMPLERS)?;
     if let Some(f) = m.facts(slide) {
         report.text(&format!(
             "Where the metric's weight lies: the camera room is all of `door`'s {} pixels, and \
@@ -132,27 +131,26 @@ fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
     Ok(())
 }
 
-fn slope(s: &Spread) -> String {
-    show_ci(&s.time_slope_at(interval::LEVEL))
-}
-
 /// Each sampler's final error, time, slope and efficiency over path
 /// tracing's and BDPT's, and which one wins.
-fn four_samplers(run: &Run, report: &mut Report) {
-    let (p, m) = (&run.params, &run.measurements);
+fn four_samplers(run: &Run, a: &Analysis, report: &mut Report) {
+    let (p, m, t) = (&run.params, &run.measurements, &a.tables);
     let slide = p.slide();
     report.heading("The four samplers at the slides' budget");
     for metric in Metric::ALL {
         let mut rows = Vec::new();
         for method in SAMPLERS {
-            let Some(s) = spread(m, slide, method, metric) else {
+            let (Some(s), Some(summary)) = (
+                spread(m, slide, method, metric),
+                t.spread(slide, method, metric),
+            ) else {
                 continue;
             };
             let over = |b| {
                 if b == method {
                     return "1 (itself)".to_string();
                 }
-                ratio(m, slide, (method, b), metric, interval::LEVEL)
+                t.ratio(slide, (method, b), metric)
                     .map_or("–".into(), |e: Estimate| show_ci(&e))
             };
             let work = m
@@ -166,9 +164,9 @@ fn four_samplers(run: &Run, report: &mut Report) {
                 } else {
                     format!("{} mutations/px", num(work))
                 },
-                show_ci(&s.mse_at(s.steps.len() - 1)),
+                show_ci(&summary.final_mse),
                 num(last_seconds(s)),
-                slope(s),
+                show_ci(&summary.time_slope),
                 over(Method::Pt),
                 over(Method::Bdpt),
             ]);
@@ -188,9 +186,9 @@ fn four_samplers(run: &Run, report: &mut Report) {
         );
     }
     // Who wins: the sampler of highest efficiency, and how surely.
-    let order = ranked(m, slide);
+    let order = ranked(t, slide);
     if let [(best, _), (second, _), ..] = order[..]
-        && let Some(r) = ratio(m, slide, (best, second), PRIMARY, interval::LEVEL)
+        && let Some(r) = t.ratio(slide, (best, second), PRIMARY)
     {
         let sure = if r.lo > 1.0 {
             "its whole 95% interval above 1"
@@ -210,18 +208,17 @@ fn four_samplers(run: &Run, report: &mut Report) {
                 .collect::<Vec<_>>()
                 .join(" > ")
         ));
-        report.result("best_sampler", name(best));
     }
     for method in [Method::Pssmlt, Method::PssmltBdpt] {
-        if let Some(s) = m.study(slide, method) {
+        if let Some(s) = t.study(slide, method) {
             report.text(&format!("{} — {}", name(method), pssmlt_facts(m, slide, s)));
         }
     }
 }
 
 /// BDPT against PSSMLT over BDPT as the film grows, at one equal budget.
-fn film_size(run: &Run, report: &mut Report) -> Result<()> {
-    let (p, m) = (&run.params, &run.measurements);
+fn film_size(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
+    let (p, m, t) = (&run.params, &run.measurements, &a.tables);
     let rows = p.film_rows();
     if rows.is_empty() {
         return Ok(());
@@ -245,16 +242,12 @@ fn film_size(run: &Run, report: &mut Report) -> Result<()> {
     let mut table = Vec::new();
     let (mut points, mut band) = (Vec::new(), Vec::new());
     for s in &rows {
-        let (Some(b), Some(ml), Some(r)) = (
+        let (Some(b), Some(ml), Some(sb), Some(sml), Some(r)) = (
             spread(m, *s, Method::Bdpt, PRIMARY),
             spread(m, *s, Method::PssmltBdpt, PRIMARY),
-            ratio(
-                m,
-                *s,
-                (Method::PssmltBdpt, Method::Bdpt),
-                PRIMARY,
-                interval::LEVEL,
-            ),
+            t.spread(*s, Method::Bdpt, PRIMARY),
+            t.spread(*s, Method::PssmltBdpt, PRIMARY),
+            t.ratio(*s, (Method::PssmltBdpt, Method::Bdpt), PRIMARY),
         ) else {
             continue;
         };
@@ -263,14 +256,13 @@ fn film_size(run: &Run, report: &mut Report) -> Result<()> {
             format!("{}×{}", s.width, s.height),
             chains.to_string(),
             format!("{} px", num(s.width as f64 * p.s2)),
-            show_ci(&b.mse_at(b.steps.len() - 1)),
-            show_ci(&ml.mse_at(ml.steps.len() - 1)),
+            show_ci(&sb.final_mse),
+            show_ci(&sml.final_mse),
             format!("{} / {}", num(last_seconds(b)), num(last_seconds(ml))),
             show_ci(&r),
         ]);
         points.push((s.width as f64, r.value));
         band.push((s.width as f64, r.lo, r.hi));
-        report.result(&format!("efficiency_ratio:film:{}", s.width), r);
     }
     report.table(
         &[
@@ -288,13 +280,7 @@ fn film_size(run: &Run, report: &mut Report) -> Result<()> {
     let verdicts: Vec<String> = rows
         .iter()
         .filter_map(|s| {
-            let r = ratio(
-                m,
-                *s,
-                (Method::PssmltBdpt, Method::Bdpt),
-                PRIMARY,
-                interval::LEVEL,
-            )?;
+            let r = t.ratio(*s, (Method::PssmltBdpt, Method::Bdpt), PRIMARY)?;
             let v = if r.lo > 1.0 {
                 "PSSMLT over BDPT wins"
             } else if r.hi < 1.0 {
@@ -333,8 +319,8 @@ fn film_size(run: &Run, report: &mut Report) -> Result<()> {
 }
 
 /// The four samplers across the door's gap.
-fn gaps(run: &Run, report: &mut Report) {
-    let (p, m) = (&run.params, &run.measurements);
+fn gaps(run: &Run, a: &Analysis, report: &mut Report) {
+    let (p, t) = (&run.params, &a.tables);
     let rows: Vec<Setting> = p.gap_rows();
     if rows.is_empty() {
         return;
@@ -355,21 +341,15 @@ fn gaps(run: &Run, report: &mut Report) {
         let mut row = vec![num(s.gap)];
         for method in [Method::Bdpt, Method::Pssmlt, Method::PssmltBdpt] {
             row.push(
-                ratio(m, *s, (method, Method::Pt), PRIMARY, interval::LEVEL)
+                t.ratio(*s, (method, Method::Pt), PRIMARY)
                     .map_or("–".into(), |e| show_ci(&e)),
             );
         }
         row.push(
-            ratio(
-                m,
-                *s,
-                (Method::PssmltBdpt, Method::Bdpt),
-                PRIMARY,
-                interval::LEVEL,
-            )
-            .map_or("–".into(), |e| show_ci(&e)),
+            t.ratio(*s, (Method::PssmltBdpt, Method::Bdpt), PRIMARY)
+                .map_or("–".into(), |e| show_ci(&e)),
         );
-        row.push(winner(m, *s));
+        row.push(winner(t, *s));
         table.push(row);
     }
     report.table(
@@ -385,31 +365,13 @@ fn gaps(run: &Run, report: &mut Report) {
     );
 }
 
-/// The samplers measured on `s` by efficiency over path tracing's (primary
-/// metric), highest first.
-fn ranked(m: &crate::light_transport::Measurements, s: Setting) -> Vec<(Method, f64)> {
-    let mut order: Vec<(Method, f64)> = SAMPLERS
-        .iter()
-        .filter_map(|&a| {
-            let e = if a == Method::Pt {
-                1.0
-            } else {
-                ratio(m, s, (a, Method::Pt), PRIMARY, interval::LEVEL)?.value
-            };
-            Some((a, e))
-        })
-        .collect();
-    order.sort_by(|a, b| b.1.total_cmp(&a.1));
-    order
-}
-
 /// The sampler of highest efficiency on `s` and whether the runs settle it
 /// against the next best.
-fn winner(m: &crate::light_transport::Measurements, s: Setting) -> String {
-    let [(best, _), (next, _), ..] = ranked(m, s)[..] else {
+fn winner(t: &Tables, s: Setting) -> String {
+    let [(best, _), (next, _), ..] = ranked(t, s)[..] else {
         return "–".into();
     };
-    match ratio(m, s, (best, next), PRIMARY, interval::LEVEL) {
+    match t.ratio(s, (best, next), PRIMARY) {
         Some(r) => format!(
             "{} (over {}: {}, {})",
             name(best),

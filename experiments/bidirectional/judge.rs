@@ -6,42 +6,20 @@
 use metro::experiment::RunOf;
 use metro::report::num;
 use metro::stats::Estimate;
-use metro::stats::interval::{self, Scale, jackknife_at};
 use metro::verdict::Claim;
 
-pub use crate::light_transport::judge::{guard_of as guard, ratio, spread};
+use crate::light_transport::Method;
 use crate::light_transport::metrics::Metric;
-use crate::light_transport::{Measurements, Method, Setting};
 
+use super::analyse::{Analysis, GAP_PAIRS};
 use super::{Bidirectional, Params};
 
 /// The metric the slides' claim is judged by (as light-transport's).
 pub const PRIMARY: Metric = Metric::Room;
 
-/// The ratio `(a over b on sa) / (a over b on sb)`, jackknife-t over the
-/// four groups of runs (log scale).
-pub fn ratio_of_ratios(
-    m: &Measurements,
-    (sa, sb): (Setting, Setting),
-    (a, b): (Method, Method),
-    level: f64,
-) -> Option<Estimate> {
-    let get = |s, x| spread(m, s, x, PRIMARY);
-    let (aa, ba, ab, bb) = (get(sa, a)?, get(sa, b)?, get(sb, a)?, get(sb, b)?);
-    Some(jackknife_at(
-        &[aa.len(), ba.len(), ab.len(), bb.len()],
-        Scale::Log,
-        level,
-        |ix| {
-            let ra = aa.ln_efficiency(ix[0]) - ba.ln_efficiency(ix[1]);
-            let rb = ab.ln_efficiency(ix[2]) - bb.ln_efficiency(ix[3]);
-            (ra - rb).exp()
-        },
-    ))
-}
-
-pub fn claims(run: &RunOf<Bidirectional>) -> Vec<Claim> {
-    let (p, m) = (&run.params, &run.measurements);
+pub fn claims(run: &RunOf<Bidirectional>, a: &Analysis) -> Vec<Claim> {
+    let p = &run.params;
+    let t = &a.tables;
     let mut claims = Vec::new();
     let slide = p.slide();
     let last = p.spp.last().copied().unwrap_or(0);
@@ -50,12 +28,12 @@ pub fn claims(run: &RunOf<Bidirectional>) -> Vec<Claim> {
         num(last as f64 * p.mutations_per_spp),
         slide.label()
     );
-    let mut claim = |text: &str, pair_of: (Method, Method), metric: Metric| {
-        if let Some(r) = ratio(m, slide, pair_of, metric, interval::LEVEL) {
+    let mut claim = |text: &str, pair_of: (Method, Method), metric: Metric, id: &str| {
+        if let Some(r) = t.ratio(slide, pair_of, metric) {
             claims.push(
                 Claim::new(
                     text,
-                    r.above(1.0).unless(guard(m, slide, pair_of, metric)),
+                    r.above(1.0).unless(t.guard(slide, pair_of, metric)),
                     format!(
                         "{} / {} efficiency 1/(MSE·t), each fitted over the last decade of its runs, {}, {pair}: {}; {} replicates each, error from their spread (no reference)",
                         pair_of.0.label(),
@@ -65,6 +43,7 @@ pub fn claims(run: &RunOf<Bidirectional>) -> Vec<Claim> {
                         p.replicates
                     ),
                 )
+                .id(id)
                 .timed(),
             );
         }
@@ -73,21 +52,25 @@ pub fn claims(run: &RunOf<Bidirectional>) -> Vec<Claim> {
         "Slides 58–59: on `door` (the gap hidden) PSSMLT over BDPT beats BDPT at equal time in the camera room's relative MSE",
         (Method::PssmltBdpt, Method::Bdpt),
         Metric::Room,
+        "slide58-pssmlt-bdpt-beats-bdpt-room",
     );
     claim(
         "…and per pixel, each pixel's relative error weighted alike (floor ε)",
         (Method::PssmltBdpt, Method::Bdpt),
         Metric::Pixel,
+        "slide58-pssmlt-bdpt-beats-bdpt-per-pixel",
     );
     claim(
         "Light through a gap is what bidirectional sampling is for: on `door` BDPT beats path tracing at equal time",
         (Method::Bdpt, Method::Pt),
         PRIMARY,
+        "bdpt-beats-pt",
     );
     claim(
         "…and under PSSMLT too: PSSMLT over BDPT beats PSSMLT over path tracing at equal time",
         (Method::PssmltBdpt, Method::Pssmlt),
         PRIMARY,
+        "pssmlt-bdpt-beats-pssmlt-pt",
     );
 
     // The film size, at the rows' equal budget: first the largest film,
@@ -95,7 +78,7 @@ pub fn claims(run: &RunOf<Bidirectional>) -> Vec<Claim> {
     let films = p.film_rows();
     if let Some(&large) = films.last() {
         let pair_of = (Method::PssmltBdpt, Method::Bdpt);
-        if let Some(r) = ratio(m, large, pair_of, PRIMARY, interval::LEVEL) {
+        if let Some(r) = t.ratio(large, pair_of, PRIMARY) {
             let spp = p.film_spp.last().copied().unwrap_or(0);
             claims.push(
                 Claim::new(
@@ -103,7 +86,7 @@ pub fn claims(run: &RunOf<Bidirectional>) -> Vec<Claim> {
                         "Slides 58–59 on a film of about the slides' width ({}×{}, at the film rows' budget): PSSMLT over BDPT beats BDPT at equal time",
                         large.width, large.height
                     ),
-                    r.above(1.0).unless(guard(m, large, pair_of, PRIMARY)),
+                    r.above(1.0).unless(t.guard(large, pair_of, PRIMARY)),
                     format!(
                         "PSSMLT over BDPT / BDPT efficiency, fitted, camera room's relative MSE, {spp} spp against {} mutations per pixel, {}: {}; {} replicates each",
                         num(spp as f64 * p.film_mix),
@@ -112,28 +95,18 @@ pub fn claims(run: &RunOf<Bidirectional>) -> Vec<Claim> {
                         p.replicates
                     ),
                 )
+                .id("slide58-film-of-slides-width")
                 .timed(),
             );
         }
     }
     if let (Some(&small), Some(&large)) = (films.first(), films.last())
         && small != large
-        && let Some(r) = ratio_of_ratios(
-            m,
-            (large, small),
-            (Method::PssmltBdpt, Method::Bdpt),
-            interval::LEVEL,
-        )
+        && let Some(r) = a.film_growth
     {
         let cell = |s| {
-            ratio(
-                m,
-                s,
-                (Method::PssmltBdpt, Method::Bdpt),
-                PRIMARY,
-                interval::LEVEL,
-            )
-            .map_or("–".into(), |e: Estimate| e.show())
+            t.ratio(s, (Method::PssmltBdpt, Method::Bdpt), PRIMARY)
+                .map_or("–".into(), |e: Estimate| e.show())
         };
         claims.push(
             Claim::new(
@@ -156,6 +129,7 @@ pub fn claims(run: &RunOf<Bidirectional>) -> Vec<Claim> {
                     p.replicates
                 ),
             )
+            .id("film-size-pssmlt-bdpt-gains")
             .timed(),
         );
     }
@@ -165,21 +139,24 @@ pub fn claims(run: &RunOf<Bidirectional>) -> Vec<Claim> {
     if let (Some(&narrow), Some(&wide)) = (rows.first(), rows.last())
         && narrow != wide
     {
-        for (a, b, text) in [
-            (
-                Method::Bdpt,
-                Method::Pt,
-                "BDPT gains on path tracing as the door closes",
-            ),
-            (
-                Method::PssmltBdpt,
-                Method::Bdpt,
-                "PSSMLT over BDPT gains on BDPT as the door closes",
-            ),
-        ] {
-            if let Some(r) = ratio_of_ratios(m, (narrow, wide), (a, b), interval::LEVEL) {
+        for (((x, y), text, id), r) in GAP_PAIRS
+            .into_iter()
+            .zip([
+                (
+                    "BDPT gains on path tracing as the door closes",
+                    "gap-bdpt-gains-on-pt",
+                ),
+                (
+                    "PSSMLT over BDPT gains on BDPT as the door closes",
+                    "gap-pssmlt-bdpt-gains-on-bdpt",
+                ),
+            ])
+            .map(|(pair, (text, id))| (pair, text, id))
+            .zip(&a.gap_closing)
+        {
+            if let Some(r) = *r {
                 let cell = |s| {
-                    ratio(m, s, (a, b), PRIMARY, interval::LEVEL)
+                    t.ratio(s, (x, y), PRIMARY)
                         .map_or("–".into(), |e: Estimate| e.show())
                 };
                 claims.push(
@@ -195,14 +172,15 @@ pub fn claims(run: &RunOf<Bidirectional>) -> Vec<Claim> {
                         r.above(1.0),
                         format!(
                             "ratio of the two settings' efficiency ratios ({} / {}, camera room's relative MSE): {}; cells {} and {}; {} replicates each",
-                            a.label(),
-                            b.label(),
+                            x.label(),
+                            y.label(),
                             r.show(),
                             cell(narrow),
                             cell(wide),
                             p.replicates
                         ),
                     )
+                    .id(id)
                     .timed(),
                 );
             }

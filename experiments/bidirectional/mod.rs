@@ -24,6 +24,7 @@
 //! so each one's MSE is its spread across runs, and the efficiency ratios
 //! come from measured times.
 
+mod analyse;
 mod draw;
 mod judge;
 
@@ -202,7 +203,7 @@ impl Experiment for Bidirectional {
     const SUMMARY: &'static str = "Bidirectional path tracing (every connection strategy, the power heuristic) at 40 spp against PSSMLT over BDPT at 250 mutations per pixel, compared at equal time on Veach's door scene with the gap hidden, with images and error maps; the four samplers (path tracing, BDPT, PSSMLT over each) side by side with efficiency ratios and intervals; the pair across film sizes up to the slides' width, the four across the door's gap";
     type Params = Params;
     type Measurements = Measurements;
-    type Analysis = ();
+    type Analysis = analyse::Analysis;
 
     fn work(p: &Params) -> Option<f64> {
         // Samples and mutations of every sampler, in path-traced samples: a
@@ -270,10 +271,12 @@ impl Experiment for Bidirectional {
         Ok(m)
     }
 
-    fn analyse(_run: &RunOf<Self>) {}
+    fn analyse(run: &RunOf<Self>) -> analyse::Analysis {
+        analyse::analyse(run)
+    }
 
-    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
-        judge::claims(run)
+    fn judge(run: &RunOf<Self>, analysis: &analyse::Analysis) -> Vec<Claim> {
+        judge::claims(run, analysis)
     }
 
     fn outside_regime(run: &RunOf<Self>) -> Vec<String> {
@@ -293,10 +296,10 @@ impl Experiment for Bidirectional {
 
     fn draw(
         run: &RunOf<Self>,
-        _analysis: &(),
-        claims: &[Claim],
+        analysis: &analyse::Analysis,
+        _claims: &[Claim],
         report: &mut Report,
     ) -> Result<()> {
-        draw::page(run, claims, report)
+        draw::page(run, analysis, report)
     }
 }

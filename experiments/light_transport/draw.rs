@@ -10,13 +10,11 @@ use metro::plot::{
 use metro::render::Film;
 use metro::report::{Report, num, pm};
 use metro::stats::Estimate;
-use metro::stats::interval::{self, Scale, jackknife};
-use metro::verdict::Claim;
 
-use super::judge::{PRIMARY, cell, fitted, map_rows, spread, top_spp};
+use super::analyse::{Analysis, StudySummary, Tables, spread};
+use super::judge::{PRIMARY, map_rows, top_spp};
 use super::metrics::Metric;
 use super::setting::{FILTER, Method, Scene, Setting};
-use super::study::Study;
 use super::{
     ERGODICITY_IMAGES, LightTransport, Measurements, Params, SEEN_IMAGES, SLIDE_IMAGES, image_name,
 };
@@ -27,14 +25,14 @@ const MIDDLE_GREY: f64 = 0.18;
 
 type Run = RunOf<LightTransport>;
 
-pub fn page(run: &Run, _claims: &[Claim], report: &mut Report) -> Result<()> {
+pub fn page(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
     intro(run, report);
-    slide_pair(run, report)?;
-    regime_map(run, report)?;
-    counterexample(run, report)?;
-    film_size(run, report);
-    open(run, report);
-    ergodicity(run, report)?;
+    slide_pair(run, a, report)?;
+    regime_map(run, a, report)?;
+    counterexample(run, a, report)?;
+    film_size(run, a, report);
+    open(run, a, report);
+    ergodicity(run, a, report)?;
     settings_table(run, report);
     Ok(())
 }
@@ -150,39 +148,11 @@ fn intro(run: &Run, report: &mut Report) {
     ));
 }
 
-/// The reference the error maps are drawn against is the pooled mean of
-/// the runs not shown; its own error in `metric`, Var P = Σ_m (n_m − 1)
-/// MSE_m / N² (N = Σ_m (n_m − 1)), from the same spreads, with its
-/// jackknife interval.
-pub(crate) fn reference_error(m: &Measurements, s: Setting, metric: Metric) -> Option<Estimate> {
-    // Every unbiased method's runs on the setting, in the order measured.
-    let spreads: Vec<&Spread> = m
-        .studies
-        .iter()
-        .filter(|st| st.setting == s && st.method.unbiased())
-        .filter_map(|st| st.spread(metric))
-        .collect();
-    let first = spreads.first()?;
-    let k = first.steps.len() - 1;
-    let n: Vec<f64> = spreads.iter().map(|x| x.len() as f64 - 1.0).collect();
-    let total: f64 = n.iter().sum();
-    let n2 = total * total;
-    let sizes: Vec<usize> = spreads.iter().map(|x| x.len()).collect();
-    Some(jackknife(&sizes, Scale::Log, |ix| {
-        spreads
-            .iter()
-            .zip(&n)
-            .enumerate()
-            .map(|(g, (x, nm))| nm * x.mse_of(k, ix[g]))
-            .sum::<f64>()
-            / n2
-    }))
-}
-
 /// Images of one setting at native size and their error maps with colour
 /// bars, against the pooled reference of the runs not shown.
 pub(crate) fn images_and_maps(
     m: &Measurements,
+    t: &Tables,
     report: &mut Report,
     setting: Setting,
     prefix: &str,
@@ -258,8 +228,8 @@ pub(crate) fn images_and_maps(
         maps.push((file, format!("|Y − Y_ref| / room mean: {caption}")));
         films.push((caption, film));
         if method.unbiased() {
-            let own = reference_error(m, setting, PRIMARY);
-            let var = spread(m, setting, method, PRIMARY).map(|s| s.mse_at(s.steps.len() - 1));
+            let own = t.reference_error(setting);
+            let var = t.spread(setting, method, PRIMARY).map(|s| s.final_mse);
             rows.push(vec![
                 method.label().to_string(),
                 num(shown.room),
@@ -329,7 +299,7 @@ fn percentile99(v: &[f64]) -> f64 {
     e[(e.len() * 99 / 100).min(e.len() - 1)].max(f64::MIN_POSITIVE)
 }
 
-fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
+fn slide_pair(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
     let (p, m) = (&run.params, &run.measurements);
     let slide = p.slide();
     let last = p.pt_spp.last().copied().unwrap_or(0);
@@ -342,6 +312,7 @@ fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
     ));
     images_and_maps(
         &run.measurements,
+        &a.tables,
         report,
         slide,
         SLIDE_IMAGES,
@@ -364,24 +335,28 @@ fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
 
     let mut rows = Vec::new();
     for metric in Metric::ALL {
-        let (Some(pt), Some(ml), Some(r)) = (
+        let t = &a.tables;
+        let (Some(pt), Some(ml), Some(spt), Some(sml), Some(f)) = (
             spread(m, slide, Method::Pt, metric),
             spread(m, slide, Method::Pssmlt, metric),
-            fitted(m, slide, metric, interval::LEVEL),
+            t.spread(slide, Method::Pt, metric),
+            t.spread(slide, Method::Pssmlt, metric),
+            a.fitted(slide, metric),
         ) else {
             continue;
         };
-        let fin = |s: &Spread| show_ci(&s.mse_at(s.steps.len() - 1));
-        let slope = |s: &Spread| show_ci(&s.time_slope_at(interval::LEVEL));
         rows.push(vec![
             metric.label().to_string(),
-            fin(pt),
-            fin(ml),
+            show_ci(&spt.final_mse),
+            show_ci(&sml.final_mse),
             format!("{} / {}", num(last_seconds(pt)), num(last_seconds(ml))),
-            format!("{} / {}", slope(pt), slope(ml)),
-            show_ci(&r),
+            format!(
+                "{} / {}",
+                show_ci(&spt.time_slope),
+                show_ci(&sml.time_slope)
+            ),
+            show_ci(&f.ratio),
         ]);
-        report.result(&format!("efficiency_ratio:slide:{}", metric.key()), r);
     }
     report.table(
         &[
@@ -394,7 +369,7 @@ fn slide_pair(run: &Run, report: &mut Report) -> Result<()> {
         ],
         &rows,
     );
-    if let Some(s) = m.study(slide, Method::Pssmlt) {
+    if let Some(s) = a.tables.study(slide, Method::Pssmlt) {
         report.text(&pssmlt_facts(m, slide, s));
     }
     Ok(())
@@ -442,16 +417,9 @@ pub(crate) fn time_charts(
 }
 
 /// b̂ against the pooled image, and the acceptances.
-pub(crate) fn pssmlt_facts(m: &Measurements, setting: Setting, s: &Study) -> String {
-    let acc = |v: &[Option<f64>]| {
-        let v: Vec<f64> = v.iter().flatten().copied().collect();
-        if v.is_empty() {
-            "–".to_string()
-        } else {
-            num(metro::stats::mean(&v))
-        }
-    };
-    let b = interval::mean(&s.b);
+pub(crate) fn pssmlt_facts(m: &Measurements, setting: Setting, s: &StudySummary) -> String {
+    let acc = |v: Option<f64>| v.map_or_else(|| "–".to_string(), num);
+    let b = s.b;
     format!(
         "PSSMLT on {}: b̂ per pixel {} (the pooled image's mean luminance {}), {} bootstrap paths, \
          {} chains; acceptance of large steps {}, of small steps {}.",
@@ -460,12 +428,12 @@ pub(crate) fn pssmlt_facts(m: &Measurements, setting: Setting, s: &Study) -> Str
         m.facts(setting).map_or("?".into(), |f| num(f.mean_y)),
         m.facts(setting).map_or(0, |f| f.bootstrap),
         m.facts(setting).map_or(0, |f| f.chains),
-        acc(&s.accept_large),
-        acc(&s.accept_small)
+        acc(s.accept_large),
+        acc(s.accept_small)
     )
 }
 
-fn regime_map(run: &Run, report: &mut Report) -> Result<()> {
+fn regime_map(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
     let (p, m) = (&run.params, &run.measurements);
     let top = top_spp(p);
     report.heading("The regime map: budget × door gap × what the camera sees");
@@ -496,11 +464,7 @@ fn regime_map(run: &Run, report: &mut Report) -> Result<()> {
         let rows = map_rows(p, scene);
         let cells: Vec<Vec<Option<Estimate>>> = rows
             .iter()
-            .map(|&s| {
-                spps.iter()
-                    .map(|&k| cell(m, s, k, interval::LEVEL))
-                    .collect()
-            })
+            .map(|&s| spps.iter().map(|&k| a.cell(s, k)).collect())
             .collect();
         for (s, row) in rows.iter().zip(&cells) {
             let pts: Vec<(f64, f64)> = spps
@@ -572,7 +536,7 @@ fn regime_map(run: &Run, report: &mut Report) -> Result<()> {
     Ok(())
 }
 
-fn counterexample(run: &Run, report: &mut Report) -> Result<()> {
+fn counterexample(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
     let (p, m) = (&run.params, &run.measurements);
     let seen = p.map_setting(Scene::DoorSeen, p.gap);
     let hidden = p.map_setting(Scene::Door, p.gap);
@@ -599,6 +563,7 @@ fn counterexample(run: &Run, report: &mut Report) -> Result<()> {
     ));
     images_and_maps(
         &run.measurements,
+        &a.tables,
         report,
         seen,
         SEEN_IMAGES,
@@ -606,7 +571,7 @@ fn counterexample(run: &Run, report: &mut Report) -> Result<()> {
     )
 }
 
-fn film_size(run: &Run, report: &mut Report) {
+fn film_size(run: &Run, a: &Analysis, report: &mut Report) {
     let (p, m) = (&run.params, &run.measurements);
     let (slide, hidden) = (p.slide(), p.map_setting(Scene::Door, p.gap));
     report.heading("Film size");
@@ -630,7 +595,7 @@ fn film_size(run: &Run, report: &mut Report) {
                 )
             }),
             format!("{} px", num(p.s2 * s.width as f64)),
-            cell(m, s, p.film_spp, interval::LEVEL).map_or("–".into(), |e| show_ci(&e)),
+            a.cell(s, p.film_spp).map_or("–".into(), |e| show_ci(&e)),
         ]
     };
     report.text(&format!(
@@ -658,20 +623,21 @@ fn film_size(run: &Run, report: &mut Report) {
     );
 }
 
-fn open(run: &Run, report: &mut Report) {
+fn open(run: &Run, a: &Analysis, report: &mut Report) {
     let (p, m) = (&run.params, &run.measurements);
     let open = p.open();
     report.heading("Path tracing's home ground: the light in the camera room");
     let rows: Vec<Vec<String>> = Metric::ALL
         .iter()
         .filter_map(|&mt| {
-            let r = fitted(m, open, mt, interval::LEVEL)?;
+            let r = a.fitted(open, mt)?.ratio;
             let pt = spread(m, open, Method::Pt, mt)?;
             let ml = spread(m, open, Method::Pssmlt, mt)?;
+            let t = &a.tables;
             Some(vec![
                 mt.label().to_string(),
-                show_ci(&pt.mse_at(pt.steps.len() - 1)),
-                show_ci(&ml.mse_at(ml.steps.len() - 1)),
+                show_ci(&t.spread(open, Method::Pt, mt)?.final_mse),
+                show_ci(&t.spread(open, Method::Pssmlt, mt)?.final_mse),
                 format!("{} / {}", num(last_seconds(pt)), num(last_seconds(ml))),
                 show_ci(&r),
             ])
@@ -697,7 +663,7 @@ fn open(run: &Run, report: &mut Report) {
     );
 }
 
-fn ergodicity(run: &Run, report: &mut Report) -> Result<()> {
+fn ergodicity(run: &Run, a: &Analysis, report: &mut Report) -> Result<()> {
     let (p, m) = (&run.params, &run.measurements);
     let hidden = p.map_setting(Scene::Door, p.gap);
     report.heading("Ergodicity: PSSMLT without large steps (slide 57)");
@@ -760,11 +726,10 @@ fn ergodicity(run: &Run, report: &mut Report) -> Result<()> {
     )?;
     let mut rows = Vec::new();
     for method in [Method::Pt, Method::Pssmlt, Method::PssmltNoLarge] {
-        let Some(s) = m.study(hidden, method) else {
+        let Some(s) = a.tables.study(hidden, method) else {
             continue;
         };
-        let e = interval::mean(&s.missed);
-        let r = interval::mean(&s.room_vs_pooled);
+        let (e, r) = (s.missed, s.room_vs_pooled);
         rows.push(vec![
             method.label().to_string(),
             pm(e.value, e.half_width()),

@@ -30,6 +30,7 @@
 //! caustic perturbations, slides 49–54), and its large steps carry no MIS
 //! weights.
 
+pub(crate) mod analyse;
 pub(crate) mod draw;
 pub(crate) mod judge;
 pub(crate) mod metrics;
@@ -326,7 +327,7 @@ impl Experiment for LightTransport {
     const SUMMARY: &'static str = "PSSMLT (Kelemen's small exponential steps and large steps in primary sample space, over unidirectional path tracing) against path tracing with next-event estimation at equal time, in Veach's door scene (the light in the next room, the door barely open, the camera seeing only the camera room): the slides' 210 spp against 100 mutations per pixel at 256 px over replicates with images and error maps, the regime map of budget × door gap × gap hidden/visible, film size, path tracing's home ground, ergodicity without large steps";
     type Params = Params;
     type Measurements = Measurements;
-    type Analysis = ();
+    type Analysis = analyse::Analysis;
 
     fn work(p: &Params) -> Option<f64> {
         // Camera paths: each method's replicates at every budget, the map's
@@ -388,10 +389,12 @@ impl Experiment for LightTransport {
         Ok(m)
     }
 
-    fn analyse(_run: &RunOf<Self>) {}
+    fn analyse(run: &RunOf<Self>) -> analyse::Analysis {
+        analyse::analyse(run)
+    }
 
-    fn judge(run: &RunOf<Self>, _analysis: &()) -> Vec<Claim> {
-        judge::claims(run)
+    fn judge(run: &RunOf<Self>, analysis: &analyse::Analysis) -> Vec<Claim> {
+        judge::claims(run, analysis)
     }
 
     fn outside_regime(run: &RunOf<Self>) -> Vec<String> {
@@ -412,10 +415,10 @@ impl Experiment for LightTransport {
 
     fn draw(
         run: &RunOf<Self>,
-        _analysis: &(),
-        claims: &[Claim],
+        analysis: &analyse::Analysis,
+        _claims: &[Claim],
         report: &mut Report,
     ) -> Result<()> {
-        draw::page(run, claims, report)
+        draw::page(run, analysis, report)
     }
 }
