@@ -29,6 +29,7 @@
 
 mod analyse;
 mod draw;
+mod draw_scene;
 mod judge;
 mod measure;
 
