@@ -96,7 +96,7 @@ fn recorder_alone(steps: u64, mut rng: crate::rng::Generator) -> f64 {
     for k in 0..steps as usize {
         let (x, y, a) = table[k & 4095];
         let (kx, ky) = (hist.key(&x), hist.key(&y));
-        hist.record_pair_keyed(&x, kx, 1.0 - a, &y, ky, a);
+        hist.record_pair(&x, kx, 1.0 - a, &y, ky, a);
     }
     hist.total_weight()
 }

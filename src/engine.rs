@@ -89,19 +89,13 @@ pub trait Mutation<S> {
 }
 
 /// Where the weighted samples go: a histogram, a film, photon deposits.
+///
+/// The chain calls [`Recorder::key`] once per proposal, [`Recorder::record_pair`]
+/// once per step and [`Recorder::end_step`] after each decision; a recorder
+/// gives only [`Recorder::record`] when it has no faster way to take a pair.
 pub trait Recorder<S> {
-    /// One expected-values pair member: state `x` with weight `w`.
+    /// One weighted sample: state `x` with weight `w`.
     fn record(&mut self, x: &S, w: f64);
-    /// Both members of a step's pair: x with 1 − a, x' with a. Recorders
-    /// may fuse the two; the default records them one by one.
-    #[inline(always)]
-    fn record_pair(&mut self, x: &S, wx: f64, y: &S, wy: f64) {
-        self.record(x, wx);
-        self.record(y, wy);
-    }
-    /// Called once per step with the chain's state after the accept decision.
-    #[inline(always)]
-    fn end_step(&mut self, _x: &S) {}
     /// What the recorder derives from a state alone (a histogram's bin). The
     /// chain computes it once per proposal and carries the current state's, so
     /// it is never computed twice for one state; 0 for recorders without one.
@@ -109,11 +103,16 @@ pub trait Recorder<S> {
     fn key(&self, _x: &S) -> usize {
         0
     }
-    /// [`Recorder::record_pair`] given `kx = self.key(x)`, `ky = self.key(y)`.
+    /// A step's expected-values pair (slide 15): x with weight 1 − a, x' with
+    /// a, given their keys `kx = self.key(x)` and `ky = self.key(y)`.
     #[inline(always)]
-    fn record_pair_keyed(&mut self, x: &S, _kx: usize, wx: f64, y: &S, _ky: usize, wy: f64) {
-        self.record_pair(x, wx, y, wy);
+    fn record_pair(&mut self, x: &S, _kx: usize, wx: f64, y: &S, _ky: usize, wy: f64) {
+        self.record(x, wx);
+        self.record(y, wy);
     }
+    /// Called once per step with the chain's state after the accept decision.
+    #[inline(always)]
+    fn end_step(&mut self, _x: &S) {}
 }
 
 impl<S> Recorder<S> for () {
@@ -121,6 +120,7 @@ impl<S> Recorder<S> for () {
     fn record(&mut self, _x: &S, _w: f64) {}
 }
 
+/// Both recorders take every sample; each its own keys.
 impl<S, A: Recorder<S>, B: Recorder<S>> Recorder<S> for (A, B) {
     #[inline(always)]
     fn record(&mut self, x: &S, w: f64) {
@@ -128,9 +128,10 @@ impl<S, A: Recorder<S>, B: Recorder<S>> Recorder<S> for (A, B) {
         self.1.record(x, w);
     }
     #[inline(always)]
-    fn record_pair(&mut self, x: &S, wx: f64, y: &S, wy: f64) {
-        self.0.record_pair(x, wx, y, wy);
-        self.1.record_pair(x, wx, y, wy);
+    fn record_pair(&mut self, x: &S, _kx: usize, wx: f64, y: &S, _ky: usize, wy: f64) {
+        let (a, b) = (&mut self.0, &mut self.1);
+        a.record_pair(x, a.key(x), wx, y, a.key(y), wy);
+        b.record_pair(x, b.key(x), wx, y, b.key(y), wy);
     }
     #[inline(always)]
     fn end_step(&mut self, x: &S) {
@@ -145,20 +146,16 @@ impl<S, R: Recorder<S> + ?Sized> Recorder<S> for &mut R {
         (**self).record(x, w);
     }
     #[inline(always)]
-    fn record_pair(&mut self, x: &S, wx: f64, y: &S, wy: f64) {
-        (**self).record_pair(x, wx, y, wy);
-    }
-    #[inline(always)]
-    fn end_step(&mut self, x: &S) {
-        (**self).end_step(x);
-    }
-    #[inline(always)]
     fn key(&self, x: &S) -> usize {
         (**self).key(x)
     }
     #[inline(always)]
-    fn record_pair_keyed(&mut self, x: &S, kx: usize, wx: f64, y: &S, ky: usize, wy: f64) {
-        (**self).record_pair_keyed(x, kx, wx, y, ky, wy);
+    fn record_pair(&mut self, x: &S, kx: usize, wx: f64, y: &S, ky: usize, wy: f64) {
+        (**self).record_pair(x, kx, wx, y, ky, wy);
+    }
+    #[inline(always)]
+    fn end_step(&mut self, x: &S) {
+        (**self).end_step(x);
     }
 }
 
@@ -170,7 +167,7 @@ impl<S, R: Recorder<S>> Recorder<S> for Visited<R> {
     #[inline(always)]
     fn record(&mut self, _x: &S, _w: f64) {}
     #[inline(always)]
-    fn record_pair(&mut self, _x: &S, _wx: f64, _y: &S, _wy: f64) {}
+    fn record_pair(&mut self, _x: &S, _kx: usize, _wx: f64, _y: &S, _ky: usize, _wy: f64) {}
     #[inline(always)]
     fn end_step(&mut self, x: &S) {
         self.0.record(x, 1.0);
@@ -393,11 +390,15 @@ where
             };
             // record(x, 1 - a); record(x', a)
             let ky = rec.key(&y);
-            rec.record_pair_keyed(&x, kx, 1.0 - a, &y, ky, a);
+            rec.record_pair(&x, kx, 1.0 - a, &y, ky, a);
             // if random() < a: x = x'. (The form ξ·f(x) <= f(x') would keep the
             // division off the chain's critical path, but rounds to a few levels
-            // for a subnormal f(x), as `stability` found; measured, the loop is
-            // bound by instruction throughput, not by that latency.)
+            // for a subnormal f(x), as `stability` found; an exact product test
+            // with a fallback to the quotient near ties, with the states
+            // selected without a branch, ran 5–12% slower, measured in
+            // alternation with this loop: the branch on acceptance lets the
+            // processor run ahead of the division, and the loop is bound by
+            // instruction throughput.)
             let xi = uniform(&mut rng);
             let accepted = xi < a;
             let k = kind % MAX_KINDS;

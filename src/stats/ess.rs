@@ -62,7 +62,7 @@ impl Recorder<f64> for Trace {
     #[inline(always)]
     fn record(&mut self, _x: &f64, _w: f64) {}
     #[inline(always)]
-    fn record_pair(&mut self, _x: &f64, _wx: f64, _y: &f64, _wy: f64) {}
+    fn record_pair(&mut self, _x: &f64, _kx: usize, _wx: f64, _y: &f64, _ky: usize, _wy: f64) {}
     #[inline(always)]
     fn end_step(&mut self, x: &f64) {
         self.push(*x);
@@ -231,7 +231,7 @@ impl Recorder<f64> for BatchedHistogram {
         self.current.add(*x, w);
     }
     #[inline(always)]
-    fn record_pair(&mut self, x: &f64, wx: f64, y: &f64, wy: f64) {
+    fn record_pair(&mut self, x: &f64, _kx: usize, wx: f64, y: &f64, _ky: usize, wy: f64) {
         self.current.add_pair(*x, wx, *y, wy);
     }
     #[inline(always)]

@@ -185,15 +185,11 @@ impl Recorder<f64> for Histogram {
         self.add(*x, w);
     }
     #[inline(always)]
-    fn record_pair(&mut self, x: &f64, wx: f64, y: &f64, wy: f64) {
-        self.add_pair(*x, wx, *y, wy);
-    }
-    #[inline(always)]
     fn key(&self, x: &f64) -> usize {
         self.slot(*x)
     }
     #[inline(always)]
-    fn record_pair_keyed(&mut self, _x: &f64, kx: usize, wx: f64, _y: &f64, ky: usize, wy: f64) {
+    fn record_pair(&mut self, _x: &f64, kx: usize, wx: f64, _y: &f64, ky: usize, wy: f64) {
         self.add_pair_at(kx, wx, ky, wy);
     }
 }
