@@ -28,12 +28,7 @@ pub fn render<E: Experiment>(run: &RunOf<E>, dir: &Path) -> Result<Rendered> {
     crate::verdict::identify(E::NAME, &mut claims).map_err(Error::failed)?;
     let mut report = Report::new(dir);
     E::draw(run, &analysis, &claims, &mut report)?;
-    let mut results = serde_json::to_value(&analysis).map_err(|e| Error::failed(e.to_string()))?;
-    // Numbers a draw still records by hand join the analysis.
-    match &mut results {
-        serde_json::Value::Object(map) => map.extend(report.results.clone()),
-        v => *v = serde_json::Value::Object(report.results.clone()),
-    }
+    let results = serde_json::to_value(&analysis).map_err(|e| Error::failed(e.to_string()))?;
 
     let params = toml::Table::try_from(&run.params).map_err(|e| Error::failed(e.to_string()))?;
     let defaults = toml::Table::try_from(E::Params::defaults(run.quick))

@@ -1,10 +1,10 @@
-//! What `draw` fills: markdown, figures, named series and derived numbers,
-//! written as README.md and results.json beside the figures.
+//! What `draw` fills: markdown, figures and named series, written as
+//! README.md and results.json beside the figures (whose derived numbers are
+//! the experiment's analysis, not the report's).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use serde::Serialize;
 use serde_json::{Map, Value, json};
 
 pub use crate::format::{num, pm};
@@ -16,7 +16,6 @@ pub struct Report {
     dir: PathBuf,
     pub body: String,
     pub series: Map<String, Value>,
-    pub results: Map<String, Value>,
 }
 
 impl Report {
@@ -25,7 +24,6 @@ impl Report {
             dir: dir.to_path_buf(),
             body: String::new(),
             series: Map::new(),
-            results: Map::new(),
         }
     }
 
@@ -111,12 +109,6 @@ impl Report {
     pub fn series(&mut self, name: &str, points: &[(f64, f64)]) {
         let v: Vec<[f64; 2]> = points.iter().map(|&(x, y)| [x, y]).collect();
         self.series.insert(name.to_string(), json!(v));
-    }
-
-    /// A derived number (or table) for results.json.
-    pub fn result(&mut self, key: &str, value: impl Serialize) {
-        let v = serde_json::to_value(value).unwrap_or(Value::Null);
-        self.results.insert(key.to_string(), v);
     }
 
     /// The section's markdown: title, summary, how it was run, the verdicts,

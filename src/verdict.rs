@@ -300,13 +300,13 @@ fn tests_of(parts: &Parts, level: f64, test: &impl Fn(usize, Estimate) -> Test) 
 }
 
 /// Give every claim of experiment `name` its full id, `name/local`: each
-/// local id lower-case letters, digits and hyphens, none twice. An empty
-/// local id is left empty.
+/// local id is lower-case letters, digits and hyphens, none missing and
+/// none twice.
 pub fn identify(name: &str, claims: &mut [Claim]) -> Result<(), String> {
     let mut seen = std::collections::BTreeSet::new();
     for c in claims.iter_mut() {
         if c.id.is_empty() {
-            continue;
+            return Err(format!("{name}: the claim \"{}\" has no id", c.claim));
         }
         let ok =
             c.id.chars()
