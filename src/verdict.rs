@@ -801,4 +801,74 @@ mod tests {
         let back: Claim = serde_json::from_value(v).unwrap();
         assert_eq!(back, c);
     }
+
+    #[test]
+    fn claims_get_their_experiment_s_prefix_and_bad_ids_are_refused() {
+        let claim = |id: &str| Claim::new("c", e(1.0, 0.5, 1.5).above(0.0), "").id(id);
+        let mut ok = vec![claim("slide27-mix-vs-mutate1"), claim("slide28")];
+        identify("mutate-mix", &mut ok).unwrap();
+        assert_eq!(ok[0].id, "mutate-mix/slide27-mix-vs-mutate1");
+        for bad in [
+            vec![claim("a"), claim("a")],
+            vec![Claim::new("no id", e(1.0, 0.5, 1.5).above(0.0), "")],
+            vec![claim("Slide 27")],
+            vec![claim("-leading")],
+        ] {
+            let mut bad = bad;
+            assert!(identify("x", &mut bad).is_err(), "{:?}", bad[0].id);
+        }
+    }
+
+    #[test]
+    fn parts_judged_once_decide_as_the_closure_form_does() {
+        // Three parts whose 95% intervals all clear 0 but whose corrected
+        // intervals do not: `every` holds on 95%, fails only on the corrected.
+        let at = |level: f64| {
+            let h = if level > LEVEL { 0.6 } else { 0.4 };
+            vec![
+                e(0.5, 0.5 - h, 0.5 + h),
+                e(1.0, 0.6, 1.4),
+                e(-0.5, -0.5 - h, -0.5 + h),
+            ]
+        };
+        let est = |level: f64| -> Vec<Estimate> {
+            at(level)
+                .into_iter()
+                .map(|x| Estimate { level, ..x })
+                .collect()
+        };
+        let parts = Parts::of(est);
+        assert_eq!(parts.len(), 3);
+        assert_eq!(parts.corrected[0].level, bonferroni(3));
+        let test = |_: usize, x: Estimate| x.above(0.0);
+        let by_parts = Claim::every_of("c", &parts, test, "");
+        let by_closure = Claim::every(
+            "c",
+            |l| est(l).into_iter().map(|x| x.above(0.0)).collect(),
+            "",
+        );
+        assert_eq!(by_parts, by_closure);
+        let any_parts = Claim::any_of("c", &parts, test, "");
+        let any_closure = Claim::any(
+            "c",
+            |l| est(l).into_iter().map(|x| x.above(0.0)).collect(),
+            "",
+        );
+        assert_eq!(any_parts, any_closure);
+        // "Some part holds" on the first and last parts alone: the first
+        // clears 0 at 95% but not at the corrected level, so it is
+        // unresolved; a broken Parts holding the 95% intervals twice would
+        // call it held.
+        let two = Parts::of(|level| {
+            let all = est(level);
+            vec![all[0], all[2]]
+        });
+        let any_two = Claim::any_of("c", &two, test, "");
+        assert_eq!(any_two.status, Status::Unresolved);
+        let broken = Parts {
+            at_95: two.at_95.clone(),
+            corrected: two.at_95.clone(),
+        };
+        assert_eq!(Claim::any_of("c", &broken, test, "").status, Status::Holds);
+    }
 }
