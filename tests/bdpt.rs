@@ -8,8 +8,8 @@ mod tiny_light;
 
 use metro::light::bdpt::{self, Bdpt, Flaw, Weighting};
 use metro::light::*;
-use metro::photon::tracer::Fresh;
 use metro::render::Film;
+use metro::render::sampling::Fresh;
 use metro::rng::stream;
 use tiny_light::{BOUND, BROKEN, FILTER, reference};
 

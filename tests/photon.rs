@@ -628,7 +628,7 @@ fn trace_fixed(
 ) -> (bool, Vec<(u32, [f64; 3])>) {
     let mut coords = u.to_vec();
     let mut rng = stream(0, 0);
-    let mut c = metro::photon::Lazy {
+    let mut c = metro::render::sampling::Lazy {
         u: &mut coords,
         rng: &mut rng,
         k: 0,

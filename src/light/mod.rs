@@ -8,7 +8,7 @@
 //!   and `tiny` (tests); diffuse quads, one area light, a pinhole camera.
 //! - [`path`]: the camera path of u (film point, then per vertex: light
 //!   sample, direction, roulette), coordinates read lazily through
-//!   [`crate::photon::tracer::Coords`].
+//!   [`crate::render::sampling::Coords`].
 //! - [`pt`]: stratified path tracing of that function, progressive
 //!   checkpoints for error-against-time curves.
 //! - [`bdpt`]: bidirectional path tracing (camera and light walks, every

@@ -5,7 +5,7 @@
 //!
 //! A state u here is a *prefix*: coordinates beyond `u.len()` are
 //! independent uniforms that exist once a path reads them (see
-//! [`crate::photon::tracer::Lazy`]). That makes the large step the empty
+//! [`crate::render::sampling::Lazy`]). That makes the large step the empty
 //! prefix, every coordinate created fresh as the path asks for it, and lets
 //! the small step perturb only the coordinates that exist: perturbing an
 //! absent uniform coordinate on the circle gives a uniform coordinate,

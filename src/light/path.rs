@@ -33,9 +33,9 @@
 //! does both and so counts direct light twice: a deliberate mistake, kept so
 //! tests (and students) can watch it be rejected.
 
-use crate::photon::tracer::{Coords, cosine_direction};
 use crate::render::geometry::{Ray, Vec3, closest_hit, occluded};
 use crate::render::luminance;
+use crate::render::sampling::{Coords, cosine_direction};
 
 use super::scene::{LightScene, Surface};
 

@@ -24,10 +24,8 @@ use std::time::Instant;
 use crate::curve::{ErrorPoint, since};
 use crate::engine::{Acceptance, Chain, Mutation, Proposal, Target};
 use crate::error::{Error, Result, ensure};
-#[cfg(test)]
-use crate::photon::tracer::Fresh;
-use crate::photon::tracer::Lazy;
 use crate::render::geometry::Vec3;
+use crate::render::sampling::Lazy;
 pub use crate::render::splatting::Splat;
 use crate::render::splatting::{Splattable, run_to_marks};
 use crate::render::{Film, Filter};
@@ -382,6 +380,7 @@ pub fn render_pssmlt_in<P: PathSpace, R, E: FnMut(&Film) -> R>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::render::sampling::Fresh;
 
     #[test]
     fn a_drawn_start_is_a_bootstrap_path_traced_again() {

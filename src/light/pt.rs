@@ -22,8 +22,8 @@ use rayon::prelude::*;
 use std::time::Instant;
 
 use crate::curve::{ErrorPoint, Seconds};
-use crate::photon::tracer::Coords;
 use crate::render::film::splat_band;
+use crate::render::sampling::Coords;
 use crate::render::stratified::grid;
 use crate::render::{Film, Filter};
 use crate::rng::{Generator, derive_seed, stream, uniform};

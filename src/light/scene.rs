@@ -339,7 +339,7 @@ impl LightScene {
 mod tests {
     use super::*;
     use crate::light::path::{Lighting, trace};
-    use crate::photon::tracer::Fresh;
+    use crate::render::sampling::Fresh;
     use crate::rng::stream;
 
     #[test]

@@ -28,7 +28,8 @@ use crate::rng::Generator;
 use super::batches::{PointBatches, PointEss};
 use super::grid::MeasurementGrid;
 use super::scene::PhotonScene;
-use super::tracer::{Fresh, Lazy, MAX_DIM, PathInfo, trace};
+use super::tracer::{MAX_DIM, PathInfo, trace};
+use crate::render::sampling::{Fresh, Lazy};
 
 /// The target acceptance of Hachisuka & Jensen (from Roberts et al.'s 0.234).
 pub const TARGET_ACCEPTANCE: f64 = 0.234;

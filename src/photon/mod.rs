@@ -36,7 +36,7 @@ pub use metric::PointMetrics;
 pub use portal::Aimed;
 pub use scene::{Emission, Opening, PhotonScene};
 pub use study::{ChainPoint, Method, RunCounts, RunOutcome, Study};
-pub use tracer::{Coords, Fresh, Lazy, MAX_BOUNCES, MAX_DIM, PathInfo, propagate, trace};
+pub use tracer::{MAX_BOUNCES, MAX_DIM, PathInfo, propagate, trace};
 
 use serde::{Deserialize, Serialize};
 

@@ -23,7 +23,8 @@ use crate::rng::{Generator, uniform};
 
 use super::grid::MeasurementGrid;
 use super::scene::PhotonScene;
-use super::tracer::{Fresh, propagate};
+use super::tracer::propagate;
+use crate::render::sampling::Fresh;
 
 /// What one aimed path gave.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -380,7 +380,7 @@ impl PhotonScene {
         // along the axis.
         let axis = PhotonScene::spot_axis();
         let centre = c - axis * SPOT_DISTANCE;
-        let (t, b) = crate::photon::tracer::frame(axis);
+        let (t, b) = crate::render::sampling::frame(axis);
         let (t, b) = if t.cross(b).dot(axis) > 0.0 {
             (t, b)
         } else {

@@ -7,11 +7,14 @@
 //!   a small list (also meant for a photon tracer with diffuse walls).
 //! - [`scene`]: pinhole camera, materials, moving primitives, one light;
 //!   `Scene::radiance(u, v, t)` is deterministic in the state.
+//! - [`sampling`]: the primary-sample reader ([`sampling::Coords`], fresh and
+//!   lazy draws) and the direction warps every path function uses.
 //! - [`film`]: `Film`, `Filter`, PNG / false-colour / EXR output, errors.
 //! - [`stratified`]: `render_stratified`, the cached reference, a timing helper.
 
 pub mod film;
 pub mod geometry;
+pub mod sampling;
 pub mod scene;
 pub mod splatting;
 pub mod stratified;

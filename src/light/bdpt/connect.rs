@@ -203,7 +203,7 @@ pub fn power_weight(pl: &[f64], pe: &[f64], s: usize, t: usize) -> f64 {
 mod tests {
     use super::super::subpath::{camera_subpath, light_subpath};
     use super::*;
-    use crate::photon::tracer::Fresh;
+    use crate::render::sampling::Fresh;
     use crate::rng::stream;
 
     /// The subpaths strategy `(s, n − s)` would have walked to make the full

@@ -36,9 +36,9 @@ pub mod primary;
 pub mod render;
 pub mod subpath;
 
-use crate::photon::tracer::{Coords, Fresh};
 use crate::render::geometry::Vec3;
 use crate::render::luminance;
+use crate::render::sampling::{Coords, Fresh};
 
 use super::path::MAX_VERTICES;
 use super::scene::LightScene;

@@ -15,8 +15,8 @@
 
 use std::f64::consts::PI;
 
-use crate::photon::tracer::{Coords, cosine_direction};
 use crate::render::geometry::{Ray, Vec3, closest_hit};
+use crate::render::sampling::{Coords, cosine_direction};
 
 use super::super::path::reflect;
 use super::super::scene::{LightScene, Surface};
