@@ -15,7 +15,7 @@ use serde::de::Error as _;
 use serde::ser::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::render::{Film, Filter};
+use crate::render::{Film, Filter, Vec3};
 
 /// A linear RGB image, row-major from the top-left.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,7 +34,11 @@ impl Image {
             name: name.into(),
             width: film.width(),
             height: film.height(),
-            rgb: film.pixels().iter().map(|p| p.map(|c| c as f32)).collect(),
+            rgb: film
+                .pixels()
+                .iter()
+                .map(|p| p.to_array().map(|c| c as f32))
+                .collect(),
         }
     }
 
@@ -42,7 +46,7 @@ impl Image {
     pub fn to_film(&self, filter: Filter) -> Film {
         let mut film = Film::new(self.width, self.height, filter);
         for (p, q) in film.pixels_mut().iter_mut().zip(&self.rgb) {
-            *p = q.map(f64::from);
+            *p = Vec3::from_array(q.map(f64::from));
         }
         film
     }
@@ -197,7 +201,7 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let mut film = Film::new(7, 3, Filter::Box);
         for (i, p) in film.pixels_mut().iter_mut().enumerate() {
-            *p = [i as f64 * 0.1, 1e-30 * i as f64, 1e30 / (1.0 + i as f64)];
+            *p = Vec3::new(i as f64 * 0.1, 1e-30 * i as f64, 1e30 / (1.0 + i as f64));
         }
         let img = Image::from_film("test", &film);
         let text = writing_to(&dir, || serde_json::to_string(&img)).unwrap();

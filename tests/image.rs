@@ -97,7 +97,7 @@ fn render_metropolis_is_deterministic_across_thread_counts() {
     let bits = |f: &Film| {
         f.pixels()
             .iter()
-            .flat_map(|p| p.map(f64::to_bits))
+            .flat_map(|p| p.to_array().map(f64::to_bits))
             .collect::<Vec<_>>()
     };
     assert_eq!(bits(&a.film), bits(&b.film));

@@ -200,7 +200,7 @@ fn renders_are_deterministic_across_thread_counts() {
     let bits = |f: &Film| {
         f.pixels()
             .iter()
-            .flat_map(|p| p.map(f64::to_bits))
+            .flat_map(|p| p.to_array().map(f64::to_bits))
             .collect::<Vec<_>>()
     };
     assert_eq!(bits(&pt1.film), bits(&pt2.film));

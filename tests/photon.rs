@@ -12,10 +12,9 @@ use metro::experiment::Ctx;
 use metro::photon::mcmc::THETA_FLOOR;
 use metro::photon::{
     Aimed, ChainConfig, Estimator, MeasurementGrid, PathMutation, PhotonScene, PointEss,
-    PrimaryMutation, Region, Theta, Uniform, VisibilityChain, lum, mean_luminance, region_means,
-    wrap01,
+    PrimaryMutation, Region, Theta, Uniform, VisibilityChain, mean_luminance, region_means, wrap01,
 };
-use metro::render::geometry::Vec3;
+use metro::render::geometry::{Vec3, luminance as lum};
 use metro::rng::{Generator, stream, uniform, uniform_and_sign};
 use metro::stats::interval::{self, bonferroni, difference_at};
 use metro::stats::mean_ci95;

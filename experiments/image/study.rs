@@ -11,7 +11,7 @@ use metro::error::{Error, Result};
 use metro::image_mlt::{
     Metrics, MltSettings, Regions, Uvt, filter_from_radius, render_metropolis, stratified_curve,
 };
-use metro::render::{Film, Scene, luminance};
+use metro::render::{Film, Scene, Vec3, luminance};
 use metro::rng::derive_seed;
 
 use super::setup::ImageSetup;
@@ -347,7 +347,7 @@ pub fn by_key<'a>(methods: &'a [MethodRuns], key: &str) -> &'a MethodRuns {
 pub fn mean_luminance(img: &Image) -> f64 {
     img.rgb
         .iter()
-        .map(|p| luminance([p[0] as f64, p[1] as f64, p[2] as f64]))
+        .map(|p| luminance(Vec3::new(p[0] as f64, p[1] as f64, p[2] as f64)))
         .sum::<f64>()
         / img.rgb.len().max(1) as f64
 }

@@ -11,7 +11,7 @@ use metro::image_mlt::{
     ExpScale, Local, Luminance, MltSettings, Shaded, StartUp, Strategy, Traced, filter_from_radius,
     render_metropolis,
 };
-use metro::render::{Film, Scene, luminance, render_stratified};
+use metro::render::{Film, Scene, Vec3, luminance, render_stratified};
 use metro::report::num;
 use metro::rng::{derive_seed, stream};
 use metro::verdict::Test;
@@ -22,10 +22,8 @@ use super::{Params, Row, sci};
 fn pixel_counts(film: &Film) -> (usize, usize) {
     let px = film.pixels();
     (
-        px.iter()
-            .filter(|p| p.iter().any(|c| !c.is_finite()))
-            .count(),
-        px.iter().filter(|p| p.iter().any(|&c| c != 0.0)).count(),
+        px.iter().filter(|p| !p.is_finite()).count(),
+        px.iter().filter(|&&p| p != Vec3::ZERO).count(),
     )
 }
 

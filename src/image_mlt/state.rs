@@ -2,9 +2,8 @@
 //! (u, v, t)`, the state that carries its radiance, and the target `Y(L(x))`.
 
 use crate::engine::Target;
-use crate::render::scene::Rgb;
 use crate::render::splatting::Splattable;
-use crate::render::{Film, Scene, luminance};
+use crate::render::{Film, Scene, Vec3, luminance};
 
 /// A film sample: `u ∈ [0, W]`, `v ∈ [0, H]` in pixels, shutter time `t ∈ [0, 1]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,7 +18,7 @@ pub struct Uvt {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Shaded {
     pub x: Uvt,
-    pub l: Rgb,
+    pub l: Vec3,
 }
 
 /// Image-space MLT targets the luminance of the radiance at (u, v, t).

@@ -77,7 +77,7 @@ impl PathValue {
     /// The scalar contribution `I(u) = Y(F(u))` (slide 56's target).
     #[inline(always)]
     pub fn luminance(&self) -> f64 {
-        luminance(self.l.to_array())
+        luminance(self.l)
     }
 }
 

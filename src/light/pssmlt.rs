@@ -216,7 +216,7 @@ impl Splattable for PathSample {
     }
     #[inline(always)]
     fn splat(&self, film: &mut Film, weight: f64) {
-        film.splat(self.film.0, self.film.1, self.l.to_array(), weight);
+        film.splat(self.film.0, self.film.1, self.l, weight);
     }
 }
 

@@ -25,7 +25,7 @@ use crate::curve::{ErrorPoint, Seconds};
 use crate::render::film::splat_band;
 use crate::render::sampling::Coords;
 use crate::render::stratified::grid;
-use crate::render::{Film, Filter};
+use crate::render::{Film, Filter, Vec3};
 use crate::rng::{Generator, derive_seed, stream, uniform};
 
 use super::path::{Lighting, trace};
@@ -59,12 +59,12 @@ fn add_pass(scene: &LightScene, lighting: Lighting, spp: usize, seed: u64, film:
     let filter = film.filter();
     let reach = filter.reach();
     let (nx, ny) = grid(spp);
-    let bands: Vec<(usize, Vec<[f64; 3]>)> = (0..h)
+    let bands: Vec<(usize, Vec<Vec3>)> = (0..h)
         .into_par_iter()
         .map(|k| {
             let row0 = k.saturating_sub(reach);
             let row1 = (k + reach + 1).min(h);
-            let mut band = vec![[0.0; 3]; (row1 - row0) * w];
+            let mut band = vec![Vec3::ZERO; (row1 - row0) * w];
             let mut rng = stream(seed, k as u64);
             for i in 0..w {
                 for s in 0..spp {
@@ -78,7 +78,7 @@ fn add_pass(scene: &LightScene, lighting: Lighting, spp: usize, seed: u64, film:
                     };
                     let p = trace(scene, lighting, &mut c);
                     let (u, v) = p.film;
-                    splat_band(filter, &mut band, w, h, row0, u, v, p.l.to_array(), 1.0);
+                    splat_band(filter, &mut band, w, h, row0, u, v, p.l, 1.0);
                 }
             }
             (row0, band)
@@ -86,10 +86,8 @@ fn add_pass(scene: &LightScene, lighting: Lighting, spp: usize, seed: u64, film:
         .collect();
     let px = film.pixels_mut();
     for (row0, band) in bands {
-        for (p, b) in px[row0 * w..].iter_mut().zip(&band) {
-            for c in 0..3 {
-                p[c] += b[c];
-            }
+        for (p, &b) in px[row0 * w..].iter_mut().zip(&band) {
+            *p += b;
         }
     }
 }

@@ -23,6 +23,7 @@ use crate::engine::{Acceptance, Mutation, Proposal};
 use crate::error::{Error, Result};
 use crate::mutations::circle_displacements;
 use crate::render::geometry::Vec3;
+use crate::render::luminance;
 use crate::rng::Generator;
 
 use super::batches::{PointBatches, PointEss};
@@ -230,9 +231,9 @@ impl Aggregator {
             let s = &mut self.slot[j as usize];
             if *s == u32::MAX {
                 *s = self.out.len() as u32;
-                self.out.push((j, super::lum(v)));
+                self.out.push((j, luminance(v)));
             } else {
-                self.out[*s as usize].1 += super::lum(v);
+                self.out[*s as usize].1 += luminance(v);
             }
         }
         for &(j, _) in &self.out {

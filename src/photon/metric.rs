@@ -19,7 +19,8 @@
 
 use crate::render::geometry::Vec3;
 
-use super::{Reference, lum};
+use super::Reference;
+use crate::render::luminance;
 
 /// Lit points: reference luminance ≥ this fraction of the median point's.
 pub const DARK_FRACTION: f64 = 0.05;
@@ -54,11 +55,7 @@ pub struct PointMetrics {
 
 impl PointMetrics {
     pub fn new(reference: &Reference) -> PointMetrics {
-        let r: Vec<f64> = reference
-            .radiance
-            .iter()
-            .map(|&a| lum(Vec3::from_array(a)))
-            .collect();
+        let r: Vec<f64> = reference.radiance.iter().map(|&a| luminance(a)).collect();
         let floor = DARK_FRACTION * crate::stats::median(&r);
         let lit: Vec<u32> = (0..r.len() as u32)
             .filter(|&j| r[j as usize] >= floor && r[j as usize] > 0.0)
@@ -94,7 +91,7 @@ impl PointMetrics {
     /// The four metrics of `estimate`.
     pub fn errors(&self, estimate: &[Vec3]) -> Errors {
         assert_eq!(estimate.len(), self.r.len(), "point counts differ");
-        let y: Vec<f64> = estimate.iter().map(|&v| lum(v)).collect();
+        let y: Vec<f64> = estimate.iter().map(|&v| luminance(v)).collect();
         let n = self.r.len().max(1) as f64;
         let global = (y
             .iter()
@@ -151,7 +148,7 @@ impl PointMetrics {
         let mut out = vec![0.0; self.r.len()];
         for &j in &self.lit {
             let j = j as usize;
-            out[j] = (lum(estimate[j]) / self.r[j] - 1.0).powi(2);
+            out[j] = (luminance(estimate[j]) / self.r[j] - 1.0).powi(2);
         }
         out
     }
@@ -173,7 +170,7 @@ mod tests {
         Reference {
             key: String::new(),
             sampler: Sampler::Uniform,
-            radiance: values.iter().map(|&v| [v; 3]).collect(),
+            radiance: values.iter().map(|&v| Vec3::splat(v)).collect(),
             variance: vec![0.0; values.len()],
             batches: 2,
             paths: 1,

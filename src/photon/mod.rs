@@ -45,14 +45,9 @@ use crate::render::geometry::Vec3;
 use crate::render::{Film, Filter, luminance};
 use crate::stats::interval::{self, Estimate};
 
-#[inline(always)]
-pub fn lum(v: Vec3) -> f64 {
-    luminance(v.to_array())
-}
-
 /// Mean luminance of the radiance at the measurement points.
 pub fn mean_luminance(values: &[Vec3]) -> f64 {
-    values.iter().map(|&v| lum(v)).sum::<f64>() / values.len().max(1) as f64
+    values.iter().map(|&v| luminance(v)).sum::<f64>() / values.len().max(1) as f64
 }
 
 /// Mean luminance of each region's points.
@@ -62,7 +57,7 @@ pub fn region_means(values: &[Vec3], regions: &[Region]) -> Vec<f64> {
         .map(|r| {
             r.points
                 .iter()
-                .map(|&j| lum(values[j as usize]))
+                .map(|&j| luminance(values[j as usize]))
                 .sum::<f64>()
                 / r.points.len().max(1) as f64
         })
@@ -86,7 +81,7 @@ pub struct Reference {
     pub key: String,
     pub sampler: Sampler,
     /// Radiance per measurement point (RGB).
-    pub radiance: Vec<[f64; 3]>,
+    pub radiance: Vec<Vec3>,
     /// Variance of the luminance estimate per point (from the batches).
     pub variance: Vec<f64>,
     pub batches: usize,
@@ -103,7 +98,7 @@ pub struct Reference {
 
 impl Reference {
     pub fn values(&self) -> Vec<Vec3> {
-        self.radiance.iter().map(|&a| Vec3::from_array(a)).collect()
+        self.radiance.clone()
     }
     /// V_c from the reference's own paths.
     pub fn vc(&self) -> f64 {
@@ -257,9 +252,9 @@ fn compute_reference(
     }
     let variance = (0..m)
         .map(|j| {
-            let mean = lum(radiance[j]);
+            let mean = luminance(radiance[j]);
             runs.iter()
-                .map(|r| (lum(r.estimate[j]) - mean).powi(2))
+                .map(|r| (luminance(r.estimate[j]) - mean).powi(2))
                 .sum::<f64>()
                 / (b - 1.0)
                 / b
@@ -270,7 +265,7 @@ fn compute_reference(
     Reference {
         key,
         sampler,
-        radiance: radiance.iter().map(|v| v.to_array()).collect(),
+        radiance,
         variance,
         batches,
         paths: n as u64,
@@ -292,7 +287,7 @@ pub fn to_film(grid: &MeasurementGrid, values: &[Vec3]) -> Film {
             PixelHit::Emitter(le) => le,
             PixelHit::Void => Vec3::ZERO,
         };
-        film.set(px % grid.width, px / grid.width, v.to_array());
+        film.set(px % grid.width, px / grid.width, v);
     }
     film
 }
@@ -302,7 +297,7 @@ pub fn point_map(grid: &MeasurementGrid, values: &[f64]) -> Film {
     let mut film = Film::new(grid.width, grid.height, Filter::Box);
     for (px, hit) in grid.pixels.iter().enumerate() {
         if let PixelHit::Point(j) = *hit {
-            film.set(px % grid.width, px / grid.width, [values[j]; 3]);
+            film.set(px % grid.width, px / grid.width, Vec3::splat(values[j]));
         }
     }
     film

@@ -19,7 +19,7 @@
 //! `out = sRGB_OETF(clamp(exposure · c, 0, 1))` per channel, 8 bits, rounded;
 //! NaN maps to 0. `exposure = 1` shows radiance 1 as white.
 
-use super::scene::{Rgb, luminance};
+use super::geometry::{Vec3, luminance};
 use image::{ImageBuffer, ImageResult, Rgb as PixRgb, Rgb32FImage, RgbImage};
 use std::path::Path;
 
@@ -69,13 +69,13 @@ impl Filter {
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn splat_band(
     filter: Filter,
-    data: &mut [Rgb],
+    data: &mut [Vec3],
     width: usize,
     height: usize,
     row0: usize,
     u: f64,
     v: f64,
-    rgb: Rgb,
+    rgb: Vec3,
     weight: f64,
 ) {
     let rows = data.len() / width;
@@ -90,10 +90,7 @@ pub(crate) fn splat_band(
             if k < row0 || k >= row_end {
                 return;
             }
-            let p = &mut data[(k - row0) * width + i];
-            for c in 0..3 {
-                p[c] += weight * rgb[c];
-            }
+            data[(k - row0) * width + i] += weight * rgb;
         }
         Filter::Tent { radius } => {
             if !(u.is_finite() && v.is_finite()) {
@@ -116,9 +113,7 @@ pub(crate) fn splat_band(
                 let row = &mut data[(k - row0) * width..(k - row0 + 1) * width];
                 for (i, p) in row.iter_mut().enumerate().take(i1 + 1).skip(i0) {
                     let w = wy * Filter::tent(u - (i as f64 + 0.5), radius);
-                    for c in 0..3 {
-                        p[c] += w * rgb[c];
-                    }
+                    *p += w * rgb;
                 }
             }
         }
@@ -132,7 +127,7 @@ pub struct Film {
     width: usize,
     height: usize,
     filter: Filter,
-    data: Vec<Rgb>,
+    data: Vec<Vec3>,
 }
 
 impl Film {
@@ -141,7 +136,7 @@ impl Film {
     pub fn grey(width: usize, height: usize, values: &[f64]) -> Film {
         let mut f = Film::new(width, height, Filter::Box);
         for (k, &v) in values.iter().enumerate().take(width * height) {
-            f.set(k % width.max(1), k / width.max(1), [v; 3]);
+            f.set(k % width.max(1), k / width.max(1), Vec3::splat(v));
         }
         f
     }
@@ -159,7 +154,7 @@ impl Film {
             width,
             height,
             filter,
-            data: vec![[0.0; 3]; width * height],
+            data: vec![Vec3::ZERO; width * height],
         }
     }
     pub fn width(&self) -> usize {
@@ -172,25 +167,25 @@ impl Film {
         self.filter
     }
     /// Pixels, row-major from the top-left.
-    pub fn pixels(&self) -> &[Rgb] {
+    pub fn pixels(&self) -> &[Vec3] {
         &self.data
     }
-    pub fn pixels_mut(&mut self) -> &mut [Rgb] {
+    pub fn pixels_mut(&mut self) -> &mut [Vec3] {
         &mut self.data
     }
     #[inline]
-    pub fn get(&self, i: usize, k: usize) -> Rgb {
+    pub fn get(&self, i: usize, k: usize) -> Vec3 {
         self.data[k * self.width + i]
     }
     #[inline]
-    pub fn set(&mut self, i: usize, k: usize, rgb: Rgb) {
+    pub fn set(&mut self, i: usize, k: usize, rgb: Vec3) {
         self.data[k * self.width + i] = rgb;
     }
 
     /// Add `weight · h_j(u, v) · rgb` to every pixel `j` of the filter's
     /// support at `(u, v)` that lies inside the film.
     #[inline]
-    pub fn splat(&mut self, u: f64, v: f64, rgb: Rgb, weight: f64) {
+    pub fn splat(&mut self, u: f64, v: f64, rgb: Vec3, weight: f64) {
         splat_band(
             self.filter,
             &mut self.data,
@@ -211,29 +206,23 @@ impl Film {
             (other.width, other.height),
             "film sizes differ"
         );
-        for (a, b) in self.data.iter_mut().zip(&other.data) {
-            for c in 0..3 {
-                a[c] += b[c];
-            }
+        for (a, &b) in self.data.iter_mut().zip(&other.data) {
+            *a += b;
         }
     }
 
     /// Pixel-wise `self *= k`.
     pub fn scale(&mut self, k: f64) {
         for p in &mut self.data {
-            for c in p.iter_mut() {
-                *c *= k;
-            }
+            *p *= k;
         }
     }
 
     /// Sum of all pixels per channel.
-    pub fn sum(&self) -> Rgb {
-        let mut s = [0.0; 3];
-        for p in &self.data {
-            for c in 0..3 {
-                s[c] += p[c];
-            }
+    pub fn sum(&self) -> Vec3 {
+        let mut s = Vec3::ZERO;
+        for &p in &self.data {
+            s += p;
         }
         s
     }
@@ -333,7 +322,7 @@ impl Film {
             .iter_mut()
             .zip(self.data.iter().zip(&reference.data))
         {
-            *o = [(luminance(a) - luminance(b)).abs(); 3];
+            *o = Vec3::splat((luminance(a) - luminance(b)).abs());
         }
         out
     }
@@ -342,7 +331,7 @@ impl Film {
     pub fn to_rgb8(&self, exposure: f64) -> RgbImage {
         let mut img = RgbImage::new(self.width as u32, self.height as u32);
         for (px, p) in img.pixels_mut().zip(&self.data) {
-            *px = PixRgb(p.map(|c| to_display(c * exposure)));
+            *px = PixRgb(p.to_array().map(|c| to_display(c * exposure)));
         }
         img
     }
@@ -403,7 +392,11 @@ impl Film {
 
     /// Write linear RGB as OpenEXR (32-bit float channels).
     pub fn save_exr(&self, path: impl AsRef<Path>) -> ImageResult<()> {
-        let buf: Vec<f32> = self.data.iter().flat_map(|p| p.map(|c| c as f32)).collect();
+        let buf: Vec<f32> = self
+            .data
+            .iter()
+            .flat_map(|p| p.to_array().map(|c| c as f32))
+            .collect();
         let img: Rgb32FImage = ImageBuffer::from_raw(self.width as u32, self.height as u32, buf)
             .expect("buffer size matches");
         img.save_with_format(path, image::ImageFormat::OpenExr)
@@ -415,7 +408,7 @@ impl Film {
         let img = image::open(path)?.into_rgb32f();
         let mut film = Film::new(img.width() as usize, img.height() as usize, filter);
         for (p, px) in film.data.iter_mut().zip(img.pixels()) {
-            *p = px.0.map(|c| c as f64);
+            *p = Vec3::from_array(px.0.map(|c| c as f64));
         }
         Ok(film)
     }
@@ -470,33 +463,33 @@ mod tests {
     use super::*;
 
     fn total(f: &Film) -> f64 {
-        f.sum()[0]
+        f.sum().x
     }
 
     #[test]
     fn box_splat_hits_one_pixel() {
         let mut f = Film::new(4, 3, Filter::Box);
-        f.splat(2.3, 1.9, [1.0, 2.0, 3.0], 0.5);
-        assert_eq!(f.get(2, 1), [0.5, 1.0, 1.5]);
-        assert_eq!(f.sum(), [0.5, 1.0, 1.5]);
+        f.splat(2.3, 1.9, Vec3::new(1.0, 2.0, 3.0), 0.5);
+        assert_eq!(f.get(2, 1), Vec3::new(0.5, 1.0, 1.5));
+        assert_eq!(f.sum(), Vec3::new(0.5, 1.0, 1.5));
         // Right/bottom edge belongs to the last pixel; outside is dropped.
-        f.splat(4.0, 3.0, [1.0; 3], 1.0);
-        assert_eq!(f.get(3, 2), [1.0; 3]);
-        f.splat(4.01, 1.0, [1.0; 3], 1.0);
-        f.splat(1.0, -0.01, [1.0; 3], 1.0);
-        f.splat(f64::NAN, 1.0, [1.0; 3], 1.0);
+        f.splat(4.0, 3.0, Vec3::splat(1.0), 1.0);
+        assert_eq!(f.get(3, 2), Vec3::splat(1.0));
+        f.splat(4.01, 1.0, Vec3::splat(1.0), 1.0);
+        f.splat(1.0, -0.01, Vec3::splat(1.0), 1.0);
+        f.splat(f64::NAN, 1.0, Vec3::splat(1.0), 1.0);
         assert_eq!(total(&f), 1.5);
     }
 
     #[test]
     fn tent_splat_conserves_energy_inside() {
-        for &r in &[1.0, 2.0, 3.0] {
+        for r in [1.0, 2.0, 3.0] {
             let mut f = Film::new(20, 20, Filter::Tent { radius: r });
             let mut expected = 0.0;
             for k in 0..50 {
                 let u = 8.0 + (k as f64 * 0.618_034) % 4.0;
                 let v = 8.0 + (k as f64 * 0.754_877) % 4.0;
-                f.splat(u, v, [1.0; 3], 0.25);
+                f.splat(u, v, Vec3::splat(1.0), 0.25);
                 expected += 0.25;
             }
             assert!(
@@ -507,9 +500,9 @@ mod tests {
         }
         // Non-integer radius: close to 1, support limited to |x| < r.
         let mut f = Film::new(20, 20, Filter::Tent { radius: 1.5 });
-        f.splat(10.2, 10.7, [1.0; 3], 1.0);
+        f.splat(10.2, 10.7, Vec3::splat(1.0), 1.0);
         assert!((total(&f) - 1.0).abs() < 0.15);
-        let nonzero = f.pixels().iter().filter(|p| p[0] > 0.0).count();
+        let nonzero = f.pixels().iter().filter(|p| p.x > 0.0).count();
         assert!(nonzero <= 9);
     }
 
@@ -517,10 +510,10 @@ mod tests {
     fn tent_weights_match_filter_and_integrate_to_one() {
         let filter = Filter::Tent { radius: 1.5 };
         let mut f = Film::new(10, 10, filter);
-        f.splat(4.2, 5.9, [1.0; 3], 1.0);
+        f.splat(4.2, 5.9, Vec3::splat(1.0), 1.0);
         for k in 0..10 {
             for i in 0..10 {
-                assert!((f.get(i, k)[0] - filter.weight(i, k, 4.2, 5.9)).abs() < 1e-15);
+                assert!((f.get(i, k).x - filter.weight(i, k, 4.2, 5.9)).abs() < 1e-15);
             }
         }
         // ∫ h_j du dv = 1 (midpoint rule on a fine grid).
@@ -540,12 +533,12 @@ mod tests {
     #[test]
     fn tent_splat_near_border_stays_inside() {
         let mut f = Film::new(5, 5, Filter::Tent { radius: 2.0 });
-        f.splat(0.1, 4.95, [1.0; 3], 1.0);
+        f.splat(0.1, 4.95, Vec3::splat(1.0), 1.0);
         let t = total(&f);
         assert!(t > 0.0 && t < 1.0);
-        f.splat(-3.0, 2.0, [1.0; 3], 1.0); // support entirely outside
-        f.splat(f64::NAN, 2.0, [1.0; 3], 1.0);
-        f.splat(2.0, f64::INFINITY, [1.0; 3], 1.0);
+        f.splat(-3.0, 2.0, Vec3::splat(1.0), 1.0); // support entirely outside
+        f.splat(f64::NAN, 2.0, Vec3::splat(1.0), 1.0);
+        f.splat(2.0, f64::INFINITY, Vec3::splat(1.0), 1.0);
         assert_eq!(total(&f), t);
     }
 
@@ -553,32 +546,32 @@ mod tests {
     fn add_scale_and_metrics() {
         let mut a = Film::new(3, 2, Filter::Box);
         let mut b = Film::new(3, 2, Filter::Box);
-        a.set(0, 0, [1.0; 3]);
-        b.set(1, 1, [2.0; 3]);
+        a.set(0, 0, Vec3::splat(1.0));
+        b.set(1, 1, Vec3::splat(2.0));
         a.add_film(&b);
         a.scale(0.5);
-        assert_eq!(a.get(0, 0), [0.5; 3]);
-        assert_eq!(a.get(1, 1), [1.0; 3]);
-        assert!((luminance([1.0; 3]) - 1.0).abs() < 1e-12);
+        assert_eq!(a.get(0, 0), Vec3::splat(0.5));
+        assert_eq!(a.get(1, 1), Vec3::splat(1.0));
+        assert!((luminance(Vec3::splat(1.0)) - 1.0).abs() < 1e-12);
         let reference = a.clone();
         assert_eq!(a.rmse(&reference), 0.0);
         let mut c = a.clone();
-        c.set(2, 1, [0.6; 3]);
+        c.set(2, 1, Vec3::splat(0.6));
         assert!((c.rmse(&reference) - (0.36f64 / 6.0).sqrt()).abs() < 1e-12);
         assert!((c.relative_mse(&reference) - 0.36 / 1.25).abs() < 1e-12);
         let e = c.error_map(&reference);
-        assert!((e.get(2, 1)[0] - 0.6).abs() < 1e-12 && e.get(0, 0)[0] == 0.0);
+        assert!((e.get(2, 1).x - 0.6).abs() < 1e-12 && e.get(0, 0).x == 0.0);
         assert_eq!(c.luminance_image().len(), 6);
     }
 
     #[test]
     fn masked_metrics_and_upscale() {
         let mut r = Film::new(2, 2, Filter::Box);
-        r.set(0, 0, [1.0; 3]);
-        r.set(1, 1, [0.1; 3]);
+        r.set(0, 0, Vec3::splat(1.0));
+        r.set(1, 1, Vec3::splat(0.1));
         let mut a = r.clone();
-        a.set(0, 0, [1.5; 3]);
-        a.set(1, 1, [0.2; 3]);
+        a.set(0, 0, Vec3::splat(1.5));
+        a.set(1, 1, Vec3::splat(0.2));
         let bright = [true, false, false, false];
         assert!((a.rmse_masked(&r, &bright) - 0.5).abs() < 1e-12);
         assert!((a.relative_mse_masked(&r, &bright) - 0.25).abs() < 1e-12);
@@ -598,11 +591,11 @@ mod tests {
                 f.set(
                     i,
                     k,
-                    [
+                    Vec3::new(
                         i as f64 * 0.1,
                         k as f64 * 3.5,
                         1e-3 + (i * k) as f64 * 12.25,
-                    ],
+                    ),
                 );
             }
         }
@@ -613,9 +606,7 @@ mod tests {
         let g = Film::load_exr(&exr, Filter::Box).unwrap();
         assert_eq!((g.width(), g.height()), (7, 5));
         for (a, b) in f.pixels().iter().zip(g.pixels()) {
-            for c in 0..3 {
-                assert_eq!(a[c] as f32 as f64, b[c]);
-            }
+            assert_eq!(a.to_array().map(|c| c as f32 as f64), b.to_array());
         }
         f.save_png(dir.join("t.png"), 1.0).unwrap();
         f.error_map(&g)
@@ -629,8 +620,8 @@ mod tests {
     #[test]
     fn tone_map_values() {
         let mut f = Film::new(4, 1, Filter::Box);
-        f.set(0, 0, [0.0, 1.0, 2.0]);
-        f.set(1, 0, [0.5, f64::NAN, -1.0]);
+        f.set(0, 0, Vec3::new(0.0, 1.0, 2.0));
+        f.set(1, 0, Vec3::new(0.5, f64::NAN, -1.0));
         let img = f.to_rgb8(1.0);
         assert_eq!(img.get_pixel(0, 0).0, [0, 255, 255]);
         assert_eq!(img.get_pixel(1, 0).0, [188, 0, 0]);

@@ -10,10 +10,13 @@
 //!   scenes hold a handful of primitives, so a linear scan ([`closest_hit`],
 //!   [`occluded`]) beats any acceleration structure.
 
-use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
+use std::ops::{Add, AddAssign, Div, Index, Mul, MulAssign, Neg, Sub, SubAssign};
 
-/// A 3-vector of `f64`, used for points, directions and RGB colours.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// A 3-vector of `f64`: points, directions, and the one colour type (linear
+/// RGB radiance, albedo, flux; `x, y, z` = R, G, B). Serialised as
+/// `[x, y, z]`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(from = "[f64; 3]", into = "[f64; 3]")]
 pub struct Vec3 {
     pub x: f64,
     pub y: f64,
@@ -78,6 +81,40 @@ impl Vec3 {
     pub fn rotated(self, axis: Vec3, cos: f64, sin: f64) -> Vec3 {
         self * cos + axis.cross(self) * sin + axis * (axis.dot(self) * (1.0 - cos))
     }
+}
+
+impl From<[f64; 3]> for Vec3 {
+    #[inline(always)]
+    fn from(a: [f64; 3]) -> Vec3 {
+        Vec3::from_array(a)
+    }
+}
+
+impl From<Vec3> for [f64; 3] {
+    #[inline(always)]
+    fn from(v: Vec3) -> [f64; 3] {
+        v.to_array()
+    }
+}
+
+/// Component `i` (0: x or R, 1: y or G, 2: z or B).
+impl Index<usize> for Vec3 {
+    type Output = f64;
+    #[inline(always)]
+    fn index(&self, i: usize) -> &f64 {
+        match i {
+            0 => &self.x,
+            1 => &self.y,
+            2 => &self.z,
+            _ => panic!("Vec3 index {i} out of range"),
+        }
+    }
+}
+
+/// Rec. 709 / sRGB luminance `0.2126 R + 0.7152 G + 0.0722 B` of a colour.
+#[inline(always)]
+pub fn luminance(c: Vec3) -> f64 {
+    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
 }
 
 impl Add for Vec3 {

@@ -20,8 +20,6 @@ pub mod splatting;
 pub mod stratified;
 
 pub use film::{Film, Filter};
-pub use geometry::{Quad, Ray, Shape, Sphere, Vec3};
-pub use scene::{
-    Camera, Light, Material, Motion, MovingObject, Object, Rgb, Rotation, Scene, luminance,
-};
+pub use geometry::{Quad, Ray, Shape, Sphere, Vec3, luminance};
+pub use scene::{Camera, Light, Material, Motion, MovingObject, Object, Rotation, Scene};
 pub use stratified::{bench_samples, for_each_row_sample, reference, render_stratified};

@@ -37,16 +37,7 @@
 //! keeps the ray parameter). A static scene has an empty `moving` list, so
 //! `radiance` ignores `t` and pays nothing for it.
 
-use super::geometry::{Intersect, Quad, Ray, Shape, Sphere, Vec3};
-
-/// An RGB triple in linear radiance units.
-pub type Rgb = [f64; 3];
-
-/// Rec. 709 / sRGB luminance `0.2126 R + 0.7152 G + 0.0722 B`.
-#[inline(always)]
-pub fn luminance(c: Rgb) -> f64 {
-    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
-}
+use super::geometry::{Intersect, Quad, Ray, Shape, Sphere, Vec3, luminance};
 
 /// Ray-tracing epsilon for secondary rays (scene units ~1).
 const EPS: f64 = 1e-7;
@@ -188,15 +179,11 @@ pub enum Material {
 }
 
 impl Material {
-    pub fn diffuse(albedo: Rgb) -> Material {
-        Material::Diffuse {
-            albedo: Vec3::from_array(albedo),
-        }
+    pub fn diffuse(albedo: Vec3) -> Material {
+        Material::Diffuse { albedo }
     }
-    pub fn emissive(radiance: Rgb) -> Material {
-        Material::Emissive {
-            radiance: Vec3::from_array(radiance),
-        }
+    pub fn emissive(radiance: Vec3) -> Material {
+        Material::Emissive { radiance }
     }
 }
 
@@ -375,20 +362,7 @@ impl Scene {
     /// Radiance `L(u, v, t)` along the camera ray through film point `(u, v)`
     /// at shutter time `t`; zero outside Ω. Deterministic, allocation-free.
     #[inline]
-    pub fn radiance(&self, u: f64, v: f64, t: f64) -> Rgb {
-        self.radiance_vec(u, v, t).to_array()
-    }
-
-    /// Luminance of [`Scene::radiance`] — the scalar target `f(x)` of the
-    /// image experiments.
-    #[inline]
-    pub fn luminance(&self, u: f64, v: f64, t: f64) -> f64 {
-        luminance(self.radiance(u, v, t))
-    }
-
-    /// [`Scene::radiance`] as a `Vec3`.
-    #[inline]
-    pub fn radiance_vec(&self, u: f64, v: f64, t: f64) -> Vec3 {
+    pub fn radiance(&self, u: f64, v: f64, t: f64) -> Vec3 {
         // Also rejects NaN coordinates.
         let inside = (0.0..=self.camera.width as f64).contains(&u)
             && (0.0..=self.camera.height as f64).contains(&v)
@@ -439,6 +413,13 @@ impl Scene {
             normal
         };
         albedo * (1.0 / std::f64::consts::PI) * self.irradiance(p, n, t)
+    }
+
+    /// Luminance of [`Scene::radiance`] — the scalar target `f(x)` of the
+    /// image experiments.
+    #[inline]
+    pub fn luminance(&self, u: f64, v: f64, t: f64) -> f64 {
+        luminance(self.radiance(u, v, t))
     }
 
     /// Irradiance at `p` (unit normal `n` facing the viewer) from the light.
@@ -533,9 +514,9 @@ impl Scene {
         let mut scene = Scene::new(camera);
         scene.objects.push(Object::new(
             Quad::rect_xz(-4.0, 4.0, -3.0, 6.0, 0.0),
-            Material::diffuse([0.5, 0.5, 0.5]),
+            Material::diffuse(Vec3::splat(0.5)),
         ));
-        let ball = |c: Vec3, r: f64, rad: Rgb, disp: Vec3| MovingObject {
+        let ball = |c: Vec3, r: f64, rad: Vec3, disp: Vec3| MovingObject {
             object: Object::new(Sphere::new(c, r), Material::emissive(rad)),
             motion: Motion::linear(disp),
         };
@@ -543,35 +524,35 @@ impl Scene {
         scene.moving.push(ball(
             Vec3::new(-2.3, 1.65, 0.5),
             0.1,
-            [40.0, 20.0, 6.0],
+            Vec3::new(40.0, 20.0, 6.0),
             Vec3::new(4.4, 0.0, 0.0),
         ));
         // Diagonal, falling from the top left.
         scene.moving.push(ball(
             Vec3::new(1.9, 1.9, 0.0),
             0.12,
-            [6.0, 18.0, 36.0],
+            Vec3::new(6.0, 18.0, 36.0),
             Vec3::new(-2.6, -1.1, 0.0),
         ));
         // Rising from the lower middle.
         scene.moving.push(ball(
             Vec3::new(-0.2, 0.2, -1.5),
             0.09,
-            [45.0, 8.0, 6.0],
+            Vec3::new(45.0, 8.0, 6.0),
             Vec3::new(-1.5, 0.8, 0.0),
         ));
         // Coming towards the camera.
         scene.moving.push(ball(
             Vec3::new(0.8, 0.8, 3.5),
             0.11,
-            [6.0, 24.0, 8.0],
+            Vec3::new(6.0, 24.0, 8.0),
             Vec3::new(0.5, 0.15, -3.5),
         ));
         // Slow: a ball smeared over about twice its width.
         scene.moving.push(ball(
             Vec3::new(-1.3, 0.45, -2.0),
             0.1,
-            [20.0, 20.0, 19.0],
+            Vec3::new(20.0, 20.0, 19.0),
             Vec3::new(0.25, 0.0, 0.0),
         ));
         scene.light = Light::Point {
@@ -592,7 +573,7 @@ impl Scene {
         let mut s = Scene::default_motion_blur(width, height);
         s.light = Light::None;
         for m in &mut s.moving {
-            m.object.material = Material::diffuse([0.8, 0.8, 0.8]);
+            m.object.material = Material::diffuse(Vec3::splat(0.8));
         }
         s
     }
@@ -618,7 +599,7 @@ impl Scene {
         let mut s = Scene::new(camera);
         s.objects.push(Object::new(
             Sphere::new(center, 0.15 * pixel),
-            Material::emissive([1e4, 1e4, 1e4]),
+            Material::emissive(Vec3::splat(1e4)),
         ));
         s
     }
@@ -725,7 +706,7 @@ mod tests {
         s.moving.push(MovingObject {
             object: Object::new(
                 Quad::rect_xy(-0.3, 0.3, -1.0, 1.0, 0.0),
-                Material::emissive([1.0; 3]),
+                Material::emissive(Vec3::splat(1.0)),
             ),
             motion: Motion {
                 translation: Vec3::ZERO,
@@ -738,29 +719,32 @@ mod tests {
         });
         // Half a pixel off centre: at t = 1 the card lies in the plane x = 0,
         // which this ray crosses only at the eye.
-        assert_eq!(s.radiance(16.5, 16.0, 0.0), [1.0; 3]);
-        assert_eq!(s.radiance(16.5, 16.0, 1.0), [0.0; 3]);
+        assert_eq!(s.radiance(16.5, 16.0, 0.0), Vec3::splat(1.0));
+        assert_eq!(s.radiance(16.5, 16.0, 1.0), Vec3::ZERO);
         // Its edge at t = 0 (x = ±0.3 → ±2.6 px) has turned away at t = ½
         // (x = ±0.3 cos 45°).
-        assert_eq!(s.radiance(16.0 + 2.4, 16.0, 0.0), [1.0; 3]);
-        assert_eq!(s.radiance(16.0 + 2.4, 16.0, 0.5), [0.0; 3]);
-        assert_eq!(s.radiance(16.0 - 1.5, 16.0, 0.5), [1.0; 3]);
+        assert_eq!(s.radiance(16.0 + 2.4, 16.0, 0.0), Vec3::splat(1.0));
+        assert_eq!(s.radiance(16.0 + 2.4, 16.0, 0.5), Vec3::ZERO);
+        assert_eq!(s.radiance(16.0 - 1.5, 16.0, 0.5), Vec3::splat(1.0));
     }
 
     #[test]
     fn radiance_is_zero_outside_omega_and_finite_inside() {
         let s = Scene::tiny();
-        assert_eq!(s.radiance(-0.1, 5.0, 0.5), [0.0; 3]);
-        assert_eq!(s.radiance(16.1, 5.0, 0.5), [0.0; 3]);
-        assert_eq!(s.radiance(5.0, 12.1, 0.5), [0.0; 3]);
-        assert_eq!(s.radiance(5.0, 5.0, 1.1), [0.0; 3]);
-        assert_eq!(s.radiance(f64::NAN, 5.0, 0.5), [0.0; 3]);
+        assert_eq!(s.radiance(-0.1, 5.0, 0.5), Vec3::ZERO);
+        assert_eq!(s.radiance(16.1, 5.0, 0.5), Vec3::ZERO);
+        assert_eq!(s.radiance(5.0, 12.1, 0.5), Vec3::ZERO);
+        assert_eq!(s.radiance(5.0, 5.0, 1.1), Vec3::ZERO);
+        assert_eq!(s.radiance(f64::NAN, 5.0, 0.5), Vec3::ZERO);
         for k in 0..1000 {
             let x = (k as f64 * 0.618_034) % 1.0;
             let y = (k as f64 * 0.754_877) % 1.0;
             let z = (k as f64 * 0.569_840) % 1.0;
             let l = s.radiance(16.0 * x, 12.0 * y, z);
-            assert!(l.iter().all(|c| c.is_finite() && *c >= 0.0), "{l:?}");
+            assert!(
+                l.to_array().iter().all(|c| c.is_finite() && *c >= 0.0),
+                "{l:?}"
+            );
         }
     }
 
@@ -779,7 +763,7 @@ mod tests {
         let mut s = Scene::new(cam);
         s.objects.push(Object::new(
             Quad::rect_xz(-5.0, 5.0, -5.0, 5.0, 0.0),
-            Material::diffuse([1.0; 3]),
+            Material::diffuse(Vec3::splat(1.0)),
         ));
         // Light faces down: rect_xz faces +y, so flip its edges.
         let q = Quad::new(
@@ -807,7 +791,7 @@ mod tests {
         let b = Scene::black(16, 12);
         for j in 0..12 {
             for i in 0..16 {
-                assert_eq!(b.radiance(i as f64 + 0.5, j as f64 + 0.5, 0.3), [0.0; 3]);
+                assert_eq!(b.radiance(i as f64 + 0.5, j as f64 + 0.5, 0.3), Vec3::ZERO);
             }
         }
         // The floor right under the light is lit; a point on the floor
@@ -842,10 +826,10 @@ mod tests {
     }
 
     impl Object {
-        fn material_radiance(&self) -> Rgb {
+        fn material_radiance(&self) -> Vec3 {
             match self.material {
-                Material::Emissive { radiance } => radiance.to_array(),
-                _ => [f64::NAN; 3],
+                Material::Emissive { radiance } => radiance,
+                _ => Vec3::splat(f64::NAN),
             }
         }
     }

@@ -26,7 +26,8 @@
 //! bitwise identical for any number of threads.
 
 use super::film::{Film, Filter, splat_band};
-use super::scene::{Rgb, Scene, luminance};
+use super::geometry::{Vec3, luminance};
+use super::scene::Scene;
 use crate::rng::{Generator, stream, uniform};
 use rayon::prelude::*;
 
@@ -84,12 +85,12 @@ pub fn render_stratified(scene: &Scene, spp: usize, filter: Filter, seed: u64) -
     let (w, h) = (scene.width(), scene.height());
     let reach = filter.reach();
     let weight = 1.0 / spp as f64;
-    let bands: Vec<(usize, Vec<Rgb>)> = (0..h)
+    let bands: Vec<(usize, Vec<Vec3>)> = (0..h)
         .into_par_iter()
         .map(|k| {
             let row0 = k.saturating_sub(reach);
             let row1 = (k + reach + 1).min(h);
-            let mut band = vec![[0.0; 3]; (row1 - row0) * w];
+            let mut band = vec![Vec3::ZERO; (row1 - row0) * w];
             for_each_row_sample(w, k, spp, seed, |u, v, t| {
                 let l = scene.radiance(u, v, t);
                 splat_band(filter, &mut band, w, h, row0, u, v, l, weight);
@@ -100,10 +101,8 @@ pub fn render_stratified(scene: &Scene, spp: usize, filter: Filter, seed: u64) -
     let mut film = Film::new(w, h, filter);
     let px = film.pixels_mut();
     for (row0, band) in bands {
-        for (p, b) in px[row0 * w..].iter_mut().zip(&band) {
-            for c in 0..3 {
-                p[c] += b[c];
-            }
+        for (p, &b) in px[row0 * w..].iter_mut().zip(&band) {
+            *p += b;
         }
     }
     film
@@ -176,7 +175,7 @@ mod tests {
             let bits = |f: &Film| {
                 f.pixels()
                     .iter()
-                    .flat_map(|p| p.map(f64::to_bits))
+                    .flat_map(|p| p.to_array().map(f64::to_bits))
                     .collect::<Vec<_>>()
             };
             assert_eq!(bits(&a), bits(&b), "{filter:?}");
@@ -191,7 +190,7 @@ mod tests {
     fn black_scene_gives_zero_film() {
         for filter in [Filter::Box, Filter::Tent { radius: 2.0 }] {
             let f = render_stratified(&Scene::black(16, 12), 4, filter, 1);
-            assert!(f.pixels().iter().all(|p| *p == [0.0; 3]));
+            assert!(f.pixels().iter().all(|p| *p == Vec3::ZERO));
         }
     }
 
@@ -230,6 +229,6 @@ mod tests {
         let f = render_stratified(&s, 64, Filter::Box, 5);
         let lit: Vec<usize> = (0..16 * 12).filter(|&j| f.pixels()[j][0] > 0.0).collect();
         assert_eq!(lit, vec![6 * 16 + 8]);
-        assert!(f.pixels().iter().all(|p| p.iter().all(|c| c.is_finite())));
+        assert!(f.pixels().iter().all(|p| p.is_finite()));
     }
 }

@@ -161,7 +161,7 @@ pub fn sample<S: Streams>(
                 continue;
             }
             let c = k.c * w;
-            y += luminance(c.to_array());
+            y += luminance(c);
             match k.landing {
                 Landing::Camera => sum += c,
                 Landing::Film(u, v) => splat(u, v, c),

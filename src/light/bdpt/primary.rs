@@ -59,9 +59,9 @@ impl Splattable for BidirectionalSample {
     }
     #[inline]
     fn splat(&self, film: &mut Film, weight: f64) {
-        film.splat(self.film.0, self.film.1, self.camera.to_array(), weight);
+        film.splat(self.film.0, self.film.1, self.camera, weight);
         for &(u, v, c) in &self.splats {
-            film.splat(u, v, c.to_array(), weight);
+            film.splat(u, v, c, weight);
         }
     }
 }

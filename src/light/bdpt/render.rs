@@ -76,10 +76,9 @@ fn add_pass(scene: &LightScene, bdpt: Bdpt, spp: usize, seed: u64, film: &mut Fi
                             k: 0,
                             rng: &mut rng,
                         };
-                        let v = sample(scene, bdpt, &mut coords, |u, v, c| {
-                            band.splat(u, v, c.to_array(), 1.0)
-                        });
-                        band.splat(v.film.0, v.film.1, v.camera.to_array(), 1.0);
+                        let v =
+                            sample(scene, bdpt, &mut coords, |u, v, c| band.splat(u, v, c, 1.0));
+                        band.splat(v.film.0, v.film.1, v.camera, 1.0);
                     }
                 }
             }
