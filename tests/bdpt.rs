@@ -8,8 +8,8 @@ mod tiny_light;
 
 use metro::light::bdpt::{self, Bdpt, Flaw, Weighting};
 use metro::light::*;
-use metro::render::Film;
 use metro::render::sampling::Fresh;
+use metro::render::{Film, QuadScene};
 use metro::rng::stream;
 use tiny_light::{BOUND, BROKEN, FILTER, reference};
 
@@ -22,7 +22,7 @@ fn flawed(flaw: Flaw) -> Bdpt {
 
 #[test]
 fn bdpt_agrees_with_path_tracing_and_its_broken_variants_do_not() {
-    let scene = LightScene::tiny();
+    let scene = QuadScene::tiny();
     let r = reference();
     let good = render_bdpt(&scene, Bdpt::default(), 1024, FILTER, 8).relative_mse(r);
     let cosine = render_bdpt(&scene, flawed(Flaw::MissingCosine), 256, FILTER, 9).relative_mse(r);
@@ -32,7 +32,7 @@ fn bdpt_agrees_with_path_tracing_and_its_broken_variants_do_not() {
 }
 
 /// Mean and standard error of the luminance `bdpt` carries per sample.
-fn strategy_mean(scene: &LightScene, bdpt: Bdpt, n: usize, seed: u64) -> (f64, f64) {
+fn strategy_mean(scene: &QuadScene, bdpt: Bdpt, n: usize, seed: u64) -> (f64, f64) {
     let mut rng = stream(seed, 0);
     let (mut s1, mut s2) = (0.0, 0.0);
     for _ in 0..n {
@@ -56,7 +56,7 @@ fn z((a, sa): (f64, f64), (b, sb): (f64, f64)) -> f64 {
 /// the light by more than 10 standard errors (measured 34).
 #[test]
 fn every_strategy_alone_is_unbiased_for_its_path_length() {
-    let scene = LightScene::tiny();
+    let scene = QuadScene::tiny();
     let n = 200_000;
     let only = |s, t, flaw| Bdpt {
         weighting: Weighting::Only { s, t },
@@ -117,7 +117,7 @@ fn every_strategy_alone_is_unbiased_for_its_path_length() {
 /// weights that do not sum to 1 (a density left per solid angle) do not.
 #[test]
 fn the_weighted_sum_is_unbiased_and_a_density_per_solid_angle_is_not() {
-    let scene = LightScene::tiny();
+    let scene = QuadScene::tiny();
     let n = 400_000;
     let good = strategy_mean(&scene, Bdpt::default(), n, 500);
     let bad = strategy_mean(&scene, flawed(Flaw::SolidAngleDensity), n, 501);
@@ -158,8 +158,8 @@ fn film_means(runs: u64, mut render: impl FnMut(u64) -> Film) -> (f64, f64) {
 #[test]
 fn bdpt_agrees_with_path_tracing_on_the_door_and_open_scenes() {
     for (scene, broken) in [
-        (LightScene::door(32, 24, 0.2).unwrap(), true),
-        (LightScene::open(32, 24, 0.2).unwrap(), false),
+        (QuadScene::door(32, 24, 0.2).unwrap(), true),
+        (QuadScene::door_lit_inside(32, 24, 0.2).unwrap(), false),
     ] {
         let runs = 8;
         let pt = film_means(runs, |r| {
@@ -188,7 +188,7 @@ fn bdpt_agrees_with_path_tracing_on_the_door_and_open_scenes() {
 
 /// PSSMLT over bidirectional samples on the tiny scene, `mutations` per pixel.
 fn pssmlt_bdpt(bdpt: Bdpt, mutations: u64, seed: u64) -> Film {
-    let scene = LightScene::tiny();
+    let scene = QuadScene::tiny();
     let space = bdpt::primary::Bidirectional {
         scene: &scene,
         bdpt,

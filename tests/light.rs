@@ -13,7 +13,8 @@ use std::time::Instant;
 use metro::engine::{Chain, Mutation, Target};
 use metro::light::pssmlt::{S1, S2};
 use metro::light::*;
-use metro::render::Film;
+use metro::render::quad_scene::DEFAULT_GAP;
+use metro::render::{Film, QuadScene};
 use metro::rng::{stream, uniform};
 use metro::stats::chi_square;
 use metro::testing::ProposalsOnly;
@@ -34,7 +35,7 @@ impl Target<PathSample> for AcceptAll {
 /// without the `1 − a` records; returns (b̂, correct film, proposals-only
 /// film), both scaled by `b̂ / N`.
 fn pssmlt_films<T: Target<PathSample> + Sync>(
-    scene: &LightScene,
+    scene: &QuadScene,
     target: &T,
     mutation: Kelemen,
     chains: usize,
@@ -77,7 +78,7 @@ fn scaled(film: &Film, k: f64) -> Film {
 
 #[test]
 fn pssmlt_converges_to_path_traced_reference_and_broken_ones_do_not() {
-    let scene = LightScene::tiny();
+    let scene = QuadScene::tiny();
     let reference = reference();
     let (_, film, no_1ma) = pssmlt_films(&scene, &PathLuminance, Kelemen::default(), 16, 40_000);
     let good = film.relative_mse(reference);
@@ -93,7 +94,7 @@ fn pssmlt_converges_to_path_traced_reference_and_broken_ones_do_not() {
 
 #[test]
 fn large_steps_alone_are_independent_path_tracing_and_accepting_all_is_not() {
-    let scene = LightScene::tiny();
+    let scene = QuadScene::tiny();
     let reference = reference();
     let large = Kelemen::new(S1, S2, 1.0).unwrap();
     let (_, film, _) = pssmlt_films(&scene, &PathLuminance, large, 16, 40_000);
@@ -107,7 +108,7 @@ fn large_steps_alone_are_independent_path_tracing_and_accepting_all_is_not() {
 
 #[test]
 fn next_event_estimation_agrees_with_plain_path_tracing_and_double_counting_does_not() {
-    let scene = LightScene::tiny();
+    let scene = QuadScene::tiny();
     let reference = reference();
     let plain = render_pt(&scene, Lighting::Emission, 4096, FILTER, 6).relative_mse(reference);
     let double = render_pt(&scene, Lighting::DoubleCounted, 256, FILTER, 7).relative_mse(reference);
@@ -172,7 +173,7 @@ fn small_step_sizes_follow_the_one_over_r_law_and_uniform_sizes_do_not() {
 
 #[test]
 fn renders_are_deterministic_across_thread_counts() {
-    let scene = LightScene::tiny();
+    let scene = QuadScene::tiny();
     let params = PssmltParams {
         chains: 5,
         bootstrap: 3000,
@@ -339,7 +340,7 @@ impl Curve {
 /// Step 5 of issue 15: throughput of path tracing (camera samples/s) and
 /// PSSMLT (mutations/s) on the rayon pool, and relative MSE of each at
 /// equal wall-clock time against a long path-traced reference, on `door`
-/// and `open`. Errors are over the whole image (dominated by the few
+/// and `door_lit_inside`. Errors are over the whole image (dominated by the few
 /// pixels that see the lit next room through the gap) and over the
 /// camera-room pixels; efficiency is 1/(MSE·t) with the reference's own
 /// MSE (from its two independent halves) subtracted. Sizes from the
@@ -356,7 +357,7 @@ fn measure_equal_time() {
     let reps: usize = env("REPS", 8);
     let t_ref: f64 = env("TREF", 15.0);
     let gap: f64 = env("GAP", DEFAULT_GAP);
-    let scenes: String = env("SCENES", "door,open".to_string());
+    let scenes: String = env("SCENES", "door,door_lit_inside".to_string());
     let params = PssmltParams {
         s2: env("S2", S2),
         p_large: env("PLARGE", metro::light::pssmlt::P_LARGE),
@@ -372,7 +373,7 @@ fn measure_equal_time() {
         rayon::current_num_threads()
     );
     for name in scenes.split(',') {
-        let scene = LightScene::by_name(name, w, h, gap).unwrap();
+        let scene = QuadScene::by_name(name, w, h, gap).unwrap();
         let clock = Instant::now();
         // Calibration: the path-tracing rate from 2 spp, PSSMLT's from a
         // short run.
@@ -544,8 +545,8 @@ fn measure_throughput() {
     let reps: usize = env("REPS", 3);
     let gap: f64 = env("GAP", DEFAULT_GAP);
     let px = (w * h) as u64;
-    for name in ["door", "open"] {
-        let scene = LightScene::by_name(name, w, h, gap).unwrap();
+    for name in ["door", "door_lit_inside"] {
+        let scene = QuadScene::by_name(name, w, h, gap).unwrap();
         for threads in [1, 2] {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)

@@ -11,9 +11,10 @@ use metro::error::Error;
 use metro::experiment::Ctx;
 use metro::photon::mcmc::THETA_FLOOR;
 use metro::photon::{
-    Aimed, ChainConfig, Estimator, MeasurementGrid, PathMutation, PhotonScene, PointEss,
-    PrimaryMutation, Region, Theta, Uniform, VisibilityChain, mean_luminance, region_means, wrap01,
+    Aimed, ChainConfig, Estimator, MeasurementGrid, PathMutation, PointEss, PrimaryMutation,
+    Region, Theta, Uniform, VisibilityChain, mean_luminance, region_means, wrap01,
 };
+use metro::render::QuadScene;
 use metro::render::geometry::{Vec3, luminance as lum};
 use metro::rng::{Generator, stream, uniform, uniform_and_sign};
 use metro::stats::interval::{self, bonferroni, difference_at};
@@ -103,8 +104,8 @@ fn adaptation_converges_near_target_acceptance() {
     const { assert!(<PrimaryMutation as Mutation<Vec<f64>>>::SYMMETRIC) };
 }
 
-fn open_scene() -> (PhotonScene, MeasurementGrid) {
-    let scene = PhotonScene::open(16, 16);
+fn open_scene() -> (QuadScene, MeasurementGrid) {
+    let scene = QuadScene::open(16, 16);
     let grid = MeasurementGrid::new(&scene, 0.08);
     (scene, grid)
 }
@@ -165,7 +166,7 @@ fn open_scene_mcmc_agrees_with_uniform_photon_tracing() {
 
 #[test]
 fn zero_visibility_is_a_clear_error_in_bounded_time() {
-    let scene = PhotonScene::closed(16, 16);
+    let scene = QuadScene::closed(16, 16);
     let grid = MeasurementGrid::new(&scene, 0.08);
     let mut cfg = config();
     cfg.start_tries = 20_000;
@@ -186,7 +187,7 @@ fn zero_visibility_is_a_clear_error_in_bounded_time() {
 
 #[test]
 fn hash_grid_finds_exactly_the_points_within_the_radius() {
-    let scene = PhotonScene::slit(24, 24, 0.04);
+    let scene = QuadScene::slit(24, 24, 0.04);
     let grid = MeasurementGrid::new(&scene, 0.06);
     let mut rng = stream(3, 0);
     let mut found = 0;
@@ -286,7 +287,7 @@ struct ChainRun {
 
 /// Uniform tracing's summaries, and its visible paths in all runs.
 fn uniform_runs(
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     runs: u64,
     paths: u64,
@@ -306,7 +307,7 @@ fn uniform_runs(
 }
 
 fn chain_runs<M: PathMutation>(
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     runs: u64,
     iterations: u64,
@@ -318,7 +319,7 @@ fn chain_runs<M: PathMutation>(
 
 fn chain_runs_with<M: PathMutation>(
     cfg: ChainConfig,
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     runs: u64,
     iterations: u64,
@@ -440,8 +441,8 @@ impl PathMutation for IgnoresTheta {
 #[test]
 fn chain_agrees_with_uniform_tracing_per_region_where_vc_is_small() {
     let scenes = [
-        PhotonScene::slit(24, 24, 0.05),
-        PhotonScene::two_slits(24, 24, 0.08),
+        QuadScene::slit(24, 24, 0.05),
+        QuadScene::two_slits(24, 24, 0.08),
     ];
     let (runs, paths, iterations) = (12, 2_000_000, 200_000);
     let adaptive = || PrimaryMutation::new(config().theta);
@@ -481,7 +482,7 @@ fn chain_agrees_with_uniform_tracing_per_region_where_vc_is_small() {
 /// too bright (an opening 2.5% too wide) is rejected.
 #[test]
 fn aimed_photon_tracing_agrees_with_uniform_tracing() {
-    let scene = PhotonScene::two_slits(24, 24, 0.08);
+    let scene = QuadScene::two_slits(24, 24, 0.08);
     let grid = MeasurementGrid::new(&scene, 0.08);
     let regions = grid.surface_regions();
     let (runs, paths) = (8, 2_000_000);
@@ -529,7 +530,7 @@ fn aimed_photon_tracing_agrees_with_uniform_tracing() {
 /// caught.
 #[test]
 fn batch_means_ess_matches_the_spread_over_runs() {
-    let scene = PhotonScene::slit(24, 24, 0.05);
+    let scene = QuadScene::slit(24, 24, 0.05);
     let grid = MeasurementGrid::new(&scene, 0.08);
     let runs = 48u64;
     // Σ_j of the variance over runs of the luminance at point j.
@@ -621,7 +622,7 @@ fn batch_means_ess_matches_the_spread_over_runs() {
 /// A fixed u (every coordinate drawn up front), traced: (visible,
 /// contributions).
 fn trace_fixed(
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     u: &[f64],
 ) -> (bool, Vec<(u32, [f64; 3])>) {
@@ -645,7 +646,7 @@ fn trace_fixed(
 #[test]
 fn the_sealed_chamber_shortcuts_are_exact() {
     let cos_max = 0.2;
-    let scene = PhotonScene::spot(24, 24, cos_max);
+    let scene = QuadScene::spot(24, 24, cos_max);
     let grid = MeasurementGrid::new(&scene, 0.08);
     let mut plain = scene.clone();
     plain.openings.clear();
@@ -683,14 +684,14 @@ fn the_sealed_chamber_shortcuts_are_exact() {
 fn the_spot_family_changes_only_vc() {
     let (wide, narrow) = (0.3, 0.99);
     let sa = |c: f64| 1.0 - c;
-    let run = |scene: &PhotonScene| {
+    let run = |scene: &QuadScene| {
         let grid = MeasurementGrid::new(scene, 0.08);
         let mut a = Aimed::new(scene, &grid, stream(5, 0)).expect("an opening");
         a.run(200_000);
         (a.estimate(), a.vc())
     };
-    let (ew, vw) = run(&PhotonScene::spot(24, 24, wide));
-    let (en, vn) = run(&PhotonScene::spot(24, 24, narrow));
+    let (ew, vw) = run(&QuadScene::spot(24, 24, wide));
+    let (en, vn) = run(&QuadScene::spot(24, 24, narrow));
     let ratio = (vn / vw) / (sa(wide) / sa(narrow));
     assert!(
         (ratio - 1.0).abs() < 1e-9,
@@ -698,7 +699,7 @@ fn the_spot_family_changes_only_vc() {
     );
     let (mw, mn) = (mean_luminance(&ew), mean_luminance(&en));
     assert!((mw / mn - 1.0).abs() < 1e-9, "mean radiance {mw} vs {mn}");
-    let mut bright = PhotonScene::spot(24, 24, narrow);
+    let mut bright = QuadScene::spot(24, 24, narrow);
     bright.lights[0].radiance *= 1.05;
     let (eb, _) = run(&bright);
     assert!(
@@ -712,7 +713,7 @@ fn the_spot_family_changes_only_vc() {
 /// tracing on every surface and in its mean; a mean 30% off is rejected.
 #[test]
 fn several_replica_samples_per_iteration_keep_the_chain_exact() {
-    let scene = PhotonScene::spot(24, 24, 1.0 - 8.2e-6 / 1e-3 * 0.65);
+    let scene = QuadScene::spot(24, 24, 1.0 - 8.2e-6 / 1e-3 * 0.65);
     let grid = MeasurementGrid::new(&scene, 0.08);
     let regions = grid.surface_regions();
     let mut names: Vec<&str> = regions.iter().map(|r| r.name).collect();

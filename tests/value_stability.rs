@@ -6,9 +6,9 @@
 
 use metro::engine::Mutation;
 use metro::light::bdpt::Bdpt;
-use metro::light::{Kelemen, LightScene, Lighting, render_bdpt, render_pt};
+use metro::light::{Kelemen, Lighting, render_bdpt, render_pt};
 use metro::mutations::{ExpStep, Gauss, Uniform, Walk, uniform_or_walk};
-use metro::render::Filter;
+use metro::render::{Filter, QuadScene};
 use metro::rng::{stream, uniform};
 
 /// The first `n` proposals of `m` from x = 0.3, each from the last accepted
@@ -60,7 +60,7 @@ fn every_mutations_first_proposals_are_pinned() {
 
 #[test]
 fn pixels_of_the_tiny_scenes_are_pinned() {
-    let scene = LightScene::tiny();
+    let scene = QuadScene::tiny();
     let f = Filter::Tent { radius: 1.0 };
     let px = |film: metro::render::Film| -> Vec<f64> {
         let y = film.luminance_image();

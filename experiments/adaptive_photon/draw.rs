@@ -120,8 +120,8 @@ pub fn draw(run: &RunOf<AdaptivePhoton>, _claims: &[Claim], report: &mut Report)
          **Run sizes.** A uniform run traces max(visible_per_run/V_c, the paths that take a chain run's time by \
          a fixed cost model) paths; the time ratio each member got is in the table.",
         res = p.resolution,
-        hole = photon::scene::SPOT_HOLE,
-        d = photon::scene::SPOT_DISTANCE,
+        hole = metro::render::quad_scene::SPOT_HOLE,
+        d = metro::render::quad_scene::SPOT_DISTANCE,
         r = num(m.radius),
         rpx = num(p.radius_px),
         fp = num(m.footprint),

@@ -7,9 +7,10 @@ use metro::engine::run_parallel;
 use metro::error::{Error, Result};
 use metro::experiment::Ctx;
 use metro::photon::{
-    self, ChainConfig, MeasurementGrid, Method, PhotonScene, PointMetrics, Reference, Sampler,
-    Study, Theta, VisibilityChain, metric,
+    self, ChainConfig, MeasurementGrid, Method, PointMetrics, Reference, Sampler, Study, Theta,
+    VisibilityChain, metric,
 };
+use metro::render::QuadScene;
 use metro::render::geometry::Vec3;
 use metro::rng::stream;
 
@@ -74,7 +75,7 @@ enum Budget {
 
 /// A scene to prepare.
 struct SceneSpec {
-    scene: PhotonScene,
+    scene: QuadScene,
     tag: String,
     vc_target: Option<f64>,
     cone_degrees: Option<f64>,
@@ -161,7 +162,7 @@ struct JobOut {
 
 /// The closed scene must fail cleanly, in bounded time.
 fn closed(p: &Params, ctx: &Ctx, radius: f64) -> Result<Closed> {
-    let scene = PhotonScene::closed(p.resolution, p.resolution);
+    let scene = QuadScene::closed(p.resolution, p.resolution);
     let grid = MeasurementGrid::new(&scene, radius);
     let t0 = std::time::Instant::now();
     let r = VisibilityChain::new(
@@ -192,7 +193,7 @@ fn closed(p: &Params, ctx: &Ctx, radius: f64) -> Result<Closed> {
 /// V_c of the `spot` lamp with a hemisphere of emission (the family's
 /// smallest), from aimed paths: every cone's is this over 1 − cos θ_max.
 fn hemisphere_vc(p: &Params, ctx: &Ctx, radius: f64) -> Result<f64> {
-    let scene = PhotonScene::spot(p.resolution, p.resolution, 0.0);
+    let scene = QuadScene::spot(p.resolution, p.resolution, 0.0);
     let grid = MeasurementGrid::new(&scene, radius);
     let pilot = photon::reference_by(
         Sampler::Aimed,
@@ -268,7 +269,7 @@ fn scene_specs(p: &Params, hemisphere: f64) -> Result<Vec<SceneSpec>> {
             });
         }
         out.push(SceneSpec {
-            scene: PhotonScene::spot(res, res, cos_max),
+            scene: QuadScene::spot(res, res, cos_max),
             tag: format!("spot{i}"),
             vc_target: Some(vc),
             cone_degrees: Some(cos_max.acos().to_degrees()),
@@ -282,7 +283,7 @@ fn scene_specs(p: &Params, hemisphere: f64) -> Result<Vec<SceneSpec>> {
         });
     }
     out.push(SceneSpec {
-        scene: PhotonScene::two_slits(res, res, p.two_slits_side),
+        scene: QuadScene::two_slits(res, res, p.two_slits_side),
         tag: "two-slits".into(),
         vc_target: None,
         cone_degrees: None,
@@ -302,7 +303,7 @@ fn scene_specs(p: &Params, hemisphere: f64) -> Result<Vec<SceneSpec>> {
         ],
     });
     out.push(SceneSpec {
-        scene: PhotonScene::open(res, res),
+        scene: QuadScene::open(res, res),
         tag: "open".into(),
         vc_target: None,
         cone_degrees: None,
@@ -348,7 +349,7 @@ fn mean_points(all: &[&Vec<f64>]) -> Vec<f64> {
 }
 
 pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
-    let footprint = photon::pixel_footprint(&PhotonScene::open(p.resolution, p.resolution));
+    let footprint = photon::pixel_footprint(&QuadScene::open(p.resolution, p.resolution));
     let radius = p.radius_px * footprint;
     let closed = closed(p, ctx, radius)?;
     let hemisphere = hemisphere_vc(p, ctx, radius)?;

@@ -41,10 +41,10 @@ use serde::{Deserialize, Serialize};
 use metro::artefact::Image;
 use metro::error::Result;
 use metro::experiment::{Ctx, Experiment, RunOf};
+use metro::light::PssmltParams;
 use metro::light::mutation::{P_LARGE, S1, S2};
-use metro::light::scene::DOOR_WIDTH;
-use metro::light::{DEFAULT_GAP, PssmltParams};
 use metro::params::{in_range, left_open, list, open, positive, probability};
+use metro::render::quad_scene::{DEFAULT_GAP, DOOR_WIDTH};
 use metro::report::Report;
 use metro::verdict::Claim;
 

@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use metro::error::Result;
-use metro::light::LightScene;
 use metro::render::Filter;
+use metro::render::QuadScene;
 
 /// The pixel filter of every render (PSSMLT's default, a tent of radius 1).
 pub const FILTER: Filter = Filter::Tent { radius: 1.0 };
@@ -63,8 +63,13 @@ impl Setting {
         }
     }
 
-    pub fn scene(&self) -> Result<LightScene> {
-        LightScene::by_name(self.scene.name(), self.width, self.height, self.gap)
+    pub fn scene(&self) -> Result<QuadScene> {
+        let (w, h, gap) = (self.width, self.height, self.gap);
+        match self.scene {
+            Scene::Door => QuadScene::door(w, h, gap),
+            Scene::DoorSeen => QuadScene::door_seen(w, h, gap),
+            Scene::Open => QuadScene::door_lit_inside(w, h, gap),
+        }
     }
 
     pub fn pixels(&self) -> usize {

@@ -8,8 +8,9 @@ use metro::error::{Error, Result};
 use metro::experiment::Ctx;
 use metro::photon::mcmc::THETA_FLOOR;
 use metro::photon::{
-    ChainConfig, MeasurementGrid, PhotonScene, TARGET_ACCEPTANCE, Theta, Uniform, VisibilityChain,
+    ChainConfig, MeasurementGrid, TARGET_ACCEPTANCE, Theta, Uniform, VisibilityChain,
 };
+use metro::render::QuadScene;
 use metro::report::num;
 use metro::rng::stream;
 use metro::verdict::Test;
@@ -31,7 +32,7 @@ pub struct Measured {
 
 pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measured> {
     let res = p.closed_resolution;
-    let scene = PhotonScene::closed(res, res);
+    let scene = QuadScene::closed(res, res);
     let grid = MeasurementGrid::new(&scene, p.closed_radius);
     let bound = p.closed_start_tries;
     let config = ChainConfig {

@@ -2,10 +2,10 @@
 //! with next-event estimation, bidirectional path tracing, and Kelemen et
 //! al.'s PSSMLT over either, each built on a path function of u ∈ [0,1)^D.
 //!
-//! - [`scene`]: `door` (Veach's light through a door barely open, the
-//!   camera seeing only the camera room, slides 60–61), `door_seen` (the
-//!   same with the gap in view), `open` (the same rooms lit from inside)
-//!   and `tiny` (tests); diffuse quads, one area light, a pinhole camera.
+//! The scenes are [`crate::render::QuadScene`]'s one-light scenes
+//! ([`crate::render::quad_scene::rooms`]: `door`, Veach's light through a
+//! door barely open, slides 60–61; `door_seen`; `door_lit_inside`; `tiny`).
+//!
 //! - [`path`]: the camera path of u (film point, then per vertex: light
 //!   sample, direction, roulette), coordinates read lazily through
 //!   [`crate::render::sampling::Coords`].
@@ -28,7 +28,8 @@
 //! [`mutation::P_LARGE`] = 0.3, [`pssmlt::BOOTSTRAP`] = 100 000 paths,
 //! [`pssmlt::CHAINS`] = 32, next-event estimation, tent filter of radius 1);
 //! the scenes' and the path's where they are defined:
-//! [`scene::DEFAULT_GAP`] = 0.02 (door width 0.4), [`path::MAX_VERTICES`] = 16,
+//! [`crate::render::quad_scene::DEFAULT_GAP`] = 0.02 (door width 0.4),
+//! [`path::MAX_VERTICES`] = 16,
 //! [`path::ROULETTE_FROM`] = 3.
 
 pub mod bdpt;
@@ -36,7 +37,6 @@ pub mod mutation;
 pub mod path;
 pub mod pssmlt;
 pub mod pt;
-pub mod scene;
 pub mod spread;
 
 pub use bdpt::{Bdpt, bdpt_curve, render_bdpt};
@@ -47,5 +47,4 @@ pub use pssmlt::{
     Traced, render_pssmlt, render_pssmlt_in,
 };
 pub use pt::{PtRun, pt_curve, render_pt};
-pub use scene::{DEFAULT_GAP, LightScene};
 pub use spread::Spread;

@@ -37,7 +37,7 @@ use crate::render::geometry::{Ray, Vec3, closest_hit, occluded};
 use crate::render::luminance;
 use crate::render::sampling::{Coords, cosine_direction};
 
-use super::scene::{LightScene, Surface};
+use crate::render::{QuadScene, Surface};
 
 /// Surface vertices after which a path is cut.
 pub const MAX_VERTICES: usize = 16;
@@ -96,12 +96,12 @@ pub fn reflect(beta: Vec3, albedo: Vec3, vertex: usize, xi: f64) -> Option<Vec3>
 
 /// Trace the camera path of u, read through `coords` in the documented order.
 #[inline]
-pub fn trace<C: Coords>(scene: &LightScene, lighting: Lighting, coords: &mut C) -> PathValue {
+pub fn trace<C: Coords>(scene: &QuadScene, lighting: Lighting, coords: &mut C) -> PathValue {
     let (w, h) = (scene.width() as f64, scene.height() as f64);
     let film = (w * coords.next(), h * coords.next());
     let mut dims = 2;
     let mut ray = scene.camera.ray(film.0, film.1);
-    let light = &scene.light;
+    let light = scene.light();
     let n_light = light.quad.normal();
     let area = light.quad.area();
     let sample_light = lighting != Lighting::Emission;
@@ -156,5 +156,30 @@ pub fn trace<C: Coords>(scene: &LightScene, lighting: Lighting, coords: &mut C) 
         l,
         dims,
         vertices,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::sampling::Fresh;
+    use crate::rng::stream;
+
+    /// No light leaks through the seams: with the door shut, no camera
+    /// path of `door` carries light, while `door_lit_inside` is lit nearly
+    /// everywhere.
+    #[test]
+    fn a_shut_door_leaves_the_camera_room_black() {
+        let shut = QuadScene::door(32, 24, 0.0).unwrap();
+        let open = QuadScene::door_lit_inside(32, 24, 0.0).unwrap();
+        let mut rng = stream(4, 0);
+        let (mut dark, mut lit) = (0.0, 0);
+        for _ in 0..20_000 {
+            dark += trace(&shut, Lighting::NextEvent, &mut Fresh(&mut rng)).luminance();
+            lit +=
+                (trace(&open, Lighting::NextEvent, &mut Fresh(&mut rng)).luminance() > 0.0) as u32;
+        }
+        assert_eq!(dark, 0.0);
+        assert!(lit > 19_000, "{lit}");
     }
 }

@@ -34,7 +34,7 @@ use crate::rng::{Generator, derive_seed, stream, uniform};
 use super::mutation::Kelemen;
 pub use super::mutation::{P_LARGE, S1, S2};
 use super::path::{Lighting, trace};
-use super::scene::LightScene;
+use crate::render::QuadScene;
 
 /// Bootstrap paths estimating `b` and proposing the start states (pbrt's
 /// `bootstrapsamples`).
@@ -105,7 +105,7 @@ impl PathSample {
     /// so dropping them is an exact Gibbs refresh of the unread tail.
     #[inline]
     pub fn trace(
-        scene: &LightScene,
+        scene: &QuadScene,
         lighting: Lighting,
         mut u: Vec<f64>,
         rng: &mut Generator,
@@ -132,7 +132,7 @@ impl PathSample {
 /// ([`crate::light::bdpt::primary::Bidirectional`]) are the two.
 pub trait PathSpace: Sync {
     type State: Splattable + Clone + std::fmt::Debug + Send;
-    fn scene(&self) -> &LightScene;
+    fn scene(&self) -> &QuadScene;
     /// Trace prefix `u`, creating the coordinates the path reads beyond it
     /// from `rng`, and keep only those the path read (an exact Gibbs
     /// refresh of the unread tail, as [`PathSample::trace`]).
@@ -144,13 +144,13 @@ pub trait PathSpace: Sync {
 /// Path tracing's camera paths of u ([`trace`]): slide 56's PSSMLT.
 #[derive(Clone, Copy, Debug)]
 pub struct CameraPaths<'s> {
-    pub scene: &'s LightScene,
+    pub scene: &'s QuadScene,
     pub lighting: Lighting,
 }
 
 impl PathSpace for CameraPaths<'_> {
     type State = PathSample;
-    fn scene(&self) -> &LightScene {
+    fn scene(&self) -> &QuadScene {
         self.scene
     }
     #[inline]
@@ -307,7 +307,7 @@ pub struct PssmltRun<R> {
 /// rounded down to a whole number of mutations per chain) to `measure` the
 /// image so far.
 pub fn render_pssmlt<R, E: FnMut(&Film) -> R>(
-    scene: &LightScene,
+    scene: &QuadScene,
     params: &PssmltParams,
     samples: &[u64],
     seed: u64,
@@ -384,7 +384,7 @@ mod tests {
 
     #[test]
     fn a_drawn_start_is_a_bootstrap_path_traced_again() {
-        let scene = LightScene::tiny();
+        let scene = QuadScene::tiny();
         let space = CameraPaths {
             scene: &scene,
             lighting: Lighting::NextEvent,

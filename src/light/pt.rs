@@ -29,7 +29,7 @@ use crate::render::{Film, Filter, Vec3};
 use crate::rng::{Generator, derive_seed, stream, uniform};
 
 use super::path::{Lighting, trace};
-use super::scene::LightScene;
+use crate::render::QuadScene;
 
 /// A point whose film coordinates are given (the jittered stratum) and
 /// whose other coordinates are fresh uniforms.
@@ -54,7 +54,7 @@ impl Coords for Jittered<'_> {
 
 /// Add `spp` stratified paths per pixel, each splatted with weight 1, to
 /// `film` (whose filter they use).
-fn add_pass(scene: &LightScene, lighting: Lighting, spp: usize, seed: u64, film: &mut Film) {
+fn add_pass(scene: &QuadScene, lighting: Lighting, spp: usize, seed: u64, film: &mut Film) {
     let (w, h) = (scene.width(), scene.height());
     let filter = film.filter();
     let reach = filter.reach();
@@ -94,7 +94,7 @@ fn add_pass(scene: &LightScene, lighting: Lighting, spp: usize, seed: u64, film:
 
 /// Path-traced image of `scene` with `spp` stratified paths per pixel.
 pub fn render_pt(
-    scene: &LightScene,
+    scene: &QuadScene,
     lighting: Lighting,
     spp: usize,
     filter: Filter,
@@ -120,7 +120,7 @@ pub struct PtRun<R> {
 /// (each pass is stratified on its own, so the mean is unbiased).
 /// [`render_pt`] is the one-checkpoint case.
 pub fn pt_curve<R, E: FnMut(&Film) -> R>(
-    scene: &LightScene,
+    scene: &QuadScene,
     lighting: Lighting,
     spps: &[usize],
     filter: Filter,
@@ -144,7 +144,7 @@ pub fn pt_curve<R, E: FnMut(&Film) -> R>(
 /// over all samples so far (each pass stratified on its own, so the mean is
 /// unbiased and a path's weight does not depend on its pass).
 pub fn progressive<R>(
-    scene: &LightScene,
+    scene: &QuadScene,
     spps: &[usize],
     filter: Filter,
     seed: u64,

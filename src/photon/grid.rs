@@ -9,7 +9,7 @@
 
 use crate::render::geometry::{Vec3, closest_hit};
 
-use super::scene::{PhotonScene, Surface};
+use crate::render::{QuadScene, Surface};
 
 /// What the camera ray through a pixel centre sees first.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -31,7 +31,7 @@ pub struct MeasurementPoint {
     pub normal: Vec3,
     pub pixel: usize,
     pub kernel: Vec3,
-    /// Surface id ([`PhotonScene::groups`]) of the surface it lies on.
+    /// Surface id ([`QuadScene::groups`]) of the surface it lies on.
     pub group: u32,
 }
 
@@ -62,7 +62,7 @@ fn cell_hash(ix: i64, iy: i64, iz: i64) -> usize {
 /// (perpendicular to the view, at the point's depth): the natural unit of a
 /// gather radius, since a smaller one leaves points between photons' discs
 /// and a larger one blurs the image over several pixels.
-pub fn pixel_footprint(scene: &PhotonScene) -> f64 {
+pub fn pixel_footprint(scene: &QuadScene) -> f64 {
     let cam = &scene.camera;
     let (w, h) = (cam.width(), cam.height());
     let pixel = (cam.ray(1.0, 0.0).d - cam.ray(0.0, 0.0).d).length();
@@ -84,7 +84,7 @@ pub fn pixel_footprint(scene: &PhotonScene) -> f64 {
 impl MeasurementGrid {
     /// Trace the camera ray through each pixel centre; diffuse hits become
     /// measurement points. `radius` must be > 0 and finite.
-    pub fn new(scene: &PhotonScene, radius: f64) -> MeasurementGrid {
+    pub fn new(scene: &QuadScene, radius: f64) -> MeasurementGrid {
         assert!(radius > 0.0 && radius.is_finite(), "radius {radius}");
         let cam = &scene.camera;
         let (w, h) = (cam.width(), cam.height());

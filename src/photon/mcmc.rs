@@ -28,8 +28,8 @@ use crate::rng::Generator;
 
 use super::batches::{PointBatches, PointEss};
 use super::grid::MeasurementGrid;
-use super::scene::PhotonScene;
 use super::tracer::{MAX_DIM, PathInfo, trace};
+use crate::render::QuadScene;
 use crate::render::sampling::{Fresh, Lazy};
 
 /// The target acceptance of Hachisuka & Jensen (from Roberts et al.'s 0.234).
@@ -197,7 +197,7 @@ impl Path {
     }
     /// Trace the stored u (creating coordinates it lacks) and keep only the
     /// coordinates the path used.
-    fn trace(&mut self, scene: &PhotonScene, grid: &MeasurementGrid, rng: &mut Generator) {
+    fn trace(&mut self, scene: &QuadScene, grid: &MeasurementGrid, rng: &mut Generator) {
         self.contribs.clear();
         let contribs = &mut self.contribs;
         let mut c = Lazy {
@@ -286,7 +286,7 @@ pub fn error_curve<E: Estimator, T>(
 
 /// Uniform photon tracing: L_j ≈ (1/N) Σ_paths Σ_photons near j.
 pub struct Uniform<'s> {
-    scene: &'s PhotonScene,
+    scene: &'s QuadScene,
     grid: &'s MeasurementGrid,
     rng: Generator,
     pub sum: Vec<Vec3>,
@@ -301,7 +301,7 @@ pub struct Uniform<'s> {
 }
 
 impl<'s> Uniform<'s> {
-    pub fn new(scene: &'s PhotonScene, grid: &'s MeasurementGrid, rng: Generator) -> Uniform<'s> {
+    pub fn new(scene: &'s QuadScene, grid: &'s MeasurementGrid, rng: Generator) -> Uniform<'s> {
         Uniform {
             scene,
             grid,
@@ -417,7 +417,7 @@ pub const KIND_SWAP: usize = 1;
 /// The adaptive Markov chain photon tracer of Hachisuka & Jensen 2011, with
 /// the paper's mutation or another [`PathMutation`].
 pub struct VisibilityChain<'s, M = PrimaryMutation> {
-    scene: &'s PhotonScene,
+    scene: &'s QuadScene,
     grid: &'s MeasurementGrid,
     config: ChainConfig,
     /// The mutations' stream (and the start search's).
@@ -466,7 +466,7 @@ impl<'s> VisibilityChain<'s> {
     /// paper's, with `config.theta`. `rng` drives the start search and the
     /// mutations, `uniform_rng` the uniform replica.
     pub fn new(
-        scene: &'s PhotonScene,
+        scene: &'s QuadScene,
         grid: &'s MeasurementGrid,
         config: ChainConfig,
         rng: Generator,
@@ -486,7 +486,7 @@ impl<'s> VisibilityChain<'s> {
 impl<'s, M: PathMutation> VisibilityChain<'s, M> {
     /// [`VisibilityChain::new`] with another mutation (`config.theta` unused).
     pub fn with_mutation(
-        scene: &'s PhotonScene,
+        scene: &'s QuadScene,
         grid: &'s MeasurementGrid,
         config: ChainConfig,
         mutation: M,

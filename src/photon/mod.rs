@@ -1,8 +1,10 @@
 //! Photon tracing in primary sample space, and the adaptive Markov chain
 //! photon tracer of Hachisuka & Jensen 2011 (slides 66–71).
 //!
-//! - [`scene`]: the photon scenes (`open`, `slit`, `two-slits`, `closed`),
-//!   built from [`crate::render::geometry`] quads and [`crate::render::Camera`].
+//! The scenes are [`crate::render::QuadScene`]'s photon scenes
+//! ([`crate::render::quad_scene::chambers`]: `open`, `slit`, `spot`,
+//! `two-slits`, `closed`).
+//!
 //! - [`grid`]: measurement points (first camera hit per pixel) in a spatial
 //!   hash grid; a photon within radius R contributes flux · ρ/π / (πR²).
 //! - [`tracer`]: a photon path as a deterministic function of u ∈ [0,1)^D,
@@ -22,7 +24,6 @@ pub mod grid;
 pub mod mcmc;
 pub mod metric;
 pub mod portal;
-pub mod scene;
 pub mod study;
 pub mod tracer;
 
@@ -34,7 +35,6 @@ pub use mcmc::{
 };
 pub use metric::PointMetrics;
 pub use portal::Aimed;
-pub use scene::{Emission, Opening, PhotonScene};
 pub use study::{ChainPoint, Method, RunCounts, RunOutcome, Study};
 pub use tracer::{MAX_BOUNCES, MAX_DIM, PathInfo, propagate, trace};
 
@@ -42,7 +42,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::render::geometry::Vec3;
-use crate::render::{Film, Filter, luminance};
+use crate::render::{Film, Filter, QuadScene, luminance};
 use crate::stats::interval::{self, Estimate};
 
 /// Mean luminance of the radiance at the measurement points.
@@ -135,7 +135,7 @@ pub fn batch_noise_interval(r: f64, batches: usize) -> Estimate {
 /// (seeded from `seed`, so thread-count independent); with `cached`, the
 /// result of the very same computation from [`crate::cache`] when there is one.
 pub fn reference(
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     paths: u64,
     batches: usize,
@@ -149,7 +149,7 @@ pub fn reference(
 /// openings.
 pub fn reference_by(
     sampler: Sampler,
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     paths: u64,
     batches: usize,
@@ -202,7 +202,7 @@ struct Batch {
 /// Photon tracing in `batches` parallel batches.
 fn compute_reference(
     sampler: Sampler,
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     paths: u64,
     batches: usize,

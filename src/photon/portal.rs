@@ -22,8 +22,8 @@ use crate::render::geometry::{Ray, Vec3};
 use crate::rng::{Generator, uniform};
 
 use super::grid::MeasurementGrid;
-use super::scene::PhotonScene;
 use super::tracer::propagate;
+use crate::render::QuadScene;
 use crate::render::sampling::Fresh;
 
 /// What one aimed path gave.
@@ -41,7 +41,7 @@ pub struct AimedPath {
 /// to `sink` already weighted. `None` when the scene has no opening.
 #[inline]
 pub fn trace_aimed(
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     rng: &mut Generator,
     mut sink: impl FnMut(u32, Vec3),
@@ -106,7 +106,7 @@ pub fn trace_aimed(
 
 /// Aimed photon tracing: L_j ≈ (1/N) Σ_paths w · (photons near j).
 pub struct Aimed<'s> {
-    scene: &'s PhotonScene,
+    scene: &'s QuadScene,
     grid: &'s MeasurementGrid,
     rng: Generator,
     pub sum: Vec<Vec3>,
@@ -122,7 +122,7 @@ pub struct Aimed<'s> {
 impl<'s> Aimed<'s> {
     /// None when the scene has no opening to aim at.
     pub fn new(
-        scene: &'s PhotonScene,
+        scene: &'s QuadScene,
         grid: &'s MeasurementGrid,
         rng: Generator,
     ) -> Option<Aimed<'s>> {

@@ -16,7 +16,7 @@ use super::mcmc::{
     ChainConfig, Estimator, KIND_MUTATION, Theta, Uniform, VisibilityChain, error_curve,
 };
 use super::metric::{Errors, PointMetrics};
-use super::scene::PhotonScene;
+use crate::render::QuadScene;
 
 /// What is run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,7 +96,7 @@ impl RunCounts {
 /// checkpoints (paths for uniform tracing, iterations for a chain) the runs
 /// stop at.
 pub struct Study<'a> {
-    pub scene: &'a PhotonScene,
+    pub scene: &'a QuadScene,
     pub grid: &'a MeasurementGrid,
     pub metrics: &'a PointMetrics,
     pub uniform_checkpoints: &'a [u64],

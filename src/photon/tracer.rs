@@ -19,7 +19,7 @@ use crate::render::geometry::{Ray, Vec3, closest_hit};
 use crate::render::sampling::{Coords, cone_direction, cosine_direction};
 
 use super::grid::MeasurementGrid;
-use super::scene::{Emission, PhotonScene, Surface};
+use crate::render::{Emission, QuadScene, Surface};
 
 /// Diffuse hits after which a path is cut (the same bias for every method).
 pub const MAX_BOUNCES: usize = 16;
@@ -54,7 +54,7 @@ impl PathInfo {
 /// of paths) goes to `sink(j, value)`.
 #[inline]
 pub fn trace<C: Coords>(
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     coords: &mut C,
     sink: impl FnMut(u32, Vec3),
@@ -109,7 +109,7 @@ pub fn trace<C: Coords>(
 /// `info.light` is left 0 for the caller to set.
 #[inline]
 pub fn propagate<C: Coords>(
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     mut ray: Ray,
     mut flux: Vec3,

@@ -1,9 +1,10 @@
-//! Camera, materials, moving primitives and the radiance `L(u, v, t)` along a
-//! camera ray — the image contribution function's `L` (slides 38–40).
+//! The motion-blur scene: moving primitives, one light and the radiance
+//! `L(u, v, t)` along a camera ray — the image contribution function's `L`
+//! (slides 38–40). Its surfaces are [`Surface`]s; an emitter here is seen
+//! from either side.
 //!
 //! # Film coordinates
-//! `(u, v)` are in pixels: `u ∈ [0, W]` to the right, `v ∈ [0, H]` down; pixel
-//! `(i, j)` covers `[i, i+1) × [j, j+1)` and its centre is `(i + ½, j + ½)`.
+//! `(u, v)` are the film point in pixels ([`crate::render::camera`]);
 //! `t ∈ [0, 1]` is the shutter time. `L = 0` outside `Ω = [0,W]×[0,H]×[0,1]`
 //! (slide 38), so a mutation that leaves Ω is simply rejected (f = 0).
 //!
@@ -24,7 +25,7 @@
 //!   (or a hash of `(u, v, t)`) was rejected: it would make `L` a noise field
 //!   and the Metropolis chain would concentrate on lucky light samples.
 //!
-//! Emissive primitives are seen directly (from either side) but do not light
+//! Emitters are seen directly (from either side) but do not light
 //! other surfaces; they do cast shadows. Rays that hit nothing get the
 //! scene's `background` (black in every built-in scene).
 //!
@@ -37,168 +38,25 @@
 //! keeps the ray parameter). A static scene has an empty `moving` list, so
 //! `radiance` ignores `t` and pays nothing for it.
 
+use super::camera::Camera;
 use super::geometry::{Intersect, Quad, Ray, Shape, Sphere, Vec3, luminance};
+use super::quad_scene::Surface;
 
 /// Ray-tracing epsilon for secondary rays (scene units ~1).
 const EPS: f64 = 1e-7;
-
-/// A pinhole camera with a `width × height` pixel film.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Camera {
-    width: usize,
-    height: usize,
-    origin: Vec3,
-    /// Ray direction through film point (0, 0) (top-left corner).
-    dir00: Vec3,
-    /// Change of direction per pixel in u (right) and v (down).
-    du: Vec3,
-    dv: Vec3,
-}
-
-impl Camera {
-    /// The view into the unit room `[0,1]³` (open towards −z) that the
-    /// photon and light-transport scenes share: from `z = −1.2`, slightly
-    /// off the room's axis of symmetry so that no pixel centre lands
-    /// exactly on a corner edge, 45° vertical field of view.
-    pub fn room(width: usize, height: usize) -> Camera {
-        Camera::look_at(
-            Vec3::new(0.5, 0.47, -1.2),
-            Vec3::new(0.5, 0.5, 0.5),
-            Vec3::new(0.0, 1.0, 0.0),
-            45.0,
-            width,
-            height,
-        )
-    }
-
-    /// Camera at `eye` looking at `target`, `up` roughly up, vertical field of
-    /// view `vfov_deg` degrees; square pixels (aspect = width / height).
-    pub fn look_at(
-        eye: Vec3,
-        target: Vec3,
-        up: Vec3,
-        vfov_deg: f64,
-        width: usize,
-        height: usize,
-    ) -> Camera {
-        assert!(width > 0 && height > 0, "empty film {width}×{height}");
-        let forward = (target - eye).normalized();
-        let right = forward.cross(up).normalized();
-        let true_up = right.cross(forward);
-        let half_h = (vfov_deg.to_radians() * 0.5).tan();
-        let pixel = 2.0 * half_h / height as f64; // film extent of one pixel at distance 1
-        let du = right * pixel;
-        let dv = true_up * -pixel;
-        let dir00 = forward - du * (width as f64 * 0.5) - dv * (height as f64 * 0.5);
-        Camera {
-            width,
-            height,
-            origin: eye,
-            dir00,
-            du,
-            dv,
-        }
-    }
-    pub fn width(&self) -> usize {
-        self.width
-    }
-    pub fn height(&self) -> usize {
-        self.height
-    }
-    pub fn origin(&self) -> Vec3 {
-        self.origin
-    }
-    /// The ray through film point `(u, v)` (direction not normalised: length
-    /// ≥ 1, exactly 1 at the image centre).
-    #[inline(always)]
-    pub fn ray(&self, u: f64, v: f64) -> Ray {
-        Ray::new(self.origin, self.dir00 + self.du * u + self.dv * v)
-    }
-
-    /// The inverse of [`Camera::ray`], linear in the world point: `p − eye =
-    /// s·(dir00 + u·du + v·dv)` solved for `(s, s·u, s·v)` (`s` is the depth
-    /// along the viewing axis). Rows of the inverse matrix, so a point moving
-    /// linearly maps to a linear function of time.
-    pub fn film_rows(&self) -> [Vec3; 3] {
-        let (a, b, c) = (self.dir00, self.du, self.dv);
-        let det = a.dot(b.cross(c));
-        [
-            b.cross(c) * (1.0 / det),
-            c.cross(a) * (1.0 / det),
-            a.cross(b) * (1.0 / det),
-        ]
-    }
-
-    /// Film point `(u, v)` and depth `s` of world point `p`; None behind the eye.
-    pub fn project(&self, p: Vec3) -> Option<(f64, f64, f64)> {
-        let d = p - self.origin;
-        let [r0, r1, r2] = self.film_rows();
-        let s = r0.dot(d);
-        (s > 0.0).then(|| (r1.dot(d) / s, r2.dot(d) / s, s))
-    }
-
-    /// Width of one pixel on the plane at depth 1.
-    pub fn pixel_size(&self) -> f64 {
-        self.du.length()
-    }
-
-    /// The viewing axis (unit): `du × dv` points along it.
-    #[inline(always)]
-    pub fn forward(&self) -> Vec3 {
-        self.du.cross(self.dv).normalized()
-    }
-
-    /// Area of the film on the plane at depth 1.
-    #[inline(always)]
-    pub fn film_area(&self) -> f64 {
-        self.width as f64 * self.height as f64 * self.du.length() * self.dv.length()
-    }
-
-    /// Density per solid angle of the direction `d` (any length) of a ray
-    /// through a film point uniform on the film: `1 / (A · cos³θ)`, `A` the
-    /// film's area at depth 1 and θ the angle to the viewing axis (a solid
-    /// angle `dω` spans `cos³θ dA` of that plane). Zero behind the eye; a
-    /// direction outside the film is the caller's to exclude.
-    #[inline(always)]
-    pub fn direction_pdf(&self, d: Vec3) -> f64 {
-        let cos = self.forward().dot(d) / d.length();
-        if cos <= 0.0 {
-            return 0.0;
-        }
-        1.0 / (self.film_area() * cos * cos * cos)
-    }
-}
-
-/// Surface material.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Material {
-    /// Lambertian reflector, BRDF `albedo / π`.
-    Diffuse { albedo: Vec3 },
-    /// Emitter of constant radiance, seen from either side; reflects nothing.
-    Emissive { radiance: Vec3 },
-}
-
-impl Material {
-    pub fn diffuse(albedo: Vec3) -> Material {
-        Material::Diffuse { albedo }
-    }
-    pub fn emissive(radiance: Vec3) -> Material {
-        Material::Emissive { radiance }
-    }
-}
 
 /// A static primitive.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Object {
     pub shape: Shape,
-    pub material: Material,
+    pub surface: Surface,
 }
 
 impl Object {
-    pub fn new(shape: impl Into<Shape>, material: Material) -> Object {
+    pub fn new(shape: impl Into<Shape>, surface: Surface) -> Object {
         Object {
             shape: shape.into(),
-            material,
+            surface,
         }
     }
 }
@@ -349,10 +207,10 @@ impl Scene {
         }
     }
     pub fn width(&self) -> usize {
-        self.camera.width
+        self.camera.width()
     }
     pub fn height(&self) -> usize {
-        self.camera.height
+        self.camera.height()
     }
     /// True when nothing moves: `L` does not depend on `t`.
     pub fn is_static(&self) -> bool {
@@ -364,8 +222,8 @@ impl Scene {
     #[inline]
     pub fn radiance(&self, u: f64, v: f64, t: f64) -> Vec3 {
         // Also rejects NaN coordinates.
-        let inside = (0.0..=self.camera.width as f64).contains(&u)
-            && (0.0..=self.camera.height as f64).contains(&v)
+        let inside = (0.0..=self.camera.width() as f64).contains(&u)
+            && (0.0..=self.camera.height() as f64).contains(&v)
             && (0.0..=1.0).contains(&t);
         if !inside {
             return Vec3::ZERO;
@@ -385,25 +243,22 @@ impl Scene {
                 hit = Some(Hit::Moving(i));
             }
         }
-        let (material, normal) = match hit {
+        let (albedo, normal) = match hit {
             None => return self.background,
             Some(Hit::Static(i)) => {
                 let o = &self.objects[i];
-                match o.material {
-                    Material::Emissive { radiance } => return radiance,
-                    m => (m, o.shape.normal(ray.at(t_best))),
+                match o.surface {
+                    Surface::Emitter { radiance } => return radiance,
+                    Surface::Diffuse { albedo } => (albedo, o.shape.normal(ray.at(t_best))),
                 }
             }
             Some(Hit::Moving(i)) => {
                 let m = &self.moving[i];
-                match m.object.material {
-                    Material::Emissive { radiance } => return radiance,
-                    mat => (mat, m.normal_at(&ray, t, t_best)),
+                match m.object.surface {
+                    Surface::Emitter { radiance } => return radiance,
+                    Surface::Diffuse { albedo } => (albedo, m.normal_at(&ray, t, t_best)),
                 }
             }
-        };
-        let Material::Diffuse { albedo } = material else {
-            unreachable!()
         };
         let p = ray.at(t_best);
         // Face the normal towards the viewer.
@@ -514,10 +369,12 @@ impl Scene {
         let mut scene = Scene::new(camera);
         scene.objects.push(Object::new(
             Quad::rect_xz(-4.0, 4.0, -3.0, 6.0, 0.0),
-            Material::diffuse(Vec3::splat(0.5)),
+            Surface::Diffuse {
+                albedo: Vec3::splat(0.5),
+            },
         ));
         let ball = |c: Vec3, r: f64, rad: Vec3, disp: Vec3| MovingObject {
-            object: Object::new(Sphere::new(c, r), Material::emissive(rad)),
+            object: Object::new(Sphere::new(c, r), Surface::Emitter { radiance: rad }),
             motion: Motion::linear(disp),
         };
         // Fast, across the top, right to left on the film.
@@ -573,7 +430,9 @@ impl Scene {
         let mut s = Scene::default_motion_blur(width, height);
         s.light = Light::None;
         for m in &mut s.moving {
-            m.object.material = Material::diffuse(Vec3::splat(0.8));
+            m.object.surface = Surface::Diffuse {
+                albedo: Vec3::splat(0.8),
+            };
         }
         s
     }
@@ -595,11 +454,13 @@ impl Scene {
         let dist = 10.0;
         let center = camera.origin() + dir * (dist / dir.length());
         // Film extent of one pixel at distance `dist`.
-        let pixel = camera.du.length() * dist;
+        let pixel = camera.pixel_size() * dist;
         let mut s = Scene::new(camera);
         s.objects.push(Object::new(
             Sphere::new(center, 0.15 * pixel),
-            Material::emissive(Vec3::splat(1e4)),
+            Surface::Emitter {
+                radiance: Vec3::splat(1e4),
+            },
         ));
         s
     }
@@ -608,27 +469,6 @@ impl Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn camera_maps_film_centre_to_forward() {
-        let c = Camera::look_at(
-            Vec3::ZERO,
-            Vec3::new(0.0, 0.0, 1.0),
-            Vec3::new(0.0, 1.0, 0.0),
-            90.0,
-            20,
-            10,
-        );
-        let d = c.ray(10.0, 5.0).d;
-        assert!((d - Vec3::new(0.0, 0.0, 1.0)).length() < 1e-12);
-        // v down, u right (right-handed with y up, z forward: right = −x).
-        assert!(c.ray(10.0, 0.0).d.y > 0.0 && c.ray(10.0, 10.0).d.y < 0.0);
-        let right = c.ray(20.0, 5.0).d;
-        let left = c.ray(0.0, 5.0).d;
-        assert!((right.x + left.x).abs() < 1e-12 && right.x != 0.0);
-        // 90° vertical FOV: top edge at 45°.
-        assert!((c.ray(10.0, 0.0).d.y - 1.0).abs() < 1e-12);
-    }
 
     #[test]
     fn project_inverts_the_camera_ray() {
@@ -669,7 +509,7 @@ mod tests {
             (0..192 * 128)
                 .filter(|k| {
                     let (i, j) = (k % 192, k / 192);
-                    s.radiance(i as f64 + 0.5, j as f64 + 0.5, t) == m.object.material_radiance()
+                    s.radiance(i as f64 + 0.5, j as f64 + 0.5, t) == m.object.emitted()
                 })
                 .collect()
         };
@@ -706,7 +546,9 @@ mod tests {
         s.moving.push(MovingObject {
             object: Object::new(
                 Quad::rect_xy(-0.3, 0.3, -1.0, 1.0, 0.0),
-                Material::emissive(Vec3::splat(1.0)),
+                Surface::Emitter {
+                    radiance: Vec3::splat(1.0),
+                },
             ),
             motion: Motion {
                 translation: Vec3::ZERO,
@@ -763,7 +605,9 @@ mod tests {
         let mut s = Scene::new(cam);
         s.objects.push(Object::new(
             Quad::rect_xz(-5.0, 5.0, -5.0, 5.0, 0.0),
-            Material::diffuse(Vec3::splat(1.0)),
+            Surface::Diffuse {
+                albedo: Vec3::splat(1.0),
+            },
         ));
         // Light faces down: rect_xz faces +y, so flip its edges.
         let q = Quad::new(
@@ -826,9 +670,9 @@ mod tests {
     }
 
     impl Object {
-        fn material_radiance(&self) -> Vec3 {
-            match self.material {
-                Material::Emissive { radiance } => radiance,
+        fn emitted(&self) -> Vec3 {
+            match self.surface {
+                Surface::Emitter { radiance } => radiance,
                 _ => Vec3::splat(f64::NAN),
             }
         }

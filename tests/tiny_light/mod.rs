@@ -3,8 +3,8 @@
 
 use std::sync::OnceLock;
 
-use metro::light::{LightScene, Lighting, render_pt};
-use metro::render::{Film, Filter};
+use metro::light::{Lighting, render_pt};
+use metro::render::{Film, Filter, QuadScene};
 
 pub const FILTER: Filter = Filter::Tent { radius: 1.0 };
 /// Relative MSE a correct estimate of the tiny scene stays under (they
@@ -17,5 +17,5 @@ pub const BROKEN: f64 = 3.0 * BOUND;
 /// The tiny scene's reference: path tracing with next-event estimation.
 pub fn reference() -> &'static Film {
     static REF: OnceLock<Film> = OnceLock::new();
-    REF.get_or_init(|| render_pt(&LightScene::tiny(), Lighting::NextEvent, 4096, FILTER, 5))
+    REF.get_or_init(|| render_pt(&QuadScene::tiny(), Lighting::NextEvent, 4096, FILTER, 5))
 }

@@ -19,9 +19,9 @@ use std::f64::consts::PI;
 
 use crate::render::geometry::{Ray, Vec3, occluded};
 
-use super::super::scene::LightScene;
 use super::subpath::{EPS, Kind, MAX_SUBPATH, Subpath, Vertex};
 use super::{Flaw, MAX_DEPTH};
+use crate::render::QuadScene;
 
 /// Where a strategy's contribution lands.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,7 +52,7 @@ fn f_light_side(y: &Vertex) -> Vec3 {
 
 /// `C*_{s,t}`, visibility included; `None` when it is zero.
 pub fn contribution(
-    scene: &LightScene,
+    scene: &QuadScene,
     light: &Subpath,
     camera: &Subpath,
     s: usize,
@@ -63,7 +63,7 @@ pub fn contribution(
     if s == 0 {
         // The camera walk hit the light's front.
         return (z.kind == Kind::Emitter).then(|| Connection {
-            c: z.alpha * scene.light.radiance,
+            c: z.alpha * scene.light().radiance,
             landing: Landing::Camera,
         });
     }
@@ -122,7 +122,7 @@ pub fn contribution(
 /// The two densities `(p←(x_i), p→(x_i))` of every vertex of the full path
 /// of strategy `(s, t)`, the connection's ends included.
 pub fn densities(
-    scene: &LightScene,
+    scene: &QuadScene,
     light: &Subpath,
     camera: &Subpath,
     s: usize,
@@ -142,7 +142,7 @@ pub fn densities(
     let z = &camera.v[t - 1];
     if s == 0 {
         // The light would have sampled the point z by area.
-        pl[0] = 1.0 / scene.light.quad.area();
+        pl[0] = 1.0 / scene.light().quad.area();
         return (pl, pe);
     }
     let y = &light.v[s - 1];
@@ -209,7 +209,7 @@ mod tests {
     /// The subpaths strategy `(s, n − s)` would have walked to make the full
     /// path `x` (from the light), their densities computed afresh from the
     /// geometry, as an independent check of the walks and of [`densities`].
-    fn split(scene: &LightScene, x: &[Vertex], s: usize) -> (Subpath, Subpath) {
+    fn split(scene: &QuadScene, x: &[Vertex], s: usize) -> (Subpath, Subpath) {
         let n = x.len();
         let mut light = Subpath::new_for_tests();
         let mut camera = Subpath::new_for_tests();
@@ -217,7 +217,7 @@ mod tests {
             let mut v = *v;
             if i == 0 {
                 v.kind = Kind::Light;
-                v.pdf_fwd = 1.0 / scene.light.quad.area();
+                v.pdf_fwd = 1.0 / scene.light().quad.area();
             } else {
                 v.pdf_fwd = x[i - 1].pdf_area_to(v.p, v.n);
             }
@@ -257,7 +257,7 @@ mod tests {
     /// Full paths of the tiny scene made by every strategy, and the sum of
     /// the weights every strategy gives each, computed from its own walks.
     fn weight_sums(flaw: Flaw) -> Vec<f64> {
-        let scene = LightScene::tiny();
+        let scene = QuadScene::tiny();
         let mut rng = stream(31, 0);
         let mut sums = Vec::new();
         while sums.len() < 200 {

@@ -41,7 +41,7 @@ use crate::render::luminance;
 use crate::render::sampling::{Coords, Fresh};
 
 use super::path::MAX_VERTICES;
-use super::scene::LightScene;
+use crate::render::QuadScene;
 use connect::{Landing, contribution, densities, power_weight};
 use subpath::{camera_subpath, light_subpath};
 
@@ -127,7 +127,7 @@ impl<S: Streams> Coords for Stream<'_, S> {
 /// `t = 1` contributions go to `splat(u, v, rgb)`.
 #[inline]
 pub fn sample<S: Streams>(
-    scene: &LightScene,
+    scene: &QuadScene,
     bdpt: Bdpt,
     coords: &mut S,
     mut splat: impl FnMut(f64, f64, Vec3),

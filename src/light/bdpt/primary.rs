@@ -11,8 +11,8 @@ use crate::render::splatting::Splattable;
 use crate::rng::{Generator, uniform};
 
 use super::super::pssmlt::PathSpace;
-use super::super::scene::LightScene;
 use super::{Bdpt, Streams, sample};
+use crate::render::QuadScene;
 
 /// A stored prefix u read as two interleaved streams: stream `s`'s k-th
 /// coordinate is `u[2k + s]`. A coordinate beyond the prefix is drawn when
@@ -69,13 +69,13 @@ impl Splattable for BidirectionalSample {
 /// Bidirectional samples of `scene`, weighted as `bdpt` says.
 #[derive(Clone, Copy, Debug)]
 pub struct Bidirectional<'s> {
-    pub scene: &'s LightScene,
+    pub scene: &'s QuadScene,
     pub bdpt: Bdpt,
 }
 
 impl PathSpace for Bidirectional<'_> {
     type State = BidirectionalSample;
-    fn scene(&self) -> &LightScene {
+    fn scene(&self) -> &QuadScene {
         self.scene
     }
     #[inline]
@@ -115,7 +115,7 @@ mod tests {
     /// fresh one: the large step is a bidirectional sample of its own.
     #[test]
     fn a_prefix_traced_again_is_the_same_sample() {
-        let scene = LightScene::tiny();
+        let scene = QuadScene::tiny();
         let space = Bidirectional {
             scene: &scene,
             bdpt: Bdpt::default(),

@@ -26,8 +26,8 @@ use crate::render::{Film, Filter};
 use crate::rng::{Generator, stream, uniform};
 
 use super::super::pt::{PtRun, progressive};
-use super::super::scene::LightScene;
 use super::{Bdpt, CAMERA, Streams, sample};
+use crate::render::QuadScene;
 
 /// Most bands of rows, each with its own film, per pass.
 pub const BANDS: usize = 32;
@@ -53,7 +53,7 @@ impl Streams for Jittered<'_> {
 }
 
 /// Add `spp` stratified samples per pixel to `film`, each splatted with weight 1.
-fn add_pass(scene: &LightScene, bdpt: Bdpt, spp: usize, seed: u64, film: &mut Film) {
+fn add_pass(scene: &QuadScene, bdpt: Bdpt, spp: usize, seed: u64, film: &mut Film) {
     let (w, h) = (scene.width(), scene.height());
     let filter = film.filter();
     let (nx, ny) = grid(spp);
@@ -91,14 +91,14 @@ fn add_pass(scene: &LightScene, bdpt: Bdpt, spp: usize, seed: u64, film: &mut Fi
 }
 
 /// Bidirectional image of `scene` with `spp` stratified samples per pixel.
-pub fn render_bdpt(scene: &LightScene, bdpt: Bdpt, spp: usize, filter: Filter, seed: u64) -> Film {
+pub fn render_bdpt(scene: &QuadScene, bdpt: Bdpt, spp: usize, filter: Filter, seed: u64) -> Film {
     bdpt_curve(scene, bdpt, &[spp], filter, seed, |_| ()).film
 }
 
 /// Render progressively to each entry of `spps` (cumulative samples per
 /// pixel, ascending), as [`super::super::pt_curve`] does.
 pub fn bdpt_curve<R, E: FnMut(&Film) -> R>(
-    scene: &LightScene,
+    scene: &QuadScene,
     bdpt: Bdpt,
     spps: &[usize],
     filter: Filter,

@@ -19,8 +19,8 @@ use crate::render::geometry::{Ray, Vec3, closest_hit};
 use crate::render::sampling::{Coords, cosine_direction};
 
 use super::super::path::reflect;
-use super::super::scene::{LightScene, Surface};
 use super::MAX_DEPTH;
+use crate::render::{QuadScene, Surface};
 
 /// Offset of a new ray's origin, against self-intersection (as the path tracer's).
 pub const EPS: f64 = 1e-9;
@@ -114,7 +114,7 @@ impl Subpath {
 
 /// The film point and the camera subpath of its ray; coordinates: the film
 /// point, then per diffuse vertex a direction (2) and roulette (1).
-pub fn camera_subpath<C: Coords>(scene: &LightScene, coords: &mut C) -> ((f64, f64), Subpath) {
+pub fn camera_subpath<C: Coords>(scene: &QuadScene, coords: &mut C) -> ((f64, f64), Subpath) {
     let cam = &scene.camera;
     let film = (
         cam.width() as f64 * coords.next(),
@@ -147,8 +147,8 @@ pub fn camera_subpath<C: Coords>(scene: &LightScene, coords: &mut C) -> ((f64, f
 /// The light subpath; coordinates: the point on the light (2), its
 /// cosine-weighted direction (2), then per diffuse vertex a direction (2)
 /// and roulette (1).
-pub fn light_subpath<C: Coords>(scene: &LightScene, coords: &mut C) -> Subpath {
-    let light = &scene.light;
+pub fn light_subpath<C: Coords>(scene: &QuadScene, coords: &mut C) -> Subpath {
+    let light = scene.light();
     let area = light.quad.area();
     let n = light.quad.normal();
     let (a, b) = (coords.next(), coords.next());
@@ -183,7 +183,7 @@ pub fn light_subpath<C: Coords>(scene: &LightScene, coords: &mut C) -> Subpath {
 /// absorbed, hits the light, or holds [`MAX_DEPTH`] interior vertices.
 #[inline]
 fn walk<C: Coords>(
-    scene: &LightScene,
+    scene: &QuadScene,
     mut ray: Ray,
     mut pdf_dir: f64,
     mut beta: Vec3,
@@ -209,7 +209,7 @@ fn walk<C: Coords>(
             Surface::Diffuse { albedo } => Kind::Diffuse { albedo },
             // Only a camera walk can use the light's front; the back, or a
             // light walk returning to the light, reflects nothing.
-            Surface::Emitter => {
+            Surface::Emitter { .. } => {
                 if camera && facing {
                     Kind::Emitter
                 } else {

@@ -1,13 +1,12 @@
-//! The light-transport scenes of slides 58–61: diffuse quads from
-//! [`crate::render::geometry`], one one-sided area light, and the pinhole
-//! [`crate::render::Camera`].
+//! The light-transport scenes of slides 58–61: one one-sided Lambertian
+//! light each.
 //!
-//! `door`, `door_seen` and `open` share their geometry: a camera room `A =
-//! [0,1] × [0,1] × [−1.3, 1]` and beside it, behind the wall `x = 1`, a
-//! second room `B = [1,2] × [0,1] × [0,1]`. The rooms are joined by a
-//! doorway in that wall whose door leaf is swung into `A` just far enough
-//! to leave a gap of width `gap` between its free edge and the jamb. The
-//! camera room holds a few diffuse objects (a table on a column, two
+//! `door`, `door_seen` and `door_lit_inside` share their geometry: a camera
+//! room `A = [0,1] × [0,1] × [−1.3, 1]` and beside it, behind the wall
+//! `x = 1`, a second room `B = [1,2] × [0,1] × [0,1]`. The rooms are joined
+//! by a doorway in that wall whose door leaf is swung into `A` just far
+//! enough to leave a gap of width `gap` between its free edge and the jamb.
+//! The camera room holds a few diffuse objects (a table on a column, two
 //! blocks), so that noise reads against structure. What differs is where
 //! the light is and what the camera sees:
 //! - `door` (Veach's scene of slides 60–61): the light on `B`'s ceiling,
@@ -21,31 +20,24 @@
 //!   down the room, so that it sees the doorway and, through the gap, a
 //!   sliver of the lit next room: a few pixels hold most of the image's
 //!   light (the counterexample to the slide's set-up).
-//! - `open`: the light on `A`'s ceiling, behind `door_seen`'s camera's field
-//!   of view, so direct light dominates and every shadow ray from the
-//!   visible walls succeeds.
+//! - `door_lit_inside`: the light on `A`'s ceiling, behind `door_seen`'s
+//!   camera's field of view, so direct light dominates and every shadow ray
+//!   from the visible walls succeeds (the light-transport experiments'
+//!   `open` setting).
 //!
 //! `tiny` is a small closed box with a ceiling light and a panel that shades
 //! part of the floor, for tests.
 
 use crate::error::{Result, ensure};
-use crate::render::geometry::{Quad, Vec3};
-use crate::render::scene::Camera;
+use crate::render::camera::Camera;
+use crate::render::geometry::{Quad, Vec3, closest_hit};
 
-/// Albedo of the white walls.
-const WHITE: Vec3 = Vec3::new(0.65, 0.65, 0.65);
+use super::{FRONT, QuadScene, RED, WHITE};
+
 /// A wooden door leaf.
 const WOOD: Vec3 = Vec3::new(0.45, 0.3, 0.18);
-/// The red wall of `tiny`.
-const RED: Vec3 = Vec3::new(0.63, 0.065, 0.05);
-/// Emitted radiance of the light (all channels).
-const LIGHT_RADIANCE: f64 = 10.0;
 /// Side of the square light.
 const LIGHT_SIZE: f64 = 0.3;
-/// Gap between a ceiling light and the ceiling, so the two never coincide.
-const LIGHT_GAP: f64 = 1e-4;
-/// The camera room spans `z ∈ [FRONT, 1]`.
-const FRONT: f64 = -1.3;
 /// The doorway in the wall `x = 1`: `z ∈ [DOOR_Z0, DOOR_Z0 + DOOR_WIDTH]`,
 /// `y ∈ [0, DOOR_HEIGHT]`.
 const DOOR_Z0: f64 = 0.2;
@@ -60,34 +52,6 @@ const TABLE: Vec3 = Vec3::new(0.55, 0.42, 0.3);
 const BLUE: Vec3 = Vec3::new(0.2, 0.3, 0.6);
 const OCHRE: Vec3 = Vec3::new(0.7, 0.5, 0.15);
 
-/// A one-sided Lambertian area light: radiance `radiance` leaves the side of
-/// `quad.normal()`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AreaLight {
-    pub quad: Quad,
-    pub radiance: Vec3,
-}
-
-/// What a surface does with a path.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Surface {
-    /// Lambertian reflector, BRDF ρ/π, both sides.
-    Diffuse { albedo: Vec3 },
-    /// The face of the light: emits from its front side, reflects nothing.
-    Emitter,
-}
-
-/// Geometry, materials, the light and the camera of one scene.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LightScene {
-    pub name: String,
-    pub camera: Camera,
-    /// Parallel lists, so [`crate::render::geometry::closest_hit`] scans bare quads.
-    pub quads: Vec<Quad>,
-    pub surfaces: Vec<Surface>,
-    pub light: AreaLight,
-}
-
 /// Which room holds the light of the two-room scenes, and where the camera
 /// looks from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -100,29 +64,7 @@ enum Setup {
     LightInside,
 }
 
-impl LightScene {
-    pub fn width(&self) -> usize {
-        self.camera.width()
-    }
-    pub fn height(&self) -> usize {
-        self.camera.height()
-    }
-
-    fn with_camera(name: &str, camera: Camera, light: AreaLight) -> LightScene {
-        LightScene {
-            name: name.to_string(),
-            camera,
-            quads: Vec::new(),
-            surfaces: Vec::new(),
-            light,
-        }
-    }
-
-    fn wall(&mut self, q: Quad, albedo: Vec3) {
-        self.quads.push(q);
-        self.surfaces.push(Surface::Diffuse { albedo });
-    }
-
+impl QuadScene {
     /// An axis-aligned box on `[x0,x1] × [y0,y1] × [z0,z1]`: its top and
     /// the sides not listed in `skip` (0: x = x0, 1: x = x1, 2: z = z0,
     /// 3: z = z1), never a bottom: every box stands on the floor, and a side
@@ -161,28 +103,6 @@ impl LightScene {
         self.block((0.0, 0.16), (0.0, 0.45), (-0.75, -0.6), &[0], OCHRE);
     }
 
-    /// The light's face is hit like any quad: camera rays see it, and paths
-    /// that reach it end there.
-    fn light_face(&mut self) {
-        self.quads.push(self.light.quad);
-        self.surfaces.push(Surface::Emitter);
-    }
-
-    /// A square light just below the ceiling `y = 1`, centred at `(x, z)`,
-    /// facing down.
-    fn ceiling_light(x: f64, z: f64) -> AreaLight {
-        let h = LIGHT_SIZE / 2.0;
-        // edge_u × edge_v = (s,0,0) × (0,0,s) points along −y.
-        AreaLight {
-            quad: Quad::new(
-                Vec3::new(x - h, 1.0 - LIGHT_GAP, z - h),
-                Vec3::new(LIGHT_SIZE, 0.0, 0.0),
-                Vec3::new(0.0, 0.0, LIGHT_SIZE),
-            ),
-            radiance: Vec3::splat(LIGHT_RADIANCE),
-        }
-    }
-
     /// The two rooms, the doorway and the leaf (see the module docs).
     fn two_rooms(name: &str, width: usize, height: usize, gap: f64, at: Setup) -> Result<Self> {
         ensure(gap.is_finite() && (0.0..=DOOR_WIDTH).contains(&gap), || {
@@ -205,12 +125,7 @@ impl LightScene {
             ),
             Setup::GapSeen | Setup::LightInside => Camera::room(width, height),
         };
-        let light = match at {
-            // Behind the camera's view of the ceiling (it sees z ≳ 0).
-            Setup::LightInside => LightScene::ceiling_light(0.5, -0.3),
-            Setup::GapHidden | Setup::GapSeen => LightScene::ceiling_light(1.5, 0.5),
-        };
-        let mut s = LightScene::with_camera(name, camera, light);
+        let mut s = QuadScene::empty(name, camera);
         // Order matters for speed only: a shadow ray stops at the first
         // occluder it finds, and from the camera room the light in the next
         // room is almost always behind the wall x = 1 or the leaf, so they
@@ -245,7 +160,11 @@ impl LightScene {
         s.wall(Quad::rect_xy(1.0, 2.0, 0.0, 1.0, 1.0), WHITE);
         s.wall(Quad::rect_yz(0.0, 1.0, 0.0, 1.0, 2.0), WHITE);
         s.furniture();
-        s.light_face();
+        match at {
+            // Behind the camera's view of the ceiling (it sees z ≳ 0).
+            Setup::LightInside => s.ceiling_light(0.5, -0.3, LIGHT_SIZE),
+            Setup::GapHidden | Setup::GapSeen => s.ceiling_light(1.5, 0.5, LIGHT_SIZE),
+        }
         Ok(s)
     }
 
@@ -253,25 +172,26 @@ impl LightScene {
     /// room only through a gap of width `gap` (0 ..= [`DOOR_WIDTH`]; 0 shuts
     /// the door and leaves the camera room black); the camera sees only the
     /// camera room.
-    pub fn door(width: usize, height: usize, gap: f64) -> Result<LightScene> {
-        LightScene::two_rooms("door", width, height, gap, Setup::GapHidden)
+    pub fn door(width: usize, height: usize, gap: f64) -> Result<QuadScene> {
+        QuadScene::two_rooms("door", width, height, gap, Setup::GapHidden)
     }
 
     /// The door scene seen from the front wall: the gap and a sliver of the
     /// lit next room are in view.
-    pub fn door_seen(width: usize, height: usize, gap: f64) -> Result<LightScene> {
-        LightScene::two_rooms("door_seen", width, height, gap, Setup::GapSeen)
+    pub fn door_seen(width: usize, height: usize, gap: f64) -> Result<QuadScene> {
+        QuadScene::two_rooms("door_seen", width, height, gap, Setup::GapSeen)
     }
 
-    /// The same rooms with the light on the camera room's ceiling.
-    pub fn open(width: usize, height: usize, gap: f64) -> Result<LightScene> {
-        LightScene::two_rooms("open", width, height, gap, Setup::LightInside)
+    /// The same rooms with the light on the camera room's ceiling, seen as
+    /// `door_seen` sees them.
+    pub fn door_lit_inside(width: usize, height: usize, gap: f64) -> Result<QuadScene> {
+        QuadScene::two_rooms("door_lit_inside", width, height, gap, Setup::LightInside)
     }
 
     /// A closed box `[0,1] × [0,1] × [−0.2, 1]` at 16 × 12 pixels: a red wall,
     /// a ceiling light and a horizontal panel under part of it, so direct
     /// light has a shadow and indirect light a colour.
-    pub fn tiny() -> LightScene {
+    pub fn tiny() -> QuadScene {
         let camera = Camera::look_at(
             Vec3::new(0.5, 0.48, -0.15),
             Vec3::new(0.5, 0.45, 1.0),
@@ -280,7 +200,7 @@ impl LightScene {
             16,
             12,
         );
-        let mut s = LightScene::with_camera("tiny", camera, LightScene::ceiling_light(0.5, 0.5));
+        let mut s = QuadScene::empty("tiny", camera);
         s.wall(Quad::rect_xz(0.0, 1.0, -0.2, 1.0, 0.0), WHITE);
         s.wall(Quad::rect_xz(0.0, 1.0, -0.2, 1.0, 1.0), WHITE);
         s.wall(Quad::rect_xy(0.0, 1.0, 0.0, 1.0, 1.0), WHITE);
@@ -288,22 +208,8 @@ impl LightScene {
         s.wall(Quad::rect_yz(0.0, 1.0, -0.2, 1.0, 0.0), WHITE);
         s.wall(Quad::rect_yz(0.0, 1.0, -0.2, 1.0, 1.0), RED);
         s.wall(Quad::rect_xz(0.2, 0.55, 0.35, 0.75, 0.55), WHITE);
-        s.light_face();
+        s.ceiling_light(0.5, 0.5, LIGHT_SIZE);
         s
-    }
-
-    /// A scene by name: `door`, `door_seen`, `open` (with the door's `gap`)
-    /// or `tiny`.
-    pub fn by_name(name: &str, width: usize, height: usize, gap: f64) -> Result<LightScene> {
-        match name {
-            "door" => LightScene::door(width, height, gap),
-            "door_seen" => LightScene::door_seen(width, height, gap),
-            "open" => LightScene::open(width, height, gap),
-            "tiny" => Ok(LightScene::tiny()),
-            _ => Err(crate::error::Error::bad(format!(
-                "unknown light-transport scene {name:?} (door, door_seen, open, tiny)"
-            ))),
-        }
     }
 
     /// Pixels that see only the camera room (`x ≤ 1`): every one of the
@@ -311,7 +217,6 @@ impl LightScene {
     /// the camera room (or nothing), so a pixel that straddles the doorway's
     /// edge is not room.
     pub fn room_mask(&self, sub: usize) -> Vec<bool> {
-        use crate::render::geometry::closest_hit;
         let (w, h) = (self.width(), self.height());
         let sub = sub.max(1);
         (0..h)
@@ -327,69 +232,64 @@ impl LightScene {
             })
             .collect()
     }
-
-    /// A stable fingerprint of the scene (its `Debug` form prints every float
-    /// exactly), for reference caches.
-    pub fn fingerprint(&self) -> u64 {
-        crate::rng::fnv1a(format!("{self:?}").as_bytes())
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::light::path::{Lighting, trace};
-    use crate::render::sampling::Fresh;
-    use crate::rng::stream;
 
     #[test]
     fn gap_is_checked_and_changes_the_fingerprint() {
-        assert!(LightScene::door(8, 6, -0.01).is_err());
-        assert!(LightScene::door(8, 6, DOOR_WIDTH + 0.01).is_err());
-        assert!(LightScene::door(8, 6, f64::NAN).is_err());
-        assert!(LightScene::by_name("attic", 8, 6, 0.1).is_err());
-        let a = LightScene::door(8, 6, 0.02).unwrap();
+        assert!(QuadScene::door(8, 6, -0.01).is_err());
+        assert!(QuadScene::door(8, 6, DOOR_WIDTH + 0.01).is_err());
+        assert!(QuadScene::door(8, 6, f64::NAN).is_err());
+        assert!(QuadScene::by_name("attic", 8, 6, 0.1).is_err());
+        let a = QuadScene::door(8, 6, 0.02).unwrap();
         assert_eq!(
             a.fingerprint(),
-            LightScene::door(8, 6, 0.02).unwrap().fingerprint()
+            QuadScene::door(8, 6, 0.02).unwrap().fingerprint()
         );
         assert_ne!(
             a.fingerprint(),
-            LightScene::door(8, 6, 0.03).unwrap().fingerprint()
+            QuadScene::door(8, 6, 0.03).unwrap().fingerprint()
         );
         assert_ne!(
             a.fingerprint(),
-            LightScene::open(8, 6, 0.02).unwrap().fingerprint()
+            QuadScene::door_lit_inside(8, 6, 0.02)
+                .unwrap()
+                .fingerprint()
         );
         assert_ne!(
             a.fingerprint(),
-            LightScene::door(9, 6, 0.02).unwrap().fingerprint()
+            QuadScene::door(9, 6, 0.02).unwrap().fingerprint()
         );
     }
 
     /// `door` sees the camera room alone; `door_seen` sees through the gap.
     #[test]
     fn door_hides_the_gap_and_door_seen_shows_it() {
-        let door = LightScene::door(64, 48, 0.2).unwrap();
+        let door = QuadScene::door(64, 48, 0.2).unwrap();
         assert!(door.room_mask(3).iter().all(|&b| b));
-        let seen = LightScene::door_seen(64, 48, 0.2).unwrap();
+        let seen = QuadScene::door_seen(64, 48, 0.2).unwrap();
         assert!(seen.room_mask(3).iter().any(|&b| !b));
     }
 
-    /// No light leaks through the seams: with the door shut, no camera
-    /// path of `door` carries light, while `open` is lit nearly everywhere.
+    /// Every light-transport scene has the one light its renderers sample,
+    /// and its face is the last quad (so the light is found last by a
+    /// shadow ray's occlusion scan, and the quad order is the one the
+    /// pinned pixels were made with).
     #[test]
-    fn a_shut_door_leaves_the_camera_room_black() {
-        let shut = LightScene::door(32, 24, 0.0).unwrap();
-        let open = LightScene::open(32, 24, 0.0).unwrap();
-        let mut rng = stream(4, 0);
-        let (mut dark, mut lit) = (0.0, 0);
-        for _ in 0..20_000 {
-            dark += trace(&shut, Lighting::NextEvent, &mut Fresh(&mut rng)).luminance();
-            lit +=
-                (trace(&open, Lighting::NextEvent, &mut Fresh(&mut rng)).luminance() > 0.0) as u32;
+    fn one_light_whose_face_is_the_last_quad() {
+        for s in [
+            QuadScene::tiny(),
+            QuadScene::door(8, 6, 0.02).unwrap(),
+            QuadScene::door_seen(8, 6, 0.02).unwrap(),
+            QuadScene::door_lit_inside(8, 6, 0.02).unwrap(),
+        ] {
+            assert_eq!(s.lights.len(), 1);
+            assert_eq!(s.quads.last(), Some(&s.light().quad));
+            assert!(s.openings.is_empty() && s.leave_cos == [-1.0]);
+            assert_eq!(s.groups.len(), s.quads.len());
         }
-        assert_eq!(dark, 0.0);
-        assert!(lit > 19_000, "{lit}");
     }
 }
