@@ -24,10 +24,8 @@ use std::time::Instant;
 use crate::curve::{ErrorPoint, since};
 use crate::engine::{Acceptance, Chain, Mutation, Proposal, Target};
 use crate::error::{Error, Result, ensure};
-#[cfg(test)]
-use crate::photon::tracer::Fresh;
-use crate::photon::tracer::Lazy;
 use crate::render::geometry::Vec3;
+use crate::render::sampling::Lazy;
 pub use crate::render::splatting::Splat;
 use crate::render::splatting::{Splattable, run_to_marks};
 use crate::render::{Film, Filter};
@@ -36,7 +34,7 @@ use crate::rng::{Generator, derive_seed, stream, uniform};
 use super::mutation::Kelemen;
 pub use super::mutation::{P_LARGE, S1, S2};
 use super::path::{Lighting, trace};
-use super::scene::LightScene;
+use crate::render::QuadScene;
 
 /// Bootstrap paths estimating `b` and proposing the start states (pbrt's
 /// `bootstrapsamples`).
@@ -107,7 +105,7 @@ impl PathSample {
     /// so dropping them is an exact Gibbs refresh of the unread tail.
     #[inline]
     pub fn trace(
-        scene: &LightScene,
+        scene: &QuadScene,
         lighting: Lighting,
         mut u: Vec<f64>,
         rng: &mut Generator,
@@ -134,7 +132,7 @@ impl PathSample {
 /// ([`crate::light::bdpt::primary::Bidirectional`]) are the two.
 pub trait PathSpace: Sync {
     type State: Splattable + Clone + std::fmt::Debug + Send;
-    fn scene(&self) -> &LightScene;
+    fn scene(&self) -> &QuadScene;
     /// Trace prefix `u`, creating the coordinates the path reads beyond it
     /// from `rng`, and keep only those the path read (an exact Gibbs
     /// refresh of the unread tail, as [`PathSample::trace`]).
@@ -146,13 +144,13 @@ pub trait PathSpace: Sync {
 /// Path tracing's camera paths of u ([`trace`]): slide 56's PSSMLT.
 #[derive(Clone, Copy, Debug)]
 pub struct CameraPaths<'s> {
-    pub scene: &'s LightScene,
+    pub scene: &'s QuadScene,
     pub lighting: Lighting,
 }
 
 impl PathSpace for CameraPaths<'_> {
     type State = PathSample;
-    fn scene(&self) -> &LightScene {
+    fn scene(&self) -> &QuadScene {
         self.scene
     }
     #[inline]
@@ -218,7 +216,7 @@ impl Splattable for PathSample {
     }
     #[inline(always)]
     fn splat(&self, film: &mut Film, weight: f64) {
-        film.splat(self.film.0, self.film.1, self.l.to_array(), weight);
+        film.splat(self.film.0, self.film.1, self.l, weight);
     }
 }
 
@@ -309,7 +307,7 @@ pub struct PssmltRun<R> {
 /// rounded down to a whole number of mutations per chain) to `measure` the
 /// image so far.
 pub fn render_pssmlt<R, E: FnMut(&Film) -> R>(
-    scene: &LightScene,
+    scene: &QuadScene,
     params: &PssmltParams,
     samples: &[u64],
     seed: u64,
@@ -382,10 +380,11 @@ pub fn render_pssmlt_in<P: PathSpace, R, E: FnMut(&Film) -> R>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::render::sampling::Fresh;
 
     #[test]
     fn a_drawn_start_is_a_bootstrap_path_traced_again() {
-        let scene = LightScene::tiny();
+        let scene = QuadScene::tiny();
         let space = CameraPaths {
             scene: &scene,
             lighting: Lighting::NextEvent,

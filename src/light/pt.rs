@@ -22,14 +22,14 @@ use rayon::prelude::*;
 use std::time::Instant;
 
 use crate::curve::{ErrorPoint, Seconds};
-use crate::photon::tracer::Coords;
 use crate::render::film::splat_band;
+use crate::render::sampling::Coords;
 use crate::render::stratified::grid;
-use crate::render::{Film, Filter};
+use crate::render::{Film, Filter, Vec3};
 use crate::rng::{Generator, derive_seed, stream, uniform};
 
 use super::path::{Lighting, trace};
-use super::scene::LightScene;
+use crate::render::QuadScene;
 
 /// A point whose film coordinates are given (the jittered stratum) and
 /// whose other coordinates are fresh uniforms.
@@ -54,17 +54,17 @@ impl Coords for Jittered<'_> {
 
 /// Add `spp` stratified paths per pixel, each splatted with weight 1, to
 /// `film` (whose filter they use).
-fn add_pass(scene: &LightScene, lighting: Lighting, spp: usize, seed: u64, film: &mut Film) {
+fn add_pass(scene: &QuadScene, lighting: Lighting, spp: usize, seed: u64, film: &mut Film) {
     let (w, h) = (scene.width(), scene.height());
     let filter = film.filter();
     let reach = filter.reach();
     let (nx, ny) = grid(spp);
-    let bands: Vec<(usize, Vec<[f64; 3]>)> = (0..h)
+    let bands: Vec<(usize, Vec<Vec3>)> = (0..h)
         .into_par_iter()
         .map(|k| {
             let row0 = k.saturating_sub(reach);
             let row1 = (k + reach + 1).min(h);
-            let mut band = vec![[0.0; 3]; (row1 - row0) * w];
+            let mut band = vec![Vec3::ZERO; (row1 - row0) * w];
             let mut rng = stream(seed, k as u64);
             for i in 0..w {
                 for s in 0..spp {
@@ -78,7 +78,7 @@ fn add_pass(scene: &LightScene, lighting: Lighting, spp: usize, seed: u64, film:
                     };
                     let p = trace(scene, lighting, &mut c);
                     let (u, v) = p.film;
-                    splat_band(filter, &mut band, w, h, row0, u, v, p.l.to_array(), 1.0);
+                    splat_band(filter, &mut band, w, h, row0, u, v, p.l, 1.0);
                 }
             }
             (row0, band)
@@ -86,17 +86,15 @@ fn add_pass(scene: &LightScene, lighting: Lighting, spp: usize, seed: u64, film:
         .collect();
     let px = film.pixels_mut();
     for (row0, band) in bands {
-        for (p, b) in px[row0 * w..].iter_mut().zip(&band) {
-            for c in 0..3 {
-                p[c] += b[c];
-            }
+        for (p, &b) in px[row0 * w..].iter_mut().zip(&band) {
+            *p += b;
         }
     }
 }
 
 /// Path-traced image of `scene` with `spp` stratified paths per pixel.
 pub fn render_pt(
-    scene: &LightScene,
+    scene: &QuadScene,
     lighting: Lighting,
     spp: usize,
     filter: Filter,
@@ -122,7 +120,7 @@ pub struct PtRun<R> {
 /// (each pass is stratified on its own, so the mean is unbiased).
 /// [`render_pt`] is the one-checkpoint case.
 pub fn pt_curve<R, E: FnMut(&Film) -> R>(
-    scene: &LightScene,
+    scene: &QuadScene,
     lighting: Lighting,
     spps: &[usize],
     filter: Filter,
@@ -146,7 +144,7 @@ pub fn pt_curve<R, E: FnMut(&Film) -> R>(
 /// over all samples so far (each pass stratified on its own, so the mean is
 /// unbiased and a path's weight does not depend on its pass).
 pub fn progressive<R>(
-    scene: &LightScene,
+    scene: &QuadScene,
     spps: &[usize],
     filter: Filter,
     seed: u64,

@@ -23,12 +23,14 @@ use crate::engine::{Acceptance, Mutation, Proposal};
 use crate::error::{Error, Result};
 use crate::mutations::circle_displacements;
 use crate::render::geometry::Vec3;
+use crate::render::luminance;
 use crate::rng::Generator;
 
 use super::batches::{PointBatches, PointEss};
 use super::grid::MeasurementGrid;
-use super::scene::PhotonScene;
-use super::tracer::{Fresh, Lazy, MAX_DIM, PathInfo, trace};
+use super::tracer::{MAX_DIM, PathInfo, trace};
+use crate::render::QuadScene;
+use crate::render::sampling::{Fresh, Lazy};
 
 /// The target acceptance of Hachisuka & Jensen (from Roberts et al.'s 0.234).
 pub const TARGET_ACCEPTANCE: f64 = 0.234;
@@ -195,7 +197,7 @@ impl Path {
     }
     /// Trace the stored u (creating coordinates it lacks) and keep only the
     /// coordinates the path used.
-    fn trace(&mut self, scene: &PhotonScene, grid: &MeasurementGrid, rng: &mut Generator) {
+    fn trace(&mut self, scene: &QuadScene, grid: &MeasurementGrid, rng: &mut Generator) {
         self.contribs.clear();
         let contribs = &mut self.contribs;
         let mut c = Lazy {
@@ -229,9 +231,9 @@ impl Aggregator {
             let s = &mut self.slot[j as usize];
             if *s == u32::MAX {
                 *s = self.out.len() as u32;
-                self.out.push((j, super::lum(v)));
+                self.out.push((j, luminance(v)));
             } else {
-                self.out[*s as usize].1 += super::lum(v);
+                self.out[*s as usize].1 += luminance(v);
             }
         }
         for &(j, _) in &self.out {
@@ -284,7 +286,7 @@ pub fn error_curve<E: Estimator, T>(
 
 /// Uniform photon tracing: L_j ≈ (1/N) Σ_paths Σ_photons near j.
 pub struct Uniform<'s> {
-    scene: &'s PhotonScene,
+    scene: &'s QuadScene,
     grid: &'s MeasurementGrid,
     rng: Generator,
     pub sum: Vec<Vec3>,
@@ -299,7 +301,7 @@ pub struct Uniform<'s> {
 }
 
 impl<'s> Uniform<'s> {
-    pub fn new(scene: &'s PhotonScene, grid: &'s MeasurementGrid, rng: Generator) -> Uniform<'s> {
+    pub fn new(scene: &'s QuadScene, grid: &'s MeasurementGrid, rng: Generator) -> Uniform<'s> {
         Uniform {
             scene,
             grid,
@@ -415,7 +417,7 @@ pub const KIND_SWAP: usize = 1;
 /// The adaptive Markov chain photon tracer of Hachisuka & Jensen 2011, with
 /// the paper's mutation or another [`PathMutation`].
 pub struct VisibilityChain<'s, M = PrimaryMutation> {
-    scene: &'s PhotonScene,
+    scene: &'s QuadScene,
     grid: &'s MeasurementGrid,
     config: ChainConfig,
     /// The mutations' stream (and the start search's).
@@ -464,7 +466,7 @@ impl<'s> VisibilityChain<'s> {
     /// paper's, with `config.theta`. `rng` drives the start search and the
     /// mutations, `uniform_rng` the uniform replica.
     pub fn new(
-        scene: &'s PhotonScene,
+        scene: &'s QuadScene,
         grid: &'s MeasurementGrid,
         config: ChainConfig,
         rng: Generator,
@@ -484,7 +486,7 @@ impl<'s> VisibilityChain<'s> {
 impl<'s, M: PathMutation> VisibilityChain<'s, M> {
     /// [`VisibilityChain::new`] with another mutation (`config.theta` unused).
     pub fn with_mutation(
-        scene: &'s PhotonScene,
+        scene: &'s QuadScene,
         grid: &'s MeasurementGrid,
         config: ChainConfig,
         mutation: M,

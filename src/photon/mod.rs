@@ -1,8 +1,10 @@
 //! Photon tracing in primary sample space, and the adaptive Markov chain
 //! photon tracer of Hachisuka & Jensen 2011 (slides 66–71).
 //!
-//! - [`scene`]: the photon scenes (`open`, `slit`, `two-slits`, `closed`),
-//!   built from [`crate::render::geometry`] quads and [`crate::render::Camera`].
+//! The scenes are [`crate::render::QuadScene`]'s photon scenes
+//! ([`crate::render::quad_scene::chambers`]: `open`, `slit`, `spot`,
+//! `two-slits`, `closed`).
+//!
 //! - [`grid`]: measurement points (first camera hit per pixel) in a spatial
 //!   hash grid; a photon within radius R contributes flux · ρ/π / (πR²).
 //! - [`tracer`]: a photon path as a deterministic function of u ∈ [0,1)^D,
@@ -22,7 +24,6 @@ pub mod grid;
 pub mod mcmc;
 pub mod metric;
 pub mod portal;
-pub mod scene;
 pub mod study;
 pub mod tracer;
 
@@ -34,25 +35,19 @@ pub use mcmc::{
 };
 pub use metric::PointMetrics;
 pub use portal::Aimed;
-pub use scene::{Emission, Opening, PhotonScene};
 pub use study::{ChainPoint, Method, RunCounts, RunOutcome, Study};
-pub use tracer::{Coords, Fresh, Lazy, MAX_BOUNCES, MAX_DIM, PathInfo, propagate, trace};
+pub use tracer::{MAX_BOUNCES, MAX_DIM, PathInfo, propagate, trace};
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::render::geometry::Vec3;
-use crate::render::{Film, Filter, luminance};
+use crate::render::{Film, Filter, QuadScene, luminance};
 use crate::stats::interval::{self, Estimate};
-
-#[inline(always)]
-pub fn lum(v: Vec3) -> f64 {
-    luminance(v.to_array())
-}
 
 /// Mean luminance of the radiance at the measurement points.
 pub fn mean_luminance(values: &[Vec3]) -> f64 {
-    values.iter().map(|&v| lum(v)).sum::<f64>() / values.len().max(1) as f64
+    values.iter().map(|&v| luminance(v)).sum::<f64>() / values.len().max(1) as f64
 }
 
 /// Mean luminance of each region's points.
@@ -62,7 +57,7 @@ pub fn region_means(values: &[Vec3], regions: &[Region]) -> Vec<f64> {
         .map(|r| {
             r.points
                 .iter()
-                .map(|&j| lum(values[j as usize]))
+                .map(|&j| luminance(values[j as usize]))
                 .sum::<f64>()
                 / r.points.len().max(1) as f64
         })
@@ -86,7 +81,7 @@ pub struct Reference {
     pub key: String,
     pub sampler: Sampler,
     /// Radiance per measurement point (RGB).
-    pub radiance: Vec<[f64; 3]>,
+    pub radiance: Vec<Vec3>,
     /// Variance of the luminance estimate per point (from the batches).
     pub variance: Vec<f64>,
     pub batches: usize,
@@ -103,7 +98,7 @@ pub struct Reference {
 
 impl Reference {
     pub fn values(&self) -> Vec<Vec3> {
-        self.radiance.iter().map(|&a| Vec3::from_array(a)).collect()
+        self.radiance.clone()
     }
     /// V_c from the reference's own paths.
     pub fn vc(&self) -> f64 {
@@ -140,7 +135,7 @@ pub fn batch_noise_interval(r: f64, batches: usize) -> Estimate {
 /// (seeded from `seed`, so thread-count independent); with `cached`, the
 /// result of the very same computation from [`crate::cache`] when there is one.
 pub fn reference(
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     paths: u64,
     batches: usize,
@@ -154,7 +149,7 @@ pub fn reference(
 /// openings.
 pub fn reference_by(
     sampler: Sampler,
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     paths: u64,
     batches: usize,
@@ -207,7 +202,7 @@ struct Batch {
 /// Photon tracing in `batches` parallel batches.
 fn compute_reference(
     sampler: Sampler,
-    scene: &PhotonScene,
+    scene: &QuadScene,
     grid: &MeasurementGrid,
     paths: u64,
     batches: usize,
@@ -257,9 +252,9 @@ fn compute_reference(
     }
     let variance = (0..m)
         .map(|j| {
-            let mean = lum(radiance[j]);
+            let mean = luminance(radiance[j]);
             runs.iter()
-                .map(|r| (lum(r.estimate[j]) - mean).powi(2))
+                .map(|r| (luminance(r.estimate[j]) - mean).powi(2))
                 .sum::<f64>()
                 / (b - 1.0)
                 / b
@@ -270,7 +265,7 @@ fn compute_reference(
     Reference {
         key,
         sampler,
-        radiance: radiance.iter().map(|v| v.to_array()).collect(),
+        radiance,
         variance,
         batches,
         paths: n as u64,
@@ -292,7 +287,7 @@ pub fn to_film(grid: &MeasurementGrid, values: &[Vec3]) -> Film {
             PixelHit::Emitter(le) => le,
             PixelHit::Void => Vec3::ZERO,
         };
-        film.set(px % grid.width, px / grid.width, v.to_array());
+        film.set(px % grid.width, px / grid.width, v);
     }
     film
 }
@@ -302,7 +297,7 @@ pub fn point_map(grid: &MeasurementGrid, values: &[f64]) -> Film {
     let mut film = Film::new(grid.width, grid.height, Filter::Box);
     for (px, hit) in grid.pixels.iter().enumerate() {
         if let PixelHit::Point(j) = *hit {
-            film.set(px % grid.width, px / grid.width, [values[j]; 3]);
+            film.set(px % grid.width, px / grid.width, Vec3::splat(values[j]));
         }
     }
     film

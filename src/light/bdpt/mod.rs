@@ -36,12 +36,12 @@ pub mod primary;
 pub mod render;
 pub mod subpath;
 
-use crate::photon::tracer::{Coords, Fresh};
 use crate::render::geometry::Vec3;
 use crate::render::luminance;
+use crate::render::sampling::{Coords, Fresh};
 
 use super::path::MAX_VERTICES;
-use super::scene::LightScene;
+use crate::render::QuadScene;
 use connect::{Landing, contribution, densities, power_weight};
 use subpath::{camera_subpath, light_subpath};
 
@@ -127,7 +127,7 @@ impl<S: Streams> Coords for Stream<'_, S> {
 /// `t = 1` contributions go to `splat(u, v, rgb)`.
 #[inline]
 pub fn sample<S: Streams>(
-    scene: &LightScene,
+    scene: &QuadScene,
     bdpt: Bdpt,
     coords: &mut S,
     mut splat: impl FnMut(f64, f64, Vec3),
@@ -161,7 +161,7 @@ pub fn sample<S: Streams>(
                 continue;
             }
             let c = k.c * w;
-            y += luminance(c.to_array());
+            y += luminance(c);
             match k.landing {
                 Landing::Camera => sum += c,
                 Landing::Film(u, v) => splat(u, v, c),
