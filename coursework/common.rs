@@ -136,8 +136,6 @@ pub fn histogram_figure(
 /// of again for each solution's type in the crate that names it (which an
 /// edit of a `solution.rs` recompiles).
 pub trait ObjectMutation: Send + Sync {
-    /// `M::SYMMETRIC`.
-    fn declared_symmetric(&self) -> bool;
     fn is_symmetric(&self) -> bool;
     fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64>;
     fn ln_density(&self, x: &f64, y: &f64) -> f64;
@@ -145,9 +143,6 @@ pub trait ObjectMutation: Send + Sync {
 }
 
 impl<M: Mutation<f64> + Send + Sync> ObjectMutation for M {
-    fn declared_symmetric(&self) -> bool {
-        M::SYMMETRIC
-    }
     fn is_symmetric(&self) -> bool {
         Mutation::is_symmetric(self)
     }
@@ -162,8 +157,7 @@ impl<M: Mutation<f64> + Send + Sync> ObjectMutation for M {
     }
 }
 
-/// A student's mutation behind one type. `SYMMETRIC` is false so that the
-/// engine decides by `is_symmetric`, which is the student's own answer.
+/// A student's mutation behind one type; its `is_symmetric` is the student's own answer.
 #[derive(Clone)]
 pub struct Erased(Arc<dyn ObjectMutation>);
 
@@ -171,14 +165,9 @@ impl Erased {
     pub fn new<M: Mutation<f64> + Send + Sync + 'static>(m: M) -> Erased {
         Erased(Arc::new(m))
     }
-    /// The student's `SYMMETRIC`.
-    pub fn declared_symmetric(&self) -> bool {
-        self.0.declared_symmetric()
-    }
 }
 
 impl Mutation<f64> for Erased {
-    const SYMMETRIC: bool = false;
     fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         self.0.propose(x, rng)
     }

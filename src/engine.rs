@@ -58,10 +58,6 @@ pub struct Proposal<S> {
 /// assert!(walk.is_symmetric());
 /// ```
 pub trait Mutation<S> {
-    /// True when T(x -> x') = T(x' -> x) for every pair of every instance: the
-    /// engine then never asks for a density (slides 20, 57).
-    const SYMMETRIC: bool;
-
     /// Draw x' ~ T(x -> .).
     fn propose(&self, x: &S, rng: &mut Generator) -> Proposal<S>;
 
@@ -73,11 +69,13 @@ pub trait Mutation<S> {
     /// otherwise bias the chain silently.
     fn ln_density(&self, x: &S, y: &S) -> f64;
 
-    /// Whether this instance is symmetric: a mixture of symmetric components
-    /// is, even when its type admits asymmetric ones.
-    fn is_symmetric(&self) -> bool {
-        Self::SYMMETRIC
-    }
+    /// True when T(x -> x') = T(x' -> x) for every pair of states: the engine
+    /// then never asks for a density (slides 20, 57). The one place a
+    /// mutation says so, for this instance: a mixture of symmetric components
+    /// is symmetric even when its type admits asymmetric ones. Saying true of
+    /// an asymmetric mutation biases the chain; saying false of a symmetric
+    /// one only costs two densities a step.
+    fn is_symmetric(&self) -> bool;
 
     /// Told after every step whether the proposal was accepted (slide 69's
     /// adaptive mutations tune themselves here).
@@ -381,7 +379,7 @@ where
                 break;
             }
             // a = accept(x, x')
-            let a = if SYM || M::SYMMETRIC {
+            let a = if SYM {
                 acceptance_symmetric(fx, fy)
             } else {
                 let forward = self.mutation.ln_density(&x, &y);

@@ -104,7 +104,9 @@ impl ExpStep {
 }
 
 impl Mutation<f64> for Uniform {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
     #[inline(always)]
     fn propose(&self, _x: &f64, rng: &mut Generator) -> Proposal<f64> {
         Proposal {
@@ -125,7 +127,9 @@ impl Mutation<f64> for Uniform {
 }
 
 impl Mutation<f64> for Walk {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
     #[inline(always)]
     fn propose(&self, &x: &f64, rng: &mut Generator) -> Proposal<f64> {
         Proposal {
@@ -146,7 +150,9 @@ impl Mutation<f64> for Walk {
 }
 
 impl Mutation<f64> for ExpStep {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
     #[inline(always)]
     fn propose(&self, &x: &f64, rng: &mut Generator) -> Proposal<f64> {
         let (xi, minus) = crate::rng::uniform_and_sign(rng);
@@ -178,7 +184,9 @@ impl Mutation<f64> for ExpStep {
 }
 
 impl Mutation<f64> for Gauss {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
     #[inline(always)]
     fn propose(&self, &x: &f64, rng: &mut Generator) -> Proposal<f64> {
         use rand_distr::Distribution;
@@ -197,7 +205,9 @@ impl Mutation<f64> for Gauss {
 }
 
 impl Mutation<f64> for Ramp {
-    const SYMMETRIC: bool = false;
+    fn is_symmetric(&self) -> bool {
+        false
+    }
     #[inline(always)]
     fn propose(&self, _x: &f64, rng: &mut Generator) -> Proposal<f64> {
         Proposal {
@@ -255,8 +265,6 @@ impl<A: Mutation<f64>, B: Mutation<f64>> Mix2<A, B> {
 }
 
 impl<A: Mutation<f64>, B: Mutation<f64>> Mutation<f64> for Mix2<A, B> {
-    const SYMMETRIC: bool = A::SYMMETRIC && B::SYMMETRIC;
-
     #[inline(always)]
     fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         if (rng.next_u64() >> 11) < self.threshold {
@@ -333,8 +341,6 @@ impl Step1D {
 }
 
 impl Mutation<f64> for Step1D {
-    const SYMMETRIC: bool = false;
-
     #[inline(always)]
     fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         match self {
@@ -387,7 +393,9 @@ pub struct WrapWalk {
 }
 
 impl Mutation<f64> for WrapWalk {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
 
     #[inline(always)]
     fn propose(&self, &x: &f64, rng: &mut Generator) -> Proposal<f64> {
@@ -533,8 +541,6 @@ impl<M> Mixture<M> {
 }
 
 impl<S, M: Mutation<S>> Mutation<S> for Mixture<M> {
-    const SYMMETRIC: bool = M::SYMMETRIC;
-
     #[inline(always)]
     fn propose(&self, x: &S, rng: &mut Generator) -> Proposal<S> {
         let kind = match self.cumulative.len() {
@@ -634,7 +640,6 @@ impl<S: 'static> std::fmt::Debug for Box<dyn AnyMutation<S>> {
 /// Whether the boxed mutation is symmetric is known only at run time, so
 /// the type says "maybe not" and `is_symmetric` answers for the instance.
 impl<S: 'static> Mutation<S> for Box<dyn AnyMutation<S>> {
-    const SYMMETRIC: bool = false;
     fn propose(&self, x: &S, rng: &mut Generator) -> Proposal<S> {
         (**self).propose_any(x, rng)
     }

@@ -143,11 +143,13 @@ fn mixture_with_an_asymmetric_component_uses_the_mixture_density() {
 struct RampWithoutT(Step1D);
 
 impl Mutation<f64> for RampWithoutT {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
     fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         self.0.propose(x, rng)
     }
-    /// Never asked (the false `SYMMETRIC` is the defect).
+    /// Never asked (the false `is_symmetric` is the defect).
     fn ln_density(&self, x: &f64, y: &f64) -> f64 {
         self.0.ln_density(x, y)
     }
@@ -175,11 +177,13 @@ fn the_same_test_rejects_an_asymmetric_mutation_without_its_density() {
 struct MixtureWithoutT(Mixture<Step1D>);
 
 impl Mutation<f64> for MixtureWithoutT {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
     fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         self.0.propose(x, rng)
     }
-    /// Never asked (the false `SYMMETRIC` is the defect).
+    /// Never asked (the false `is_symmetric` is the defect).
     fn ln_density(&self, x: &f64, y: &f64) -> f64 {
         self.0.ln_density(x, y)
     }
@@ -218,7 +222,9 @@ struct MyGauss {
 }
 
 impl Mutation<f64> for MyGauss {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
     fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         metro::mutations::Gauss { sigma: self.sigma }.propose(x, rng)
     }

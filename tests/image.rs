@@ -362,11 +362,13 @@ fn flat(scene: &Scene) -> impl Fn(&Uvt) -> f64 + Copy {
 struct AssumedSymmetric(Follow);
 
 impl Mutation<Uvt> for AssumedSymmetric {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
     fn propose(&self, x: &Uvt, rng: &mut Generator) -> Proposal<Uvt> {
         self.0.propose(x, rng)
     }
-    /// Right, but never asked: the false `SYMMETRIC` is the defect.
+    /// Right, but never asked: the false `is_symmetric` is the defect.
     fn ln_density(&self, x: &Uvt, y: &Uvt) -> f64 {
         self.0.ln_density(x, y)
     }

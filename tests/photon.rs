@@ -101,7 +101,9 @@ fn adaptation_converges_near_target_acceptance() {
     // Without adaptation (θ stuck at its start 1) the same test fails.
     let (a1, _, _) = acceptance_after(PrimaryMutation::new(Theta::Fixed(1.0)), steps);
     assert!((a1 - 0.234).abs() > 0.1, "fixed θ = 1: acceptance {a1}");
-    const { assert!(<PrimaryMutation as Mutation<Vec<f64>>>::SYMMETRIC) };
+    assert!(Mutation::<Vec<f64>>::is_symmetric(&PrimaryMutation::new(
+        Theta::Fixed(1.0)
+    )));
 }
 
 fn open_scene() -> (QuadScene, MeasurementGrid) {

@@ -18,7 +18,9 @@ pub struct Ramp;
 
 impl Mutation<f64> for Ramp {
     /// A ramp is not symmetric: the engine must use `ln_density`.
-    const SYMMETRIC: bool = false;
+    fn is_symmetric(&self) -> bool {
+        false
+    }
 
     /// Draw x′ with density 2x′ on [0, 1] from one uniform number. `kind`
     /// is the index in `kind_names()` of the kind that proposed: 0 here.

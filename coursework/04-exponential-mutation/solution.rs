@@ -29,7 +29,9 @@ impl ExpMutation {
 
 impl Mutation<f64> for ExpMutation {
     /// T(x → x′) depends only on |x′ − x|: symmetric.
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
 
     /// x ± r: one uniform number for r, another for the sign. Near the edge
     /// of [0, 1] leave x′ outside (the engine rejects it) or wrap it around

@@ -17,7 +17,9 @@ impl ExpMutation {
 }
 
 impl Mutation<f64> for ExpMutation {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
 
     fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         let r = self.rmax * (-(self.rmax / self.rmin).ln() * uniform(rng)).exp();

@@ -8,7 +8,9 @@ use metro::rng::{Generator, uniform};
 pub struct Ramp;
 
 impl Mutation<f64> for Ramp {
-    const SYMMETRIC: bool = false;
+    fn is_symmetric(&self) -> bool {
+        false
+    }
 
     /// The inverse of the CDF x′²: x′ = √ξ.
     fn propose(&self, _x: &f64, rng: &mut Generator) -> Proposal<f64> {

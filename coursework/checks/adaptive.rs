@@ -51,7 +51,9 @@ struct Adapted {
 }
 
 impl Mutation<f64> for Adapted {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
     fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         Proposal {
             state: x + self.theta * (uniform(rng) - 0.5),

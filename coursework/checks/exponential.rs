@@ -311,7 +311,9 @@ pub mod wrong {
                 }
             }
             impl Mutation<f64> for $name {
-                const SYMMETRIC: bool = true;
+                fn is_symmetric(&self) -> bool {
+                    true
+                }
                 fn propose(&self, $x: &f64, $rng: &mut Generator) -> Proposal<f64> {
                     let $m = self;
                     Proposal { state: $propose, kind: 0 }

@@ -168,11 +168,11 @@ pub fn grade<M: Mutation<f64> + Send + Sync + 'static>(m: M, g: &Grading) -> Gra
 pub fn grade_erased(m: Erased, g: &Grading) -> Graded {
     let mut checks = vec![
         Check::new(
-            "declared asymmetric (SYMMETRIC = false)",
-            !m.declared_symmetric() && !m.is_symmetric(),
-            format!("SYMMETRIC = {}", m.declared_symmetric()),
+            "declared asymmetric (is_symmetric() is false)",
+            !m.is_symmetric(),
+            format!("is_symmetric() = {}", m.is_symmetric()),
         )
-        .diagnose("a ramp is not symmetric — T(x → x′) = 2x′ but T(x′ → x) = 2x — so the engine must use ln_density: set SYMMETRIC = false"),
+        .diagnose("a ramp is not symmetric — T(x → x′) = 2x′ but T(x′ → x) = 2x — so the engine must use ln_density: return false from is_symmetric"),
         proposals(&m, g),
         density(&m),
     ];
@@ -250,7 +250,9 @@ pub mod wrong {
             #[derive(Debug, Clone, Copy)]
             pub struct $name;
             impl Mutation<f64> for $name {
-                const SYMMETRIC: bool = $sym;
+                fn is_symmetric(&self) -> bool {
+                    $sym
+                }
                 #[allow(unused_variables)]
                 fn propose(&self, $x: &f64, $rng: &mut Generator) -> Proposal<f64> {
                     Proposal { state: $propose, kind: 0 }
@@ -304,7 +306,9 @@ pub mod wrong {
     pub struct KindOutOfRange;
 
     impl Mutation<f64> for KindOutOfRange {
-        const SYMMETRIC: bool = false;
+        fn is_symmetric(&self) -> bool {
+            false
+        }
         fn propose(&self, _x: &f64, rng: &mut Generator) -> Proposal<f64> {
             Proposal {
                 state: uniform(rng).sqrt(),

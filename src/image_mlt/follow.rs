@@ -246,8 +246,6 @@ impl Follow {
 }
 
 impl Mutation<Uvt> for Follow {
-    const SYMMETRIC: bool = false;
-
     #[inline(always)]
     fn propose(&self, x: &Uvt, rng: &mut Generator) -> Proposal<Uvt> {
         if uniform(rng) < self.p_new {

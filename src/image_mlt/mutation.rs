@@ -172,7 +172,9 @@ impl Strategy {
 }
 
 impl Mutation<Uvt> for Strategy {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
 
     #[inline(always)]
     fn propose(&self, x: &Uvt, rng: &mut Generator) -> Proposal<Uvt> {
@@ -218,8 +220,6 @@ pub struct Traced<'s, M> {
 }
 
 impl<M: Mutation<Uvt>> Mutation<Shaded> for Traced<'_, M> {
-    const SYMMETRIC: bool = M::SYMMETRIC;
-
     #[inline(always)]
     fn propose(&self, s: &Shaded, rng: &mut Generator) -> Proposal<Shaded> {
         let p = self.m.propose(&s.x, rng);

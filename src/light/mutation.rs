@@ -117,7 +117,9 @@ impl Default for Kelemen {
 }
 
 impl Mutation<Vec<f64>> for Kelemen {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
 
     #[inline]
     fn propose(&self, u: &Vec<f64>, rng: &mut Generator) -> Proposal<Vec<f64>> {

@@ -183,8 +183,6 @@ pub struct Traced<'s, P, M> {
 }
 
 impl<P: PathSpace, M: Mutation<Vec<f64>>> Mutation<P::State> for Traced<'_, P, M> {
-    const SYMMETRIC: bool = M::SYMMETRIC;
-
     #[inline]
     fn propose(&self, s: &P::State, rng: &mut Generator) -> Proposal<P::State> {
         let p = self.m.propose(P::prefix(s), rng);

@@ -123,7 +123,9 @@ impl PrimaryMutation {
 }
 
 impl Mutation<Vec<f64>> for PrimaryMutation {
-    const SYMMETRIC: bool = true;
+    fn is_symmetric(&self) -> bool {
+        true
+    }
     fn propose(&self, x: &Vec<f64>, rng: &mut Generator) -> Proposal<Vec<f64>> {
         let mut y = Vec::with_capacity(x.len());
         self.mutate_into(x, &mut y, rng);
