@@ -160,8 +160,8 @@ where
         f,
     };
     let mutation = Mixture::new(vec![
-        (p.p_uniform, Step1D::uniform(0.0, 1.0)),
-        (1.0 - p.p_uniform, Step1D::exp(p.exp_rmin, p.exp_rmax)),
+        (p.p_uniform, Step1D::uniform(0.0, 1.0)?),
+        (1.0 - p.p_uniform, Step1D::exp(p.exp_rmin, p.exp_rmax)?),
     ])
     .map_err(Error::failed)?;
     let draw = uniform_draw(0.0, 1.0);

@@ -45,7 +45,8 @@ pub fn process_cpu_seconds() -> Option<f64> {
 
 /// The slide's 10%/90% mix of mutate1 and mutate2 on f1.
 pub fn slide_mix() -> Mix2<Uniform, Walk> {
-    Mix2::new(0.1, Uniform::new(0.0, 1.0), Walk { width: 0.1 })
+    crate::mutations::uniform_or_walk(0.1, 0.0, 1.0, 0.1)
+        .expect("slide 27's mix: p, [0, 1] and width are valid")
 }
 
 /// One f1 chain of `steps` mutations recording expected values into 100 bins;

@@ -14,6 +14,10 @@ use crate::rng::{Generator, uniform};
 
 /// Largest number of mutation kinds whose acceptance is counted separately.
 pub const MAX_KINDS: usize = 8;
+const _: () = assert!(
+    MAX_KINDS.is_power_of_two(),
+    "run_loop masks kinds with MAX_KINDS - 1"
+);
 
 /// The function whose normalised form f/I(f) the chain samples.
 ///
@@ -51,7 +55,7 @@ pub struct Proposal<S> {
 /// use metro::engine::Mutation;
 /// use metro::mutations::Walk;
 /// use metro::rng::stream;
-/// let walk = Walk { width: 0.1 };
+/// let walk = Walk::new(0.1).unwrap();
 /// let mut rng = stream(2003, 0);
 /// let p = walk.propose(&0.5, &mut rng);
 /// assert!((p.state - 0.5).abs() <= 0.05);
@@ -307,7 +311,7 @@ fn ratio(a: u64, b: u64) -> f64 {
 /// use metro::rng::stream;
 /// use metro::stats::Histogram;
 /// let f1 = |x: &f64| if (0.0..=1.0).contains(x) { (x - 0.5).powi(2) } else { 0.0 };
-/// let mix = uniform_or_walk(0.1, 0.0, 1.0, 0.1);
+/// let mix = uniform_or_walk(0.1, 0.0, 1.0, 0.1).unwrap();
 /// let mut chain = Chain::new(&f1, mix, 0.5, stream(2003, 0)).unwrap();
 /// let mut h = Histogram::new(0.0, 1.0, 10);
 /// chain.run(200_000, &mut h).unwrap();
@@ -333,7 +337,15 @@ where
 {
     /// A chain at x0. f(x0) may be 0 (the chain then accepts its first move);
     /// it may not be NaN, negative or infinite.
+    ///
+    /// Panics if `mutation` declares more than [`MAX_KINDS`] kinds: the
+    /// counters have no room for them, a defect of the mutation's type.
     pub fn new(target: &'t T, mutation: M, x0: S, rng: Generator) -> Result<Self, InvalidTarget> {
+        let kinds = mutation.kind_names().len();
+        assert!(
+            kinds <= MAX_KINDS,
+            "the mutation declares {kinds} kinds, more than the engine's {MAX_KINDS} counters"
+        );
         let fx = check(&x0, target.f(&x0))?;
         Ok(Chain {
             target,
@@ -399,7 +411,11 @@ where
             // instruction throughput.)
             let xi = uniform(&mut rng);
             let accepted = xi < a;
-            let k = kind % MAX_KINDS;
+            // Chain::new checked the declared kinds; the mask (the same
+            // instruction the old `%` compiled to) keeps the index in bounds
+            // without a bounds check.
+            debug_assert!(kind < MAX_KINDS, "kind {kind} >= {MAX_KINDS}");
+            let k = kind & (MAX_KINDS - 1);
             stats.proposed[k] += 1;
             stats.accepted[k] += accepted as u64;
             self.mutation.observe(kind, accepted);

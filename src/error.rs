@@ -49,6 +49,14 @@ impl From<crate::engine::InvalidTarget> for Error {
     }
 }
 
+/// A mutation's parameters come from the user (params.toml, the command
+/// line): one outside its domain is bad input.
+impl From<crate::mutations::InvalidMutation> for Error {
+    fn from(e: crate::mutations::InvalidMutation) -> Error {
+        Error::BadInput(e.to_string())
+    }
+}
+
 pub type Result<T> = std::result::Result<T, Error>;
 
 /// `Err(BadInput)` unless `ok`; for parameter checks that name the parameter.

@@ -562,7 +562,7 @@ mod tests {
             .enumerate()
             .map(|(i, &p)| {
                 (
-                    crate::mutations::uniform_or_walk(p, 0.0, 1.0, 0.1),
+                    crate::mutations::uniform_or_walk(p, 0.0, 1.0, 0.1).unwrap(),
                     40 + i as u64,
                 )
             })
@@ -585,8 +585,18 @@ mod tests {
             hi: 1.0,
             f: |x: f64| if (x - 0.5).abs() < 0.1 { 0.0 } else { f1(x) },
         };
-        let stuck = mixing_of(&gap, &Walk { width: 0.1 }, (0.0, 1.0), 20, 40_000, 4, 3).unwrap();
-        let free = mixing_of(&gap, &Uniform::new(0.0, 1.0), (0.0, 1.0), 20, 40_000, 4, 3).unwrap();
+        let stuck =
+            mixing_of(&gap, &Walk::new(0.1).unwrap(), (0.0, 1.0), 20, 40_000, 4, 3).unwrap();
+        let free = mixing_of(
+            &gap,
+            &Uniform::new(0.0, 1.0).unwrap(),
+            (0.0, 1.0),
+            20,
+            40_000,
+            4,
+            3,
+        )
+        .unwrap();
         assert_eq!((stuck.batches, stuck.steps), (200, 40_000));
         assert!(
             stuck.rank_rhat > 1.2 && stuck.histogram_rhat > 1.2,

@@ -58,9 +58,9 @@ impl Gof {
 /// use metro::mutations::{Ramp, Walk};
 /// use metro::testing::gof_1d;
 /// let f1 = |x: f64| (x - 0.5).powi(2);
-/// let good = gof_1d(f1, (0.0, 1.0), &Walk { width: 0.3 }, 200, 4000, 10, 7).unwrap();
+/// let good = gof_1d(f1, (0.0, 1.0), &Walk::new(0.3).unwrap(), 200, 4000, 10, 7).unwrap();
 /// assert!(good.passes());
-/// let ramp = Ramp { lo: 0.0, width: 1.0 };
+/// let ramp = Ramp::new(0.0, 1.0).unwrap();
 /// let biased = gof_1d(f1, (0.0, 1.0), &ramp, 200, 4000, 10, 7).unwrap();
 /// assert!(biased.passes());
 /// assert!(biased.l1_to(|x| 2.0 * x * (x - 0.5).powi(2)) > 0.2);
@@ -236,7 +236,7 @@ mod tests {
 
     #[test]
     fn a_walk_integrates_to_one_and_is_symmetric_away_from_the_ends() {
-        let d = density_1d(&Walk { width: 0.1 }, &[0.3, 0.5], (0.0, 1.0), &[0.05]);
+        let d = density_1d(&Walk::new(0.1).unwrap(), &[0.3, 0.5], (0.0, 1.0), &[0.05]);
         for at in d {
             assert!((at.integral - 1.0).abs() < 1e-9, "{at:?}");
             assert_eq!(at.asymmetry, 0.0);
@@ -245,10 +245,7 @@ mod tests {
 
     #[test]
     fn a_ramp_is_normalised_but_not_symmetric() {
-        let r = Ramp {
-            lo: 0.0,
-            width: 1.0,
-        };
+        let r = Ramp::new(0.0, 1.0).unwrap();
         let d = density_1d(&r, &[0.3], (0.0, 1.0), &[]);
         assert!((d[0].integral - 1.0).abs() < 1e-9, "{:?}", d[0]);
         assert!(d[0].asymmetry > 0.1);

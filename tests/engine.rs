@@ -31,7 +31,8 @@ fn acceptance_survives_zeros_and_extreme_ranges() {
 fn a_nan_negative_or_infinite_target_is_an_error_naming_the_state() {
     for bad in [f64::NAN, -1.0, f64::INFINITY] {
         let f = move |x: &f64| if *x > 0.5 { bad } else { 1.0 };
-        let mut chain = Chain::new(&f, Step1D::uniform(0.0, 1.0), 0.25, stream(1, 0)).unwrap();
+        let mut chain =
+            Chain::new(&f, Step1D::uniform(0.0, 1.0).unwrap(), 0.25, stream(1, 0)).unwrap();
         let err = chain.run(1000, &mut ()).unwrap_err();
         assert_eq!(err.value.to_bits(), bad.to_bits());
         let x: f64 = err.state.parse().unwrap();
@@ -39,7 +40,7 @@ fn a_nan_negative_or_infinite_target_is_an_error_naming_the_state() {
         assert!(err.to_string().contains("f must be finite and >= 0"));
     }
     let f = |_: &f64| f64::NAN;
-    assert!(Chain::new(&f, Step1D::uniform(0.0, 1.0), 0.25, stream(1, 0)).is_err());
+    assert!(Chain::new(&f, Step1D::uniform(0.0, 1.0).unwrap(), 0.25, stream(1, 0)).is_err());
 }
 
 #[test]
@@ -49,7 +50,13 @@ fn a_zero_start_moves_on_and_scaled_targets_give_the_same_chain() {
         hi: 1.0,
         f: |x: f64| if x > 0.5 { 1.0 } else { 0.0 },
     };
-    let mut chain = Chain::new(&zero_start, Step1D::uniform(0.0, 1.0), 0.1, stream(3, 0)).unwrap();
+    let mut chain = Chain::new(
+        &zero_start,
+        Step1D::uniform(0.0, 1.0).unwrap(),
+        0.1,
+        stream(3, 0),
+    )
+    .unwrap();
     chain.run(1, &mut ()).unwrap();
     assert_ne!(chain.x, 0.1, "a zero-valued start accepts its first move");
 
@@ -62,8 +69,8 @@ fn a_zero_start_moves_on_and_scaled_targets_give_the_same_chain() {
         };
         let mut h = Histogram::new(0.0, 1.0, 20);
         let mix = Mixture::new(vec![
-            (0.1, Step1D::uniform(0.0, 1.0)),
-            (0.9, Step1D::walk(0.1)),
+            (0.1, Step1D::uniform(0.0, 1.0).unwrap()),
+            (0.9, Step1D::walk(0.1).unwrap()),
         ])
         .unwrap();
         let mut c = Chain::new(&t, mix, 0.3, stream(9, 0)).unwrap();
@@ -109,13 +116,13 @@ fn expected_values_weights_sum_to_one_per_step_and_visited_records_states() {
         worst: 0.0,
         steps: 0,
     };
-    let mut c = Chain::new(&t, Step1D::walk(0.1), 0.3, stream(2, 0)).unwrap();
+    let mut c = Chain::new(&t, Step1D::walk(0.1).unwrap(), 0.3, stream(2, 0)).unwrap();
     c.run(10_000, &mut rec).unwrap();
     assert_eq!(rec.steps, 10_000);
     assert!(rec.worst < 1e-15);
 
     let mut v = Visited(Histogram::new(0.0, 1.0, 10));
-    let mut c = Chain::new(&t, Step1D::walk(0.1), 0.3, stream(2, 0)).unwrap();
+    let mut c = Chain::new(&t, Step1D::walk(0.1).unwrap(), 0.3, stream(2, 0)).unwrap();
     c.run(1000, &mut v).unwrap();
     assert_eq!(v.0.records(), 1000);
     assert_eq!(v.0.total_weight(), 1000.0);
@@ -129,8 +136,8 @@ fn acceptance_is_counted_per_mutation_kind() {
         f: |x: f64| (x - 0.5) * (x - 0.5),
     };
     let mix = Mixture::new(vec![
-        (0.25, Step1D::uniform(0.0, 1.0)),
-        (0.75, Step1D::walk(0.1)),
+        (0.25, Step1D::uniform(0.0, 1.0).unwrap()),
+        (0.75, Step1D::walk(0.1).unwrap()),
     ])
     .unwrap();
     let mut c = Chain::new(&t, mix, 0.3, stream(4, 0)).unwrap();
@@ -158,8 +165,8 @@ fn results_do_not_depend_on_the_thread_count() {
             };
             let mut h = Histogram::new(0.0, 1.0, 50);
             let mix = Mixture::new(vec![
-                (0.1, Step1D::uniform(0.0, 1.0)),
-                (0.9, Step1D::walk(0.1)),
+                (0.1, Step1D::uniform(0.0, 1.0).unwrap()),
+                (0.9, Step1D::walk(0.1).unwrap()),
             ])
             .unwrap();
             let mut c = Chain::new(&t, mix, 0.3, rng).unwrap();

@@ -92,22 +92,22 @@ fn assert_rejected(c: ChiSquare, what: &str) {
 
 #[test]
 fn mutate1_samples_f1() {
-    let c = gof(f1, Step1D::uniform(0.0, 1.0), 0.3, 200, f1_mass, 1);
+    let c = gof(f1, Step1D::uniform(0.0, 1.0).unwrap(), 0.3, 200, f1_mass, 1);
     assert_passes(c, "mutate1 on f1");
 }
 
 #[test]
 fn mutate2_samples_a_target_where_it_is_ergodic() {
     // Relaxation time of the width-0.1 walk on [0, 1] is ~250 steps.
-    let c = gof(bowl, Step1D::walk(0.1), 0.05, 5_000, bowl_mass, 2);
+    let c = gof(bowl, Step1D::walk(0.1).unwrap(), 0.05, 5_000, bowl_mass, 2);
     assert_passes(c, "mutate2 on 0.5 + (x-0.5)^2");
 }
 
 #[test]
 fn slide_mix_samples_f1() {
     let mix = Mixture::new(vec![
-        (0.1, Step1D::uniform(0.0, 1.0)),
-        (0.9, Step1D::walk(0.1)),
+        (0.1, Step1D::uniform(0.0, 1.0).unwrap()),
+        (0.9, Step1D::walk(0.1).unwrap()),
     ])
     .unwrap();
     let c = gof(f1, mix, 0.3, 2_000, f1_mass, 3);
@@ -116,21 +116,28 @@ fn slide_mix_samples_f1() {
 
 #[test]
 fn exponential_step_samples_f1() {
-    let c = gof(f1, Step1D::exp(1e-4, 0.5), 0.3, 2_000, f1_mass, 4);
+    let c = gof(f1, Step1D::exp(1e-4, 0.5).unwrap(), 0.3, 2_000, f1_mass, 4);
     assert_passes(c, "exp:1e-4:0.5 on f1");
 }
 
 #[test]
 fn asymmetric_mutation_with_its_density_samples_correctly() {
-    let c = gof(square, Step1D::ramp(0.0, 1.0), 0.5, 200, square_mass, 5);
+    let c = gof(
+        square,
+        Step1D::ramp(0.0, 1.0).unwrap(),
+        0.5,
+        200,
+        square_mass,
+        5,
+    );
     assert_passes(c, "ramp independence sampler on x^2");
 }
 
 #[test]
 fn mixture_with_an_asymmetric_component_uses_the_mixture_density() {
     let mix = Mixture::new(vec![
-        (0.5, Step1D::uniform(0.0, 1.0)),
-        (0.5, Step1D::ramp(0.0, 1.0)),
+        (0.5, Step1D::uniform(0.0, 1.0).unwrap()),
+        (0.5, Step1D::ramp(0.0, 1.0).unwrap()),
     ])
     .unwrap();
     let c = gof(square, mix, 0.5, 200, square_mass, 6);
@@ -162,7 +169,7 @@ impl Mutation<f64> for RampWithoutT {
 fn the_same_test_rejects_an_asymmetric_mutation_without_its_density() {
     let c = gof(
         square,
-        RampWithoutT(Step1D::ramp(0.0, 1.0)),
+        RampWithoutT(Step1D::ramp(0.0, 1.0).unwrap()),
         0.5,
         200,
         square_mass,
@@ -195,8 +202,8 @@ impl Mutation<f64> for MixtureWithoutT {
 #[test]
 fn the_same_test_rejects_a_mixture_without_its_density() {
     let mix = Mixture::new(vec![
-        (0.5, Step1D::uniform(0.0, 1.0)),
-        (0.5, Step1D::ramp(0.0, 1.0)),
+        (0.5, Step1D::uniform(0.0, 1.0).unwrap()),
+        (0.5, Step1D::ramp(0.0, 1.0).unwrap()),
     ])
     .unwrap();
     let c = gof(square, MixtureWithoutT(mix), 0.5, 200, square_mass, 6);
@@ -206,7 +213,7 @@ fn the_same_test_rejects_a_mixture_without_its_density() {
 #[test]
 fn the_same_test_rejects_a_chain_that_has_not_mixed() {
     // mutate2 alone from x0 = 0.05 after 100 steps is still near its start.
-    let c = gof(bowl, Step1D::walk(0.1), 0.05, 100, bowl_mass, 2);
+    let c = gof(bowl, Step1D::walk(0.1).unwrap(), 0.05, 100, bowl_mass, 2);
     assert_rejected(c, "unmixed mutate2 chain");
 }
 
@@ -226,11 +233,15 @@ impl Mutation<f64> for MyGauss {
         true
     }
     fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
-        metro::mutations::Gauss { sigma: self.sigma }.propose(x, rng)
+        metro::mutations::Gauss::new(self.sigma)
+            .unwrap()
+            .propose(x, rng)
     }
     fn ln_density(&self, x: &f64, y: &f64) -> f64 {
         if self.honest {
-            metro::mutations::Gauss { sigma: self.sigma }.ln_density(x, y)
+            metro::mutations::Gauss::new(self.sigma)
+                .unwrap()
+                .ln_density(x, y)
         } else {
             0.0
         }
@@ -244,7 +255,7 @@ fn boxed_mix(honest: bool) -> Mixture<Box<dyn metro::mutations::AnyMutation<f64>
     use metro::mutations::boxed;
     Mixture::new(vec![
         (0.5, boxed(MyGauss { sigma: 0.1, honest })),
-        (0.5, boxed(Step1D::ramp(0.0, 1.0))),
+        (0.5, boxed(Step1D::ramp(0.0, 1.0).unwrap())),
     ])
     .unwrap()
 }

@@ -41,13 +41,21 @@ fn the_generator_is_pinned() {
 
 #[test]
 fn every_mutations_first_proposals_are_pinned() {
-    pinned("mutate1", &first(&Uniform::new(0.0, 1.0), 4), MUTATE1);
-    pinned("mutate2", &first(&Walk { width: 0.1 }, 4), MUTATE2);
-    pinned("gauss:0.05", &first(&Gauss { sigma: 0.05 }, 4), GAUSS);
-    pinned("exp:0.001:0.1", &first(&ExpStep::new(0.001, 0.1), 4), EXP);
+    pinned(
+        "mutate1",
+        &first(&Uniform::new(0.0, 1.0).unwrap(), 4),
+        MUTATE1,
+    );
+    pinned("mutate2", &first(&Walk::new(0.1).unwrap(), 4), MUTATE2);
+    pinned("gauss:0.05", &first(&Gauss::new(0.05).unwrap(), 4), GAUSS);
+    pinned(
+        "exp:0.001:0.1",
+        &first(&ExpStep::new(0.001, 0.1).unwrap(), 4),
+        EXP,
+    );
     pinned(
         "slide 27's mix",
-        &first(&uniform_or_walk(0.1, 0.0, 1.0, 0.1), 6),
+        &first(&uniform_or_walk(0.1, 0.0, 1.0, 0.1).unwrap(), 6),
         MIX,
     );
     let mut rng = stream(2003, 1);

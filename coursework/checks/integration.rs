@@ -237,8 +237,13 @@ pub fn grade(
     };
     let chains: Result<Vec<(f64, Vec<f64>)>> = run_parallel(RUNS, g_.seed ^ 5, |_, mut rng| {
         let x0 = uniform(&mut rng);
-        let mut chain = Chain::new(&target, uniform_or_walk(0.1, 0.0, 1.0, 0.1), x0, rng)
-            .map_err(Error::from)?;
+        let mut chain = Chain::new(
+            &target,
+            uniform_or_walk(0.1, 0.0, 1.0, 0.1).expect("slide 27's mix"),
+            x0,
+            rng,
+        )
+        .map_err(Error::from)?;
         chain.run(1_000, &mut ()).map_err(Error::from)?;
         let mut rec = Records(Vec::with_capacity(2 * N));
         chain.run(N as u64, &mut rec).map_err(Error::from)?;

@@ -91,6 +91,7 @@ metro::params! {
 /// mutate1 with probability `p`, mutate2 otherwise.
 fn strategy(p: f64, walk_width: f64) -> Mix2<Uniform, Walk> {
     uniform_or_walk(p, 0.0, 1.0, walk_width)
+        .expect("params: P(mutate1) is a probability and walk_width in (0, 1)")
 }
 
 /// Expected-values mass on each side of x = 0.5, and crossings of the

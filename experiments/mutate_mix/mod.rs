@@ -92,6 +92,7 @@ metro::params! {
 /// mutate1 (x' = ξ) with probability `p_uniform`, mutate2 otherwise.
 pub fn strategy(p_uniform: f64, walk_width: f64) -> Mix2<Uniform, Walk> {
     uniform_or_walk(p_uniform, 0.0, 1.0, walk_width)
+        .expect("params: P(mutate1) is a probability and walk_width > 0")
 }
 
 /// The three strategies of slides 27–28: (key, probability of mutate1).

@@ -148,7 +148,7 @@ fn wrap_check(n: u64, seed: u64) -> Wrap {
     let mut x = 0.0;
     for i in 0..n / 2 {
         let width = [1e-17, 1e-300, 0.1, 2.0][(i % 4) as usize];
-        let m = WrapWalk { width };
+        let m = WrapWalk::new(width).expect("finite widths >= 0, however small or big");
         if i % 64 == 0 {
             x = [0.0, below_one, 5e-324][(i / 64 % 3) as usize];
         }
@@ -174,7 +174,7 @@ pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measured> {
     let rmax = p.exp_rmax;
     let mut steps = Vec::new();
     for rmin in [rmax * p.extreme_ratio, rmax] {
-        let m = Step1D::exp(rmin, rmax);
+        let m = Step1D::exp(rmin, rmax)?;
         let name = if rmin == rmax { "fixed" } else { "extreme" };
         let d = draws(&m, rmin, rmax, p.extreme_proposals, ctx.seed_for(name));
         let (mix, _) = unit.run(

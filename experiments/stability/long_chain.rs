@@ -67,7 +67,7 @@ pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measured> {
             sums: vec![0.0; p.bins],
         },
     );
-    let mut chain = Chain::new(&target, slide_mix(p, Step1D::walk(p.walk_width)), x0, rng)?;
+    let mut chain = Chain::new(&target, slide_mix(p, Step1D::walk(p.walk_width)?), x0, rng)?;
     let mut points = Vec::new();
     for m in checkpoints(1000, p.long_mutations, 2) {
         chain.run(m - chain.steps, &mut rec)?;

@@ -306,10 +306,15 @@ pub struct Stability;
 /// The slides' mix: a uniform new x with probability `mix_uniform`, else `other`.
 fn slide_mix(p: &Params, other: Step1D) -> Mixture<Step1D> {
     Mixture::new(vec![
-        (p.mix_uniform, Step1D::uniform(0.0, 1.0)),
+        (p.mix_uniform, unit_uniform()),
         (1.0 - p.mix_uniform, other),
     ])
     .expect("probabilities validated")
+}
+
+/// mutate1: a new x uniform on [0, 1].
+fn unit_uniform() -> Step1D {
+    Step1D::uniform(0.0, 1.0).expect("[0, 1] is an interval")
 }
 
 /// Exact probabilities of `bins` equal bins of [0, 1] under f1's pdf.

@@ -38,12 +38,12 @@ pub struct Measured {
 
 /// The ramp independence sampler makes the mix asymmetric, so the
 /// acceptance takes the log-domain path of the engine.
-fn ramp_mix(p: &Params) -> Mixture<Step1D> {
-    Mixture::new(vec![
-        (p.mix_uniform, Step1D::ramp(0.0, 1.0)),
-        (1.0 - p.mix_uniform, Step1D::walk(p.walk_width)),
+fn ramp_mix(p: &Params) -> Result<Mixture<Step1D>> {
+    Ok(Mixture::new(vec![
+        (p.mix_uniform, Step1D::ramp(0.0, 1.0)?),
+        (1.0 - p.mix_uniform, Step1D::walk(p.walk_width)?),
     ])
-    .expect("probabilities validated")
+    .expect("probabilities validated"))
 }
 
 /// The unit case: `runs` chains on [0, 1] measured against f1's bins.
@@ -63,7 +63,7 @@ pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measured> {
     let case = unit(p, &exact);
     let anywhere = |_: usize, rng: &mut metro::rng::Generator| uniform(rng);
     let scaled = |c: f64| Interval01(move |x: f64| c * f1(x));
-    let (sym, ramp) = (slide_mix(p, Step1D::walk(p.walk_width)), ramp_mix(p));
+    let (sym, ramp) = (slide_mix(p, Step1D::walk(p.walk_width)?), ramp_mix(p)?);
     let seed = ctx.seed_for("scale");
     let base = case.run(&scaled(1.0), &sym, anywhere, seed)?.0;
     let base_ramp = case.run(&scaled(1.0), &ramp, anywhere, seed)?.0;

@@ -65,8 +65,8 @@ fn widths(p: &Params) -> Vec<f64> {
 pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measured> {
     let c0 = p.peak_centre;
     let (walk, exp) = (
-        Step1D::walk(p.walk_width),
-        Step1D::exp(p.exp_rmin, p.exp_rmax),
+        Step1D::walk(p.walk_width)?,
+        Step1D::exp(p.exp_rmin, p.exp_rmax)?,
     );
     let mut peaks = Vec::new();
     for sigma in widths(p) {

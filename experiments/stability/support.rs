@@ -32,7 +32,7 @@ pub struct Measured {
 fn mix_or_walk(walk: Step1D, p: Option<f64>) -> Mixture<Step1D> {
     let parts = match p {
         None => vec![(1.0, walk)],
-        Some(p) => vec![(p, Step1D::uniform(0.0, 1.0)), (1.0 - p, walk)],
+        Some(p) => vec![(p, super::unit_uniform()), (1.0 - p, walk)],
     };
     Mixture::new(parts).expect("valid probabilities")
 }
@@ -61,7 +61,7 @@ pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measured> {
     let exact_f1 = f1_bins(p.bins);
     let unit = super::scale::unit(p, &exact_f1);
     let anywhere = |_: usize, rng: &mut Generator| uniform(rng);
-    let sym = slide_mix(p, Step1D::walk(p.walk_width));
+    let sym = slide_mix(p, Step1D::walk(p.walk_width)?);
 
     // Mass within ~1e-11 of the boundary: f = e^(−x/λ).
     let lambda = p.boundary_length;
@@ -80,7 +80,7 @@ pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measured> {
     }
     .run(
         &Interval01(move |x: f64| (-x / lambda).exp()),
-        &slide_mix(p, Step1D::exp(p.boundary_rmin, p.exp_rmax)),
+        &slide_mix(p, Step1D::exp(p.boundary_rmin, p.exp_rmax)?),
         |_, _| 0.0,
         ctx.seed_for("boundary"),
     )?;
@@ -120,7 +120,7 @@ pub fn measure(p: &Params, ctx: &Ctx) -> Result<Measured> {
             gb + (1.0 - gb) * uniform(rng)
         }
     };
-    let walk = Step1D::walk(p.walk_width);
+    let walk = Step1D::walk(p.walk_width)?;
     let mut gap = Vec::new();
     for (label, m) in [
         (

@@ -100,8 +100,14 @@ impl Setup {
     pub fn new(p: &Params) -> Setup {
         let h = p.gap_half_width;
         let parts: Vec<(f64, Step1D)> = [
-            (p.p_uniform, Step1D::uniform(0.0, 1.0)),
-            (1.0 - p.p_uniform, Step1D::walk(p.walk_width)),
+            (
+                p.p_uniform,
+                Step1D::uniform(0.0, 1.0).expect("[0, 1] is an interval"),
+            ),
+            (
+                1.0 - p.p_uniform,
+                Step1D::walk(p.walk_width).expect("params: walk_width > 0"),
+            ),
         ]
         .into_iter()
         .filter(|(w, _)| *w > 0.0)

@@ -25,21 +25,21 @@ impl ExpScale {
     /// size. Messages name `rmin`, `rmax`, `tmin`, `tmax`.
     pub fn new(rmin: f64, rmax: f64, tmin: f64, tmax: f64) -> Result<Self, String> {
         Ok(ExpScale {
-            r: ExpStep::checked("r", rmin, rmax)?,
-            t: ExpStep::checked("t", tmin, tmax)?,
+            r: ExpStep::new(rmin, rmax).map_err(|e| e.to_string())?,
+            t: ExpStep::new(tmin, tmax).map_err(|e| e.with_bounds_named("t").to_string())?,
         })
     }
     pub fn rmin(&self) -> f64 {
         self.r.rmin()
     }
     pub fn rmax(&self) -> f64 {
-        self.r.rmax
+        self.r.rmax()
     }
     pub fn tmin(&self) -> f64 {
         self.t.rmin()
     }
     pub fn tmax(&self) -> f64 {
-        self.t.rmax
+        self.t.rmax()
     }
     /// `r(ξ)` for `ξ ∈ [0, 1)`: in `(rmin, rmax]`.
     #[inline(always)]
@@ -99,14 +99,14 @@ impl Local {
             Local::Exp(e) => {
                 let r = du.hypot(dv);
                 let scale = x.u.abs().max(x.v.abs()).max(y.u.abs()).max(y.v.abs());
-                let ln_r = if e.r.ln_ratio == 0.0 {
-                    if on_atom(r, e.r.rmax, scale) {
+                let ln_r = if e.r.ln_ratio() == 0.0 {
+                    if on_atom(r, e.r.rmax(), scale) {
                         f64::INFINITY
                     } else {
                         f64::NEG_INFINITY
                     }
                 } else if r >= e.rmin() && r <= e.rmax() {
-                    -(std::f64::consts::TAU * r * r * e.r.ln_ratio).ln()
+                    -(std::f64::consts::TAU * r * r * e.r.ln_ratio()).ln()
                 } else {
                     f64::NEG_INFINITY
                 };

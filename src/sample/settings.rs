@@ -220,6 +220,8 @@ pub fn parse_mutation(spec: &str, lo: f64, hi: f64) -> Result<(String, f64, Step
             Err(bad(&format!("{name} must be finite")))
         }
     };
+    // The checks above name the spec's own words (WIDTH, RMIN); the
+    // constructors' check is the backstop, in the same one-line form.
     let m = match parts.as_slice() {
         ["uniform"] => Step1D::uniform(lo, hi),
         ["walk", w] => {
@@ -251,7 +253,8 @@ pub fn parse_mutation(spec: &str, lo: f64, hi: f64) -> Result<(String, f64, Step
                 "expected uniform[@W], walk:WIDTH[@W], gauss:SIGMA[@W] or exp:RMIN:RMAX[@W]",
             ));
         }
-    };
+    }
+    .map_err(|e| bad(&e.to_string()))?;
     Ok((body.to_string(), weight, m))
 }
 

@@ -438,7 +438,12 @@ mod tests {
         let masses: Vec<Vec<Vec<f64>>> = (0..4)
             .map(|c| {
                 let x0 = 0.125 + 0.25 * c as f64;
-                let m = Mix2::new(p_uniform, Uniform::new(0.0, 1.0), Walk { width: 0.05 });
+                let m = Mix2::new(
+                    p_uniform,
+                    Uniform::new(0.0, 1.0).unwrap(),
+                    Walk::new(0.05).unwrap(),
+                )
+                .unwrap();
                 let mut rec = BatchedHistogram::new(0.0, 1.0, 20, 10, 20_000);
                 let mut chain = Chain::new(&two_bumps, m, x0, crate::rng::stream(9, c)).unwrap();
                 chain.run(200_000, &mut rec).unwrap();
@@ -480,7 +485,8 @@ mod tests {
                     Trace::new(steps as usize),
                 );
                 let mut chain =
-                    Chain::new(&f, Walk { width }, x0, crate::rng::stream(3, c)).unwrap();
+                    Chain::new(&f, Walk::new(width).unwrap(), x0, crate::rng::stream(3, c))
+                        .unwrap();
                 chain.run(steps, &mut rec).unwrap();
                 (rec.0.masses(), rec.1.values)
             })

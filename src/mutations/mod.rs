@@ -4,83 +4,149 @@
 //! `mutate1` of slide 24 is [`Uniform`], `mutate2` of slide 25 is [`Walk`],
 //! slide 44's exponential step is [`ExpStep`]. [`Mix2`] composes two with a
 //! probability, statically, for the compiled experiments; [`Step1D`] and
-//! [`Mixture`] choose them at run time, for mixtures typed by a user.
+//! [`Mixture`] choose them at run time, for mixtures typed by a user. The
+//! constructors refuse parameters a mutation has no meaning for (NaN, a
+//! negative width, rmin > rmax) with an [`InvalidMutation`].
 
 use crate::engine::{MAX_KINDS, Mutation, Proposal};
 use crate::rng::{Generator, uniform};
 use rand::Rng as _;
 
+mod invalid;
+#[cfg(test)]
+mod tests;
+
+pub use invalid::InvalidMutation;
+use invalid::{checked_width, interval};
+
 /// mutate1: x' = lo + width·ξ, an entirely new x; T = 1/width.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Uniform {
-    pub lo: f64,
-    pub width: f64,
+    lo: f64,
+    width: f64,
 }
 
 /// mutate2: x' = x + width·(ξ − 1/2); T = 1/width on |x' − x| <= width/2.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Walk {
-    pub width: f64,
+    width: f64,
 }
 
 /// x' = x ± r with r = rmax·e^(−ln(rmax/rmin)·ξ): a density ∝ 1/r on
 /// [rmin, rmax], so every scale between them is tried equally often.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExpStep {
-    pub rmax: f64,
+    rmax: f64,
     /// ln(rmax/rmin); 0 for a fixed step size.
-    pub ln_ratio: f64,
+    ln_ratio: f64,
 }
 
 /// A Gaussian walk: x' = x + σ·z, z standard normal (rand_distr's); its
 /// density depends only on |x' − x|, so it is symmetric.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gauss {
-    pub sigma: f64,
+    sigma: f64,
 }
 
 /// An independence sampler with p(x') = 2(x' − lo)/width²: not symmetric,
 /// so it exercises the transition-density path of the engine.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ramp {
-    pub lo: f64,
-    pub width: f64,
+    lo: f64,
+    width: f64,
 }
 
 impl Uniform {
-    pub fn new(lo: f64, hi: f64) -> Uniform {
-        Uniform { lo, width: hi - lo }
+    /// Uniform on [lo, hi]; requires lo < hi, both finite.
+    pub fn new(lo: f64, hi: f64) -> Result<Uniform, InvalidMutation> {
+        let width = interval("uniform", lo, hi)?;
+        Ok(Uniform { lo, width })
+    }
+    pub fn lo(&self) -> f64 {
+        self.lo
+    }
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+}
+
+impl Walk {
+    /// Requires a finite width >= 0.
+    pub fn new(width: f64) -> Result<Walk, InvalidMutation> {
+        Ok(Walk {
+            width: checked_width("walk", width)?,
+        })
+    }
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+}
+
+impl Gauss {
+    /// Requires a finite σ > 0.
+    pub fn new(sigma: f64) -> Result<Gauss, InvalidMutation> {
+        InvalidMutation::check(
+            sigma.is_finite() && sigma > 0.0,
+            "gauss sigma",
+            || "finite and > 0".into(),
+            sigma,
+        )?;
+        Ok(Gauss { sigma })
+    }
+    pub fn sigma(&self) -> f64 {
+        self.sigma
+    }
+}
+
+impl Ramp {
+    /// The ramp rising on [lo, hi]; requires lo < hi, both finite.
+    pub fn new(lo: f64, hi: f64) -> Result<Ramp, InvalidMutation> {
+        let width = interval("ramp", lo, hi)?;
+        Ok(Ramp { lo, width })
+    }
+    pub fn lo(&self) -> f64 {
+        self.lo
+    }
+    pub fn width(&self) -> f64 {
+        self.width
     }
 }
 
 impl ExpStep {
-    /// `rmin == rmax` is a fixed step size; callers check 0 < rmin <= rmax
-    /// (or use [`ExpStep::checked`]). Where `rmax / rmin` overflows (a
-    /// subnormal `rmin`) the log ratio is `ln rmax − ln rmin`, still finite.
-    pub fn new(rmin: f64, rmax: f64) -> ExpStep {
+    /// Requires `0 < rmin <= rmax < ∞`; `rmin == rmax` is a fixed step
+    /// size. Where `rmax / rmin` overflows (a subnormal `rmin`) the log
+    /// ratio is `ln rmax − ln rmin`, still finite.
+    pub fn new(rmin: f64, rmax: f64) -> Result<ExpStep, InvalidMutation> {
+        InvalidMutation::check(
+            rmin > 0.0 && rmin.is_finite(),
+            "rmin",
+            || "> 0 and finite".into(),
+            rmin,
+        )?;
+        InvalidMutation::check(
+            rmax.is_finite() && rmax >= rmin,
+            "rmax",
+            || format!("finite and >= rmin = {rmin}"),
+            rmax,
+        )?;
         let ratio = rmax / rmin;
-        ExpStep {
+        Ok(ExpStep {
             rmax,
             ln_ratio: if ratio.is_finite() {
                 ratio.ln()
             } else {
                 rmax.ln() - rmin.ln()
             },
-        }
+        })
     }
 
-    /// [`ExpStep::new`] with `0 < min <= max < ∞` checked; the message names
-    /// the bounds `{name}min` / `{name}max` (`rmin`, `tmax`).
-    pub fn checked(name: &str, min: f64, max: f64) -> Result<ExpStep, String> {
-        if !(min > 0.0 && min.is_finite()) {
-            Err(format!("{name}min must be > 0 and finite, got {min}"))
-        } else if !(max.is_finite() && max >= min) {
-            Err(format!(
-                "{name}max must be finite and >= {name}min = {min}, got {max}"
-            ))
-        } else {
-            Ok(ExpStep::new(min, max))
-        }
+    pub fn rmax(&self) -> f64 {
+        self.rmax
+    }
+
+    /// ln(rmax/rmin); 0 for a fixed step size.
+    pub fn ln_ratio(&self) -> f64 {
+        self.ln_ratio
     }
 
     /// E[r] = (rmax − rmin) / ln(rmax/rmin) (`rmax` for a fixed size).
@@ -237,30 +303,39 @@ pub struct Mix2<A, B> {
     /// a is chosen iff the top 53 bits of a draw are below p·2^53: the same
     /// event as ξ < p, without the conversion to a float.
     threshold: u64,
-    pub a: A,
-    pub b: B,
+    a: A,
+    b: B,
     /// Number of kinds `a` reports; `b`'s kinds follow them.
     kinds_a: usize,
 }
 
 impl<A: Mutation<f64>, B: Mutation<f64>> Mix2<A, B> {
-    pub fn new(p: f64, a: A, b: B) -> Mix2<A, B> {
-        assert!(
+    /// Requires p in [0, 1].
+    pub fn new(p: f64, a: A, b: B) -> Result<Mix2<A, B>, InvalidMutation> {
+        InvalidMutation::check(
             (0.0..=1.0).contains(&p),
-            "mixture probability {p} outside [0, 1]"
-        );
+            "mixture probability",
+            || "in [0, 1]".into(),
+            p,
+        )?;
         let kinds_a = a.kind_names().len();
         let threshold = (p * (1u64 << 53) as f64) as u64;
-        Mix2 {
+        Ok(Mix2 {
             p,
             threshold,
             a,
             b,
             kinds_a,
-        }
+        })
     }
     pub fn probability(&self) -> f64 {
         self.p
+    }
+    pub fn a(&self) -> &A {
+        &self.a
+    }
+    pub fn b(&self) -> &B {
+        &self.b
     }
 }
 
@@ -308,8 +383,13 @@ impl<A: Mutation<f64>, B: Mutation<f64>> Mutation<f64> for Mix2<A, B> {
 /// An entirely new x uniform on [lo, hi] with probability `p_uniform`, else
 /// a random walk of `width` (slides 24–25's two mutations and their mixes),
 /// composed statically so the chain runs at the engine's full speed.
-pub fn uniform_or_walk(p_uniform: f64, lo: f64, hi: f64, width: f64) -> Mix2<Uniform, Walk> {
-    Mix2::new(p_uniform, Uniform::new(lo, hi), Walk { width })
+pub fn uniform_or_walk(
+    p_uniform: f64,
+    lo: f64,
+    hi: f64,
+    width: f64,
+) -> Result<Mix2<Uniform, Walk>, InvalidMutation> {
+    Mix2::new(p_uniform, Uniform::new(lo, hi)?, Walk::new(width)?)
 }
 
 /// One of the 1D mutations, chosen at run time.
@@ -322,21 +402,22 @@ pub enum Step1D {
     Gauss(Gauss),
 }
 
+/// Each validates as the type's own `new` does.
 impl Step1D {
-    pub fn uniform(lo: f64, hi: f64) -> Step1D {
-        Step1D::Uniform(Uniform::new(lo, hi))
+    pub fn uniform(lo: f64, hi: f64) -> Result<Step1D, InvalidMutation> {
+        Uniform::new(lo, hi).map(Step1D::Uniform)
     }
-    pub fn walk(width: f64) -> Step1D {
-        Step1D::Walk(Walk { width })
+    pub fn walk(width: f64) -> Result<Step1D, InvalidMutation> {
+        Walk::new(width).map(Step1D::Walk)
     }
-    pub fn exp(rmin: f64, rmax: f64) -> Step1D {
-        Step1D::Exp(ExpStep::new(rmin, rmax))
+    pub fn exp(rmin: f64, rmax: f64) -> Result<Step1D, InvalidMutation> {
+        ExpStep::new(rmin, rmax).map(Step1D::Exp)
     }
-    pub fn ramp(lo: f64, hi: f64) -> Step1D {
-        Step1D::Ramp(Ramp { lo, width: hi - lo })
+    pub fn ramp(lo: f64, hi: f64) -> Result<Step1D, InvalidMutation> {
+        Ramp::new(lo, hi).map(Step1D::Ramp)
     }
-    pub fn gauss(sigma: f64) -> Step1D {
-        Step1D::Gauss(Gauss { sigma })
+    pub fn gauss(sigma: f64) -> Result<Step1D, InvalidMutation> {
+        Gauss::new(sigma).map(Step1D::Gauss)
     }
 }
 
@@ -389,7 +470,19 @@ pub fn wrap01(x: f64) -> f64 {
 /// Symmetric: the circle has no boundary to reject at.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WrapWalk {
-    pub width: f64,
+    width: f64,
+}
+
+impl WrapWalk {
+    /// Requires a finite width >= 0; widths beyond 1 wrap more than once.
+    pub fn new(width: f64) -> Result<WrapWalk, InvalidMutation> {
+        Ok(WrapWalk {
+            width: checked_width("wrap-walk", width)?,
+        })
+    }
+    pub fn width(&self) -> f64 {
+        self.width
+    }
 }
 
 impl Mutation<f64> for WrapWalk {
@@ -654,92 +747,5 @@ impl<S: 'static> Mutation<S> for Box<dyn AnyMutation<S>> {
     }
     fn kind_names(&self) -> Vec<String> {
         (**self).kind_names_any()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::engine::acceptance_general;
-    use crate::testing::proposals_fit_density;
-
-    /// Proposals of `m` from x against exp(ln_density(x, ·)) on [0, 1).
-    fn fit(m: &impl Mutation<f64>, x: f64, density: impl Fn(f64) -> f64, hints: &[f64]) -> f64 {
-        proposals_fit_density(
-            |rng| m.propose(&x, rng).state,
-            density,
-            (0.0, 1.0),
-            hints,
-            40,
-            200_000,
-            5,
-        )
-        .p_value
-    }
-
-    #[test]
-    fn a_wrapped_walk_has_the_density_of_every_preimage() {
-        // 1.7 wraps more than once: most of the circle has two preimages.
-        for (width, x) in [(0.3, 0.9), (0.3, 0.05), (1.7, 0.4)] {
-            let m = WrapWalk { width };
-            let ends: Vec<f64> = [-0.5, 0.5].iter().map(|s| wrap01(x + s * width)).collect();
-            let p = fit(&m, x, |y| m.ln_density(&x, &y).exp(), &ends);
-            assert!(p > 1e-3, "width {width} at {x}: p = {p}");
-        }
-        // The unwrapped walk's density misses the mass that wrapped round.
-        let (m, x) = (WrapWalk { width: 0.3 }, 0.9);
-        let walk = Walk { width: 0.3 };
-        let p = fit(&m, x, |y| walk.ln_density(&x, &y).exp(), &[0.75, 0.05]);
-        assert!(p < 1e-6, "p = {p}");
-    }
-
-    #[test]
-    fn the_exponential_step_has_its_density_and_the_fixed_one_its_atoms() {
-        let (m, x) = (ExpStep::new(0.01, 0.2), 0.5);
-        let hints = [0.3, 0.49, 0.51, 0.7];
-        assert!(fit(&m, x, |y| m.ln_density(&x, &y).exp(), &hints) > 1e-3);
-        // Uniform in r instead of ∝ 1/r: the trap of coursework 04.
-        let wrong = |y: f64| {
-            let r = (y - x).abs();
-            if (0.01..=0.2).contains(&r) {
-                0.5 / 0.19
-            } else {
-                0.0
-            }
-        };
-        assert!(fit(&m, x, wrong, &hints) < 1e-6);
-
-        let fixed = ExpStep::new(0.1, 0.1);
-        let mut rng = crate::rng::stream(1, 0);
-        for x in [0.3, 1e-300, 7.0, 1e9] {
-            let y = fixed.propose(&x, &mut rng).state;
-            let (forward, reverse) = (fixed.ln_density(&x, &y), fixed.ln_density(&y, &x));
-            assert_eq!(
-                (forward, reverse),
-                (f64::INFINITY, f64::INFINITY),
-                "{x} -> {y}"
-            );
-            assert_eq!(fixed.ln_density(&x, &(x + 0.05)), f64::NEG_INFINITY);
-            // Equal atoms either way: the acceptance is f's ratio alone.
-            assert_eq!(acceptance_general(2.0, 1.0, forward, reverse), 0.5);
-        }
-    }
-
-    #[test]
-    fn mixtures_add_densities_in_the_log_domain() {
-        let naive = (0.3 * 2.0f64 + 0.7 * 0.5).ln();
-        let l = ln_mixture([(0.3, 2.0f64.ln()), (0.7, 0.5f64.ln())]);
-        assert!((l - naive).abs() < 1e-15);
-        // Path densities beyond e^709 stay finite.
-        let big = ln_mixture([(0.5, 1000.0), (0.5, 1000.0)]);
-        assert!((big - 1000.0).abs() < 1e-12, "{big}");
-        // A zero-probability atom contributes nothing; a real one dominates.
-        assert_eq!(ln_mixture([(0.0, f64::INFINITY), (1.0, 0.0)]), 0.0);
-        assert_eq!(
-            ln_mixture([(0.5, f64::INFINITY), (0.5, 0.0)]),
-            f64::INFINITY
-        );
-        assert_eq!(ln_mixture([(0.5, f64::NEG_INFINITY)]), f64::NEG_INFINITY);
-        assert_eq!(ln_mixture(std::iter::empty()), f64::NEG_INFINITY);
     }
 }
