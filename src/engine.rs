@@ -405,10 +405,10 @@ where
             // division off the chain's critical path, but rounds to a few levels
             // for a subnormal f(x), as `stability` found; an exact product test
             // with a fallback to the quotient near ties, with the states
-            // selected without a branch, ran 5–12% slower, measured in
-            // alternation with this loop: the branch on acceptance lets the
-            // processor run ahead of the division, and the loop is bound by
-            // instruction throughput.)
+            // selected without a branch, was slower in every pair run in
+            // alternation with this loop (on a loaded machine, issue 25): the
+            // branch on acceptance lets the processor run ahead of the
+            // division, and the loop is bound by instruction throughput.)
             let xi = uniform(&mut rng);
             let accepted = xi < a;
             // Chain::new checked the declared kinds; the mask (the same
