@@ -14,7 +14,7 @@
 
 use std::sync::Arc;
 
-use metro::engine::{Mutation, Proposal};
+use metro::engine::{Kinds, Mutation, Proposal};
 use metro::error::Result;
 use metro::grade::{Check, Grading};
 use metro::plot::{HistPanel, save_histograms};
@@ -139,7 +139,7 @@ pub trait ObjectMutation: Send + Sync {
     fn is_symmetric(&self) -> bool;
     fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64>;
     fn ln_density(&self, x: &f64, y: &f64) -> f64;
-    fn kind_names(&self) -> Vec<String>;
+    fn kinds(&self) -> Kinds;
 }
 
 impl<M: Mutation<f64> + Send + Sync> ObjectMutation for M {
@@ -152,8 +152,8 @@ impl<M: Mutation<f64> + Send + Sync> ObjectMutation for M {
     fn ln_density(&self, x: &f64, y: &f64) -> f64 {
         Mutation::ln_density(self, x, y)
     }
-    fn kind_names(&self) -> Vec<String> {
-        Mutation::kind_names(self)
+    fn kinds(&self) -> Kinds {
+        Mutation::kinds(self)
     }
 }
 
@@ -177,7 +177,7 @@ impl Mutation<f64> for Erased {
     fn is_symmetric(&self) -> bool {
         self.0.is_symmetric()
     }
-    fn kind_names(&self) -> Vec<String> {
-        self.0.kind_names()
+    fn kinds(&self) -> Kinds {
+        self.0.kinds()
     }
 }

@@ -12,12 +12,7 @@ use std::time::Instant;
 use crate::curve::{ErrorPoint, Seconds};
 use crate::rng::{Generator, uniform};
 
-/// Largest number of mutation kinds whose acceptance is counted separately.
-pub const MAX_KINDS: usize = 8;
-const _: () = assert!(
-    MAX_KINDS.is_power_of_two(),
-    "run_loop masks kinds with MAX_KINDS - 1"
-);
+pub use crate::kinds::{Kinds, MAX_KINDS};
 
 /// The function whose normalised form f/I(f) the chain samples.
 ///
@@ -86,8 +81,9 @@ pub trait Mutation<S> {
     #[inline(always)]
     fn observe(&mut self, _kind: usize, _accepted: bool) {}
 
-    /// Names of the kinds, indexed as in [`Proposal::kind`].
-    fn kind_names(&self) -> Vec<String>;
+    /// Names of the kinds, indexed as in [`Proposal::kind`]: which rule
+    /// proposed, not its parameters ("walk", not "walk ±0.1").
+    fn kinds(&self) -> Kinds;
 }
 
 /// Where the weighted samples go: a histogram, a film, photon deposits.
@@ -337,15 +333,7 @@ where
 {
     /// A chain at x0. f(x0) may be 0 (the chain then accepts its first move);
     /// it may not be NaN, negative or infinite.
-    ///
-    /// Panics if `mutation` declares more than [`MAX_KINDS`] kinds: the
-    /// counters have no room for them, a defect of the mutation's type.
     pub fn new(target: &'t T, mutation: M, x0: S, rng: Generator) -> Result<Self, InvalidTarget> {
-        let kinds = mutation.kind_names().len();
-        assert!(
-            kinds <= MAX_KINDS,
-            "the mutation declares {kinds} kinds, more than the engine's {MAX_KINDS} counters"
-        );
         let fx = check(&x0, target.f(&x0))?;
         Ok(Chain {
             target,
@@ -411,9 +399,9 @@ where
             // division, and the loop is bound by instruction throughput.)
             let xi = uniform(&mut rng);
             let accepted = xi < a;
-            // Chain::new checked the declared kinds; the mask (the same
-            // instruction the old `%` compiled to) keeps the index in bounds
-            // without a bounds check.
+            // `Kinds` holds at most MAX_KINDS names, so a kind past them is a
+            // mutation numbering outside its own list; the mask keeps the
+            // index in bounds without a bounds check.
             debug_assert!(kind < MAX_KINDS, "kind {kind} >= {MAX_KINDS}");
             let k = kind & (MAX_KINDS - 1);
             stats.proposed[k] += 1;

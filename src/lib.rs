@@ -5,6 +5,7 @@
 // Sampling.
 pub mod engine;
 pub mod estimators;
+pub mod kinds;
 pub mod mutations;
 pub mod oned;
 pub mod rng;

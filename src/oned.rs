@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::curve::{ErrorPoint, Runs};
 use crate::engine::{
-    Acceptance, Chain, InvalidTarget, Mutation, Recorder, Target, Visited, run_parallel,
+    Acceptance, Chain, InvalidTarget, Kinds, Mutation, Recorder, Target, Visited, run_parallel,
 };
 use crate::rng::{Generator, uniform};
 use crate::stats::ess::batch_count;
@@ -123,7 +123,7 @@ impl L1Outcome {
     /// error of any run, if one failed.
     pub fn collect<X>(
         runs: Vec<Result<L1Run<X>, InvalidTarget>>,
-        kinds: Vec<String>,
+        kinds: Kinds,
     ) -> Result<(L1Outcome, Vec<Vec<X>>), InvalidTarget> {
         let mut per_run: Vec<Vec<ErrorPoint>> = Vec::with_capacity(runs.len());
         let mut measured = Vec::with_capacity(runs.len());
@@ -138,7 +138,7 @@ impl L1Outcome {
             L1Outcome {
                 runs: Runs::new(per_run),
                 acceptance,
-                kinds,
+                kinds: kinds.to_strings(),
             },
             measured,
         ))
@@ -177,7 +177,7 @@ impl L1Study<'_> {
         let runs = run_parallel(self.runs, seed, |_, rng| {
             self.run_one_with(target, mutation, rng, &extra, &measure)
         });
-        L1Outcome::collect(runs, mutation.kind_names())
+        L1Outcome::collect(runs, mutation.kinds())
     }
 
     /// Several strategies on one target, `(mutation, seed)` each, timed in
@@ -205,7 +205,7 @@ impl L1Study<'_> {
         strategies
             .iter()
             .zip(per_strategy)
-            .map(|((m, _), runs)| L1Outcome::collect(runs, m.kind_names()).map(|(o, _)| o))
+            .map(|((m, _), runs)| L1Outcome::collect(runs, m.kinds()).map(|(o, _)| o))
             .collect()
     }
 

@@ -6,7 +6,7 @@
 //! would need a variance correction). A correct sampler passes with p far
 //! above 1e-3; the deliberately wrong ones fail with p below 1e-12.
 
-use metro::engine::{Chain, Mutation, Proposal, run_parallel};
+use metro::engine::{Chain, Kinds, Mutation, Proposal, run_parallel};
 use metro::mutations::{Mixture, Step1D};
 use metro::oned::Interval;
 use metro::rng::Generator;
@@ -160,8 +160,8 @@ impl Mutation<f64> for RampWithoutT {
     fn ln_density(&self, x: &f64, y: &f64) -> f64 {
         self.0.ln_density(x, y)
     }
-    fn kind_names(&self) -> Vec<String> {
-        vec!["ramp without T".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("ramp without T")
     }
 }
 
@@ -194,8 +194,8 @@ impl Mutation<f64> for MixtureWithoutT {
     fn ln_density(&self, x: &f64, y: &f64) -> f64 {
         self.0.ln_density(x, y)
     }
-    fn kind_names(&self) -> Vec<String> {
-        self.0.kind_names()
+    fn kinds(&self) -> Kinds {
+        self.0.kinds()
     }
 }
 
@@ -246,8 +246,8 @@ impl Mutation<f64> for MyGauss {
             0.0
         }
     }
-    fn kind_names(&self) -> Vec<String> {
-        vec!["my gauss".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("my gauss")
     }
 }
 

@@ -6,7 +6,7 @@
 
 mod common;
 
-use metro::engine::{Chain, Mutation, Proposal, Recorder};
+use metro::engine::{Chain, Kinds, Mutation, Proposal, Recorder};
 use metro::image_mlt::{
     ExpScale, Follow, Local, Luminance, Mechanism, MltSettings, MotionField, Shaded, Splat,
     StartUp, Strategy, Traced, Uvt, render_metropolis,
@@ -372,8 +372,8 @@ impl Mutation<Uvt> for AssumedSymmetric {
     fn ln_density(&self, x: &Uvt, y: &Uvt) -> f64 {
         self.0.ln_density(x, y)
     }
-    fn kind_names(&self) -> Vec<String> {
-        self.0.kind_names()
+    fn kinds(&self) -> Kinds {
+        self.0.kinds()
     }
 }
 

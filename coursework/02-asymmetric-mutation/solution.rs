@@ -7,7 +7,7 @@
 //!
 //! The task, the slides and the hints are in README.md beside this file.
 
-use metro::engine::{Mutation, Proposal};
+use metro::engine::{Kinds, Mutation, Proposal};
 use metro::rng::{Generator, uniform};
 
 /// An independence sampler on [0, 1] (slide 21): whatever the current x, it
@@ -23,7 +23,7 @@ impl Mutation<f64> for Ramp {
     }
 
     /// Draw x′ with density 2x′ on [0, 1] from one uniform number. `kind`
-    /// is the index in `kind_names()` of the kind that proposed: 0 here.
+    /// is the index in `kinds()` of the kind that proposed: 0 here.
     fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
         let _ = (x, uniform(rng));
         todo!("fill in `Ramp::propose`")
@@ -36,7 +36,7 @@ impl Mutation<f64> for Ramp {
         todo!("fill in `Ramp::ln_density`")
     }
 
-    fn kind_names(&self) -> Vec<String> {
-        vec!["ramp".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("ramp")
     }
 }

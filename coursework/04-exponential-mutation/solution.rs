@@ -7,7 +7,7 @@
 //!
 //! The task, the slides and the hints are in README.md beside this file.
 
-use metro::engine::{Mutation, Proposal};
+use metro::engine::{Kinds, Mutation, Proposal};
 use metro::rng::{Generator, uniform};
 
 /// x′ = x ± r with a random sign and r = rmax·e^(−ln(rmax/rmin)·ξ) (slide
@@ -48,7 +48,7 @@ impl Mutation<f64> for ExpMutation {
         todo!("fill in `ExpMutation::ln_density`")
     }
 
-    fn kind_names(&self) -> Vec<String> {
-        vec!["exponential".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("exponential")
     }
 }

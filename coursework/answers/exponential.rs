@@ -1,6 +1,6 @@
 //! Assignment 04's reference solution.
 
-use metro::engine::{Mutation, Proposal};
+use metro::engine::{Kinds, Mutation, Proposal};
 use metro::rng::{Generator, uniform};
 
 /// x′ = x ± rmax·e^(−ln(rmax/rmin)·ξ) (slide 44).
@@ -36,7 +36,7 @@ impl Mutation<f64> for ExpMutation {
         }
     }
 
-    fn kind_names(&self) -> Vec<String> {
-        vec!["exponential".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("exponential")
     }
 }

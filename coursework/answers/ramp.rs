@@ -1,6 +1,6 @@
 //! Assignment 02's reference solution.
 
-use metro::engine::{Mutation, Proposal};
+use metro::engine::{Kinds, Mutation, Proposal};
 use metro::rng::{Generator, uniform};
 
 /// Proposes x′ ~ 2x′ on [0, 1], whatever x.
@@ -28,7 +28,7 @@ impl Mutation<f64> for Ramp {
         }
     }
 
-    fn kind_names(&self) -> Vec<String> {
-        vec!["ramp".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("ramp")
     }
 }

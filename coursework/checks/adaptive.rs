@@ -17,7 +17,7 @@
 //!   adapted chain samples the peak (χ²): what a rule the probes missed
 //!   would still break.
 
-use metro::engine::{Chain, Mutation, Proposal, run_parallel};
+use metro::engine::{Chain, Kinds, Mutation, Proposal, run_parallel};
 use metro::error::{Error, Result};
 use metro::grade::{Check, Grading};
 use metro::oned::Interval;
@@ -82,8 +82,8 @@ impl Mutation<f64> for Adapted {
             self.lowest = self.theta;
         }
     }
-    fn kind_names(&self) -> Vec<String> {
-        vec!["adapted walk".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("adapted walk")
     }
 }
 

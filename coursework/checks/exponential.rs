@@ -279,7 +279,7 @@ pub fn grade_erased(m: Erased, g: &Grading) -> Graded {
 
 /// The common wrong answers, and correct ones written differently.
 pub mod wrong {
-    use metro::engine::{Mutation, Proposal};
+    use metro::engine::{Kinds, Mutation, Proposal};
     use metro::rng::{Generator, uniform, uniform_and_sign};
 
     /// ln T of the right mutation: ½ · 1/(r ln(rmax/rmin)) on [rmin, rmax].
@@ -322,8 +322,8 @@ pub mod wrong {
                     let $dm = self;
                     $density
                 }
-                fn kind_names(&self) -> Vec<String> {
-                    vec![stringify!($name).into()]
+                fn kinds(&self) -> Kinds {
+                    Kinds::one(stringify!($name))
                 }
             }
         };

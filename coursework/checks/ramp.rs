@@ -30,7 +30,7 @@ fn f(x: f64) -> f64 {
 
 fn proposals(m: &Erased, g: &Grading) -> Check {
     let name = "proposals have density p(x′) = 2x′ on [0, 1]";
-    let kinds = m.kind_names().len();
+    let kinds = m.kinds().len();
     let mut rng = metro::rng::stream(g.seed, 2);
     let mut h = Histogram::new(0.0, 1.0, 40);
     let n = 100_000;
@@ -46,7 +46,7 @@ fn proposals(m: &Erased, g: &Grading) -> Check {
                 false,
                 format!("a proposal of kind {} with {kinds} kind name(s)", p.kind),
             )
-            .diagnose("Proposal.kind is the index in kind_names() of the kind that proposed: 0 for a mutation of one kind");
+            .diagnose("Proposal.kind is the index in kinds() of the kind that proposed: 0 for a mutation of one kind");
         }
         sum += p.state;
         h.add(p.state, 1.0);
@@ -232,7 +232,7 @@ pub fn grade_erased(m: Erased, g: &Grading) -> Graded {
 
 /// The common wrong answers, and correct ones written differently.
 pub mod wrong {
-    use metro::engine::{Mutation, Proposal};
+    use metro::engine::{Kinds, Mutation, Proposal};
     use metro::rng::{Generator, uniform};
 
     fn ramp(y: f64) -> f64 {
@@ -261,8 +261,8 @@ pub mod wrong {
                 fn ln_density(&self, $dx: &f64, $dy: &f64) -> f64 {
                     $density
                 }
-                fn kind_names(&self) -> Vec<String> {
-                    vec![stringify!($name).into()]
+                fn kinds(&self) -> Kinds {
+                    Kinds::one(stringify!($name))
                 }
             }
         };
@@ -318,8 +318,8 @@ pub mod wrong {
         fn ln_density(&self, _x: &f64, y: &f64) -> f64 {
             ramp(*y)
         }
-        fn kind_names(&self) -> Vec<String> {
-            vec!["ramp".into()]
+        fn kinds(&self) -> Kinds {
+            Kinds::one("ramp")
         }
     }
 }

@@ -322,7 +322,7 @@ impl Experiment for Ergodicity {
         bar.inc(arms.len() as u64);
         let mut cases = Vec::new();
         for ((&(target, pu, _), runs), mixing) in arms.iter().zip(per_case).zip(mixings) {
-            let kinds = strategy(pu, p.walk_width).kind_names();
+            let kinds = strategy(pu, p.walk_width).kinds();
             let (outcome, sides) = L1Outcome::collect(runs, kinds)?;
             cases.push(Case {
                 target,

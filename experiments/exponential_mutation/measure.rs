@@ -80,7 +80,7 @@ pub(super) fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
     methods.extend(configs.iter().map(|(key, label, m, _)| MethodRuns {
         key: key.clone(),
         label: label.clone(),
-        kinds: m.kind_names(),
+        kinds: m.kinds().to_strings(),
         runs: Vec::new(),
     }));
     let equal = [study.equal];

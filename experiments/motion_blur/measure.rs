@@ -39,7 +39,7 @@ pub(super) fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
         (
             "metropolis",
             format!("Metropolis {} (slide 41)", box_label(p.du, p.dt)),
-            fixed(p.du, p.dt).kind_names(),
+            fixed(p.du, p.dt).kinds().to_strings(),
             &|seed, img| study.metropolis(&fixed(p.du, p.dt), &study.marks, seed, img),
         ),
         (
@@ -48,7 +48,7 @@ pub(super) fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
                 "Metropolis {} (slide 43 left)",
                 box_label(p.big_du, p.big_dt)
             ),
-            fixed(p.big_du, p.big_dt).kind_names(),
+            fixed(p.big_du, p.big_dt).kinds().to_strings(),
             &|seed, img| study.metropolis(&fixed(p.big_du, p.big_dt), &study.marks, seed, img),
         ),
         (
@@ -57,7 +57,7 @@ pub(super) fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
                 "Metropolis {} (slide 43 right)",
                 box_label(p.small_du, p.small_dt)
             ),
-            fixed(p.small_du, p.small_dt).kind_names(),
+            fixed(p.small_du, p.small_dt).kinds().to_strings(),
             &|seed, img| study.metropolis(&fixed(p.small_du, p.small_dt), &study.marks, seed, img),
         ),
         (
@@ -67,7 +67,7 @@ pub(super) fn measure(p: &Params, ctx: &Ctx) -> Result<Measurements> {
                 short(p.follow_du),
                 short(p.follow_dt)
             ),
-            follow.kind_names(),
+            follow.kinds().to_strings(),
             &|seed, img| study.metropolis(&follow, &study.marks, seed, img),
         ),
     ];

@@ -138,7 +138,7 @@ pub(super) fn measure(
                             p.travel_lag,
                             mech_seed,
                         )?;
-                        let kinds = f.kind_names();
+                        let kinds = f.kinds().to_strings();
                         (
                             MethodRuns {
                                 key,
@@ -164,7 +164,7 @@ pub(super) fn measure(
                             p.travel_lag,
                             mech_seed,
                         )?;
-                        let kinds = b.kind_names();
+                        let kinds = b.kinds().to_strings();
                         (
                             MethodRuns {
                                 key,

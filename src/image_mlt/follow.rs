@@ -10,7 +10,7 @@
 //! Any deterministic `v(x)` gives a correct chain; this one costs a few
 //! multiplications per moving object, no ray.
 
-use crate::engine::{Mutation, Proposal};
+use crate::engine::{Kinds, Mutation, Proposal};
 use crate::render::geometry::{Shape, Vec3};
 use crate::render::{Camera, Scene};
 use crate::rng::{Generator, uniform};
@@ -211,15 +211,6 @@ impl Follow {
         }
     }
 
-    pub fn name(&self) -> String {
-        use crate::plot::format_number as num;
-        format!(
-            "follow the motion: Δ(u,v) = v·Δt ± {} px, Δt ±{} t",
-            num(self.du),
-            num(self.dt)
-        )
-    }
-
     /// The perturbation's density `T_f(x → y)`: `1/(2dt·(2du)²)` where
     /// `|Δt| ≤ dt` and `ε = Δ(u, v) − v(x)Δt` is in the box, else 0.
     #[inline]
@@ -280,8 +271,8 @@ impl Mutation<Uvt> for Follow {
         self.field.movers.is_empty()
     }
 
-    fn kind_names(&self) -> Vec<String> {
-        vec!["new (u,v,t)".into(), self.name()]
+    fn kinds(&self) -> Kinds {
+        Kinds::new(&["new (u,v,t)", "follow the motion"])
     }
 }
 

@@ -4,7 +4,7 @@
 //! Proposals outside Ω are not wrapped: `L = 0` there, so the engine rejects
 //! them (`a = 0`).
 
-use crate::engine::{Mutation, Proposal};
+use crate::engine::{Kinds, Mutation, Proposal};
 use crate::mutations::{ExpStep, ln_mixture, on_atom};
 use crate::render::Scene;
 use crate::rng::{Generator, uniform};
@@ -67,21 +67,6 @@ pub enum Local {
 }
 
 impl Local {
-    /// Its name, with both the pixel and the time step.
-    pub fn name(&self) -> String {
-        use crate::plot::format_number as num;
-        match self {
-            Local::Fixed { du, dt } => format!("perturb ±{} px ±{} t", num(*du), num(*dt)),
-            Local::Exp(e) => format!(
-                "exponential r ∈ [{}, {}] px, |dt| ∈ [{}, {}] t",
-                num(e.rmin()),
-                num(e.rmax()),
-                num(e.tmin()),
-                num(e.tmax())
-            ),
-        }
-    }
-
     /// ln of the perturbation's density at `y`: a box `1/(8 du² dt)`; the
     /// exponential step `1/(2π r² ln(rmax/rmin))` in (u, v) (density ∝ 1/r
     /// in r, spread over the circle of length 2πr) times `1/(2|dt| ln(tmax/tmin))`
@@ -206,8 +191,11 @@ impl Mutation<Uvt> for Strategy {
         ])
     }
 
-    fn kind_names(&self) -> Vec<String> {
-        vec!["new (u,v,t)".into(), self.local.name()]
+    fn kinds(&self) -> Kinds {
+        match self.local {
+            Local::Fixed { .. } => Kinds::new(&["new (u,v,t)", "perturb"]),
+            Local::Exp(_) => Kinds::new(&["new (u,v,t)", "exponential"]),
+        }
     }
 }
 
@@ -238,8 +226,8 @@ impl<M: Mutation<Uvt>> Mutation<Shaded> for Traced<'_, M> {
     fn observe(&mut self, kind: usize, accepted: bool) {
         self.m.observe(kind, accepted);
     }
-    fn kind_names(&self) -> Vec<String> {
-        self.m.kind_names()
+    fn kinds(&self) -> Kinds {
+        self.m.kinds()
     }
 }
 

@@ -92,7 +92,7 @@ where
             },
         ));
     }
-    let kinds = mutation.kind_names();
+    let kinds = mutation.kinds().to_strings();
     let done = run_to_marks(
         &mut chains,
         (start.samples, start.b),

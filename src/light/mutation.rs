@@ -11,7 +11,7 @@
 //! absent uniform coordinate on the circle gives a uniform coordinate,
 //! which is what lazy creation draws.
 
-use crate::engine::{Mutation, Proposal};
+use crate::engine::{Kinds, Mutation, Proposal};
 use crate::error::{Result, ensure};
 use crate::mutations::{circle_displacements, ln_mixture, on_atom, wrap01};
 use crate::rng::{Generator, uniform};
@@ -147,8 +147,8 @@ impl Mutation<Vec<f64>> for Kelemen {
         ln_mixture([(self.p_large, 0.0), (1.0 - self.p_large, small)])
     }
 
-    fn kind_names(&self) -> Vec<String> {
-        vec!["large step".into(), "small step".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::new(&["large step", "small step"])
     }
 }
 

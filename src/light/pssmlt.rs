@@ -22,7 +22,7 @@ use serde::Serialize;
 use std::time::Instant;
 
 use crate::curve::{ErrorPoint, since};
-use crate::engine::{Acceptance, Chain, Mutation, Proposal, Target};
+use crate::engine::{Acceptance, Chain, Kinds, Mutation, Proposal, Target};
 use crate::error::{Error, Result, ensure};
 use crate::render::geometry::Vec3;
 use crate::render::sampling::Lazy;
@@ -201,8 +201,8 @@ impl<P: PathSpace, M: Mutation<Vec<f64>>> Mutation<P::State> for Traced<'_, P, M
     fn observe(&mut self, kind: usize, accepted: bool) {
         self.m.observe(kind, accepted);
     }
-    fn kind_names(&self) -> Vec<String> {
-        self.m.kind_names()
+    fn kinds(&self) -> Kinds {
+        self.m.kinds()
     }
 }
 
@@ -355,7 +355,7 @@ pub fn render_pssmlt_in<P: PathSpace, R, E: FnMut(&Film) -> R>(
         })
         .collect::<Result<Vec<_>>>()?;
     let seconds = since(clock);
-    let kinds = mutation.kind_names();
+    let kinds = mutation.kinds().to_strings();
     let done = run_to_marks(
         &mut chains,
         (start.paths, start.b),

@@ -8,7 +8,7 @@
 //! constructors refuse parameters a mutation has no meaning for (NaN, a
 //! negative width, rmin > rmax) with an [`InvalidMutation`].
 
-use crate::engine::{MAX_KINDS, Mutation, Proposal};
+use crate::engine::{Kinds, MAX_KINDS, Mutation, Proposal};
 use crate::rng::{Generator, uniform};
 use rand::Rng as _;
 
@@ -187,8 +187,8 @@ impl Mutation<f64> for Uniform {
             f64::NEG_INFINITY
         }
     }
-    fn kind_names(&self) -> Vec<String> {
-        vec!["uniform".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("uniform")
     }
 }
 
@@ -210,8 +210,8 @@ impl Mutation<f64> for Walk {
             f64::NEG_INFINITY
         }
     }
-    fn kind_names(&self) -> Vec<String> {
-        vec!["walk".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("walk")
     }
 }
 
@@ -244,8 +244,8 @@ impl Mutation<f64> for ExpStep {
             f64::NEG_INFINITY
         }
     }
-    fn kind_names(&self) -> Vec<String> {
-        vec!["exp".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("exp")
     }
 }
 
@@ -265,8 +265,8 @@ impl Mutation<f64> for Gauss {
         let z = (y - x) / self.sigma;
         -0.5 * z * z - (self.sigma * (2.0 * std::f64::consts::PI).sqrt()).ln()
     }
-    fn kind_names(&self) -> Vec<String> {
-        vec!["gauss".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("gauss")
     }
 }
 
@@ -289,8 +289,8 @@ impl Mutation<f64> for Ramp {
             f64::NEG_INFINITY
         }
     }
-    fn kind_names(&self) -> Vec<String> {
-        vec!["ramp".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("ramp")
     }
 }
 
@@ -310,7 +310,8 @@ pub struct Mix2<A, B> {
 }
 
 impl<A: Mutation<f64>, B: Mutation<f64>> Mix2<A, B> {
-    /// Requires p in [0, 1].
+    /// Requires p in [0, 1], and a and b to have at most [`MAX_KINDS`]
+    /// kinds between them.
     pub fn new(p: f64, a: A, b: B) -> Result<Mix2<A, B>, InvalidMutation> {
         InvalidMutation::check(
             (0.0..=1.0).contains(&p),
@@ -318,14 +319,22 @@ impl<A: Mutation<f64>, B: Mutation<f64>> Mix2<A, B> {
             || "in [0, 1]".into(),
             p,
         )?;
-        let kinds_a = a.kind_names().len();
+        // Checked once here, so `kinds` can compose them again unchecked;
+        // the names stay out of the struct the chain's loop carries.
+        if let Err(e) = a.kinds().then(b.kinds()) {
+            return Err(InvalidMutation::new(
+                "mixture kinds",
+                format!("at most {MAX_KINDS}"),
+                e.0 as f64,
+            ));
+        }
         let threshold = (p * (1u64 << 53) as f64) as u64;
         Ok(Mix2 {
             p,
             threshold,
+            kinds_a: a.kinds().len(),
             a,
             b,
-            kinds_a,
         })
     }
     pub fn probability(&self) -> f64 {
@@ -373,10 +382,8 @@ impl<A: Mutation<f64>, B: Mutation<f64>> Mutation<f64> for Mix2<A, B> {
         }
     }
 
-    fn kind_names(&self) -> Vec<String> {
-        let mut names = self.a.kind_names();
-        names.extend(self.b.kind_names());
-        names
+    fn kinds(&self) -> Kinds {
+        (self.a.kinds().then(self.b.kinds())).expect("Mix2::new checked the kinds fit")
     }
 }
 
@@ -444,13 +451,13 @@ impl Mutation<f64> for Step1D {
     fn is_symmetric(&self) -> bool {
         !matches!(self, Step1D::Ramp(_))
     }
-    fn kind_names(&self) -> Vec<String> {
+    fn kinds(&self) -> Kinds {
         match self {
-            Step1D::Uniform(m) => m.kind_names(),
-            Step1D::Walk(m) => m.kind_names(),
-            Step1D::Exp(m) => m.kind_names(),
-            Step1D::Ramp(m) => m.kind_names(),
-            Step1D::Gauss(m) => m.kind_names(),
+            Step1D::Uniform(m) => m.kinds(),
+            Step1D::Walk(m) => m.kinds(),
+            Step1D::Exp(m) => m.kinds(),
+            Step1D::Ramp(m) => m.kinds(),
+            Step1D::Gauss(m) => m.kinds(),
         }
     }
 }
@@ -514,8 +521,8 @@ impl Mutation<f64> for WrapWalk {
         (preimages.max(0.0) / self.width).ln()
     }
 
-    fn kind_names(&self) -> Vec<String> {
-        vec!["wrap-walk".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("wrap-walk")
     }
 }
 
@@ -578,7 +585,9 @@ pub struct Mixture<M> {
     /// Cumulative probabilities; the last is 1.
     cumulative: Vec<f64>,
     probabilities: Vec<f64>,
-    names: Vec<String>,
+    /// The index, among the mixture's kinds, of component k's first kind.
+    first_kind: Vec<usize>,
+    kinds: Kinds,
 }
 
 impl<M> Mixture<M> {
@@ -590,11 +599,18 @@ impl<M> Mixture<M> {
         if weighted.is_empty() {
             return Err("a mixture needs at least one mutation".into());
         }
-        if weighted.len() > MAX_KINDS {
-            return Err(format!(
-                "at most {MAX_KINDS} mutations in a mixture, got {}",
-                weighted.len()
-            ));
+        // The mixture's kinds are its components' kinds, in order: a component
+        // of two kinds keeps both, numbered after the components before it.
+        let mut kinds = Kinds::new(&[]);
+        let mut first_kind = Vec::with_capacity(weighted.len());
+        for (_, m) in &weighted {
+            first_kind.push(kinds.len());
+            kinds = kinds.then(m.kinds()).map_err(|e| {
+                format!(
+                    "at most {MAX_KINDS} mutation kinds in a mixture, got {}",
+                    e.0
+                )
+            })?;
         }
         if weighted.iter().any(|(w, _)| !(w.is_finite() && *w >= 0.0)) {
             return Err("mutation weights must be finite and >= 0".into());
@@ -613,15 +629,12 @@ impl<M> Mixture<M> {
             })
             .collect();
         *cumulative.last_mut().unwrap() = 1.0;
-        let names = weighted
-            .iter()
-            .map(|(_, m)| m.kind_names().join("+"))
-            .collect();
         Ok(Mixture {
             components: weighted.into_iter().map(|(_, m)| m).collect(),
             cumulative,
             probabilities,
-            names,
+            first_kind,
+            kinds,
         })
     }
 
@@ -648,8 +661,11 @@ impl<S, M: Mutation<S>> Mutation<S> for Mixture<M> {
                     .count()
             }
         };
-        let state = self.components[kind].propose(x, rng).state;
-        Proposal { state, kind }
+        let p = self.components[kind].propose(x, rng);
+        Proposal {
+            state: p.state,
+            kind: self.first_kind[kind] + p.kind,
+        }
     }
 
     fn ln_density(&self, x: &S, y: &S) -> f64 {
@@ -667,13 +683,18 @@ impl<S, M: Mutation<S>> Mutation<S> for Mixture<M> {
 
     #[inline(always)]
     fn observe(&mut self, kind: usize, accepted: bool) {
-        if let Some(m) = self.components.get_mut(kind) {
-            m.observe(0, accepted);
+        // The last component whose first kind is at or before `kind`. No
+        // index can panic here, so for components that ignore `observe` the
+        // search compiles away.
+        let c = self.first_kind.partition_point(|&first| first <= kind);
+        let c = c.saturating_sub(1);
+        if let (Some(m), Some(&first)) = (self.components.get_mut(c), self.first_kind.get(c)) {
+            m.observe(kind - first, accepted);
         }
     }
 
-    fn kind_names(&self) -> Vec<String> {
-        self.names.clone()
+    fn kinds(&self) -> Kinds {
+        self.kinds
     }
 }
 
@@ -684,7 +705,7 @@ pub trait AnyMutation<S>: Send + Sync {
     fn ln_density_any(&self, x: &S, y: &S) -> f64;
     fn is_symmetric_any(&self) -> bool;
     fn observe_any(&mut self, kind: usize, accepted: bool);
-    fn kind_names_any(&self) -> Vec<String>;
+    fn kinds_any(&self) -> Kinds;
     fn clone_box(&self) -> Box<dyn AnyMutation<S>>;
 }
 
@@ -701,8 +722,8 @@ impl<S, M: Mutation<S> + Clone + Send + Sync + 'static> AnyMutation<S> for M {
     fn observe_any(&mut self, kind: usize, accepted: bool) {
         self.observe(kind, accepted);
     }
-    fn kind_names_any(&self) -> Vec<String> {
-        self.kind_names()
+    fn kinds_any(&self) -> Kinds {
+        self.kinds()
     }
     fn clone_box(&self) -> Box<dyn AnyMutation<S>> {
         Box::new(self.clone())
@@ -722,7 +743,7 @@ impl<S: 'static> Clone for Box<dyn AnyMutation<S>> {
 
 impl<S: 'static> std::fmt::Debug for Box<dyn AnyMutation<S>> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "AnyMutation({})", (**self).kind_names_any().join("+"))
+        write!(f, "AnyMutation({})", (**self).kinds_any())
     }
 }
 
@@ -745,7 +766,7 @@ impl<S: 'static> Mutation<S> for Box<dyn AnyMutation<S>> {
     fn observe(&mut self, kind: usize, accepted: bool) {
         (**self).observe_any(kind, accepted);
     }
-    fn kind_names(&self) -> Vec<String> {
-        (**self).kind_names_any()
+    fn kinds(&self) -> Kinds {
+        (**self).kinds_any()
     }
 }

@@ -122,3 +122,92 @@ fn mixtures_add_densities_in_the_log_domain() {
     assert_eq!(ln_mixture([(0.5, f64::NEG_INFINITY)]), f64::NEG_INFINITY);
     assert_eq!(ln_mixture(std::iter::empty()), f64::NEG_INFINITY);
 }
+
+/// A walk that counts what the chain tells it, kind by kind.
+#[derive(Clone)]
+struct Observed {
+    walk: Walk,
+    told: [u32; 2],
+}
+
+impl Mutation<f64> for Observed {
+    fn propose(&self, x: &f64, rng: &mut Generator) -> Proposal<f64> {
+        self.walk.propose(x, rng)
+    }
+    fn ln_density(&self, x: &f64, y: &f64) -> f64 {
+        self.walk.ln_density(x, y)
+    }
+    fn is_symmetric(&self) -> bool {
+        true
+    }
+    fn observe(&mut self, kind: usize, _accepted: bool) {
+        self.told[kind] += 1;
+    }
+    fn kinds(&self) -> Kinds {
+        Kinds::one("observed walk")
+    }
+}
+
+#[test]
+fn a_mixture_numbers_its_components_kinds_one_after_another() {
+    let uniform_or_walk = Mix2::new(
+        0.5,
+        Uniform::new(0.0, 1.0).unwrap(),
+        Walk::new(0.1).unwrap(),
+    );
+    let observed = Observed {
+        walk: Walk::new(0.2).unwrap(),
+        told: [0; 2],
+    };
+    let mut m = Mixture::new(vec![
+        (0.5, boxed(uniform_or_walk.unwrap())),
+        (0.5, boxed(observed.clone())),
+    ])
+    .unwrap();
+    assert_eq!(m.kinds().as_slice(), ["uniform", "walk", "observed walk"]);
+    let mut rng = crate::rng::stream(27, 0);
+    let mut proposed = [0u32; 3];
+    for _ in 0..4000 {
+        let kind = m.propose(&0.5, &mut rng).kind;
+        proposed[kind] += 1;
+        m.observe(kind, true);
+    }
+    // 1/4, 1/4, 1/2 of 4000: each far from its neighbour's share.
+    assert!((800..1200).contains(&proposed[0]), "{proposed:?}");
+    assert!((800..1200).contains(&proposed[1]), "{proposed:?}");
+    assert!((1800..2200).contains(&proposed[2]), "{proposed:?}");
+    // Kind 1 of two one-kind components is the second component's kind 0.
+    let mut pair = Mixture::new(vec![(0.5, observed.clone()), (0.5, observed)]).unwrap();
+    pair.observe(1, true);
+    pair.observe(1, false);
+    pair.observe(0, true);
+    let told: Vec<[u32; 2]> = pair.components().iter().map(|c| c.told).collect();
+    assert_eq!(told, [[1, 0], [2, 0]]);
+
+    let too_many: Vec<(f64, Mix2<Uniform, Walk>)> = (0..5)
+        .map(|_| {
+            (
+                1.0,
+                Mix2::new(
+                    0.5,
+                    Uniform::new(0.0, 1.0).unwrap(),
+                    Walk::new(0.1).unwrap(),
+                )
+                .unwrap(),
+            )
+        })
+        .collect();
+    let e = Mixture::new(too_many).unwrap_err();
+    assert_eq!(e, "at most 8 mutation kinds in a mixture, got 10");
+    let two = Mix2::new(
+        0.5,
+        Uniform::new(0.0, 1.0).unwrap(),
+        Walk::new(0.1).unwrap(),
+    )
+    .unwrap();
+    let four = Mix2::new(0.5, two, two).unwrap();
+    let eight = Mix2::new(0.5, four, four).unwrap();
+    assert_eq!(eight.kinds().len(), 8);
+    let e = Mix2::new(0.5, eight, Walk::new(0.1).unwrap()).unwrap_err();
+    assert_eq!(e.to_string(), "mixture kinds must be at most 8, got 9");
+}

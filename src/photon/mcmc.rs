@@ -19,7 +19,7 @@
 use std::time::Instant;
 
 use crate::curve::Seconds;
-use crate::engine::{Acceptance, Mutation, Proposal};
+use crate::engine::{Acceptance, Kinds, Mutation, Proposal};
 use crate::error::{Error, Result};
 use crate::mutations::circle_displacements;
 use crate::render::geometry::Vec3;
@@ -148,8 +148,8 @@ impl Mutation<Vec<f64>> for PrimaryMutation {
     fn observe(&mut self, _kind: usize, accepted: bool) {
         self.update(accepted);
     }
-    fn kind_names(&self) -> Vec<String> {
-        vec!["primary-sample mutation".into()]
+    fn kinds(&self) -> Kinds {
+        Kinds::one("primary-sample mutation")
     }
 }
 
