@@ -26,7 +26,7 @@ impl ExpScale {
     pub fn new(rmin: f64, rmax: f64, tmin: f64, tmax: f64) -> Result<Self, String> {
         Ok(ExpScale {
             r: ExpStep::new(rmin, rmax).map_err(|e| e.to_string())?,
-            t: ExpStep::new(tmin, tmax).map_err(|e| e.with_bounds_named("t").to_string())?,
+            t: ExpStep::of("t", tmin, tmax).map_err(|e| e.to_string())?,
         })
     }
     pub fn rmin(&self) -> f64 {

@@ -40,20 +40,6 @@ impl InvalidMutation {
         }
     }
 
-    /// An [`ExpStep`]'s error with its bounds called `{name}min` and
-    /// `{name}max` instead of `rmin` and `rmax` (`tmin` for a time step).
-    pub fn with_bounds_named(self, name: &str) -> InvalidMutation {
-        let rename = |s: &str| {
-            s.replace("rmin", &format!("{name}min"))
-                .replace("rmax", &format!("{name}max"))
-        };
-        InvalidMutation {
-            parameter: rename(&self.parameter),
-            requirement: rename(&self.requirement),
-            value: self.value,
-        }
-    }
-
     pub fn parameter(&self) -> &str {
         &self.parameter
     }

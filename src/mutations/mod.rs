@@ -117,16 +117,23 @@ impl ExpStep {
     /// size. Where `rmax / rmin` overflows (a subnormal `rmin`) the log
     /// ratio is `ln rmax − ln rmin`, still finite.
     pub fn new(rmin: f64, rmax: f64) -> Result<ExpStep, InvalidMutation> {
+        ExpStep::of("r", rmin, rmax)
+    }
+
+    /// [`ExpStep::new`] of a step whose symbol is `symbol`: an error names
+    /// the bounds `{symbol}min` and `{symbol}max` (`tmin` for a time step).
+    pub fn of(symbol: &str, rmin: f64, rmax: f64) -> Result<ExpStep, InvalidMutation> {
+        let (min, max) = (format!("{symbol}min"), format!("{symbol}max"));
         InvalidMutation::check(
             rmin > 0.0 && rmin.is_finite(),
-            "rmin",
+            &min,
             || "> 0 and finite".into(),
             rmin,
         )?;
         InvalidMutation::check(
             rmax.is_finite() && rmax >= rmin,
-            "rmax",
-            || format!("finite and >= rmin = {rmin}"),
+            &max,
+            || format!("finite and >= {min} = {rmin}"),
             rmax,
         )?;
         let ratio = rmax / rmin;

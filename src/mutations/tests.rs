@@ -80,7 +80,7 @@ fn constructors_refuse_only_what_has_no_meaning() {
         "rmin must be > 0 and finite, got 0"
     );
     assert_eq!(
-        msg(ExpStep::new(0.5, 0.1).unwrap_err().with_bounds_named("t")),
+        msg(ExpStep::of("t", 0.5, 0.1).unwrap_err()),
         "tmax must be finite and >= tmin = 0.5, got 0.1"
     );
     assert_eq!(
