@@ -391,12 +391,12 @@ where
             rec.record_pair(&x, kx, 1.0 - a, &y, ky, a);
             // if random() < a: x = x'. (The form ξ·f(x) <= f(x') would keep the
             // division off the chain's critical path, but rounds to a few levels
-            // for a subnormal f(x), as `stability` found; an exact product test
-            // with a fallback to the quotient near ties, with the states
-            // selected without a branch, was slower in every pair run in
-            // alternation with this loop (on a loaded machine, issue 25): the
-            // branch on acceptance lets the processor run ahead of the
-            // division, and the loop is bound by instruction throughput.)
+            // for a subnormal f(x), as `stability` found. Hand-written copies of
+            // this loop with the product test and a fallback near ties, with
+            // branch-free selects, measured no faster than this one in
+            // alternation with the C reference (issue 25): the branch on
+            // acceptance lets the processor run ahead of the division, and
+            // the loop is bound by instruction throughput.)
             let xi = uniform(&mut rng);
             let accepted = xi < a;
             // `Kinds` holds at most MAX_KINDS names, so a kind past them is a
