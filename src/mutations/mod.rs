@@ -594,6 +594,9 @@ pub struct Mixture<M> {
     probabilities: Vec<f64>,
     /// The index, among the mixture's kinds, of component k's first kind.
     first_kind: Vec<usize>,
+    /// For each of the mixture's kinds, its component and that component's
+    /// own kind: `observe` runs every step, so it looks up, never searches.
+    owner: [(usize, usize); MAX_KINDS],
     kinds: Kinds,
 }
 
@@ -610,14 +613,20 @@ impl<M> Mixture<M> {
         // of two kinds keeps both, numbered after the components before it.
         let mut kinds = Kinds::new(&[]);
         let mut first_kind = Vec::with_capacity(weighted.len());
-        for (_, m) in &weighted {
-            first_kind.push(kinds.len());
+        let mut owner = [(0, 0); MAX_KINDS];
+        for (c, (_, m)) in weighted.iter().enumerate() {
+            let first = kinds.len();
             kinds = kinds.then(m.kinds()).map_err(|e| {
                 format!(
                     "at most {MAX_KINDS} mutation kinds in a mixture, got {}",
                     e.0
                 )
             })?;
+            first_kind.push(first);
+            // `then` kept first + own below MAX_KINDS.
+            for own in 0..m.kinds().len() {
+                owner[first + own] = (c, own);
+            }
         }
         if weighted.iter().any(|(w, _)| !(w.is_finite() && *w >= 0.0)) {
             return Err("mutation weights must be finite and >= 0".into());
@@ -641,6 +650,7 @@ impl<M> Mixture<M> {
             cumulative,
             probabilities,
             first_kind,
+            owner,
             kinds,
         })
     }
@@ -690,13 +700,10 @@ impl<S, M: Mutation<S>> Mutation<S> for Mixture<M> {
 
     #[inline(always)]
     fn observe(&mut self, kind: usize, accepted: bool) {
-        // The last component whose first kind is at or before `kind`. No
-        // index can panic here, so for components that ignore `observe` the
-        // search compiles away.
-        let c = self.first_kind.partition_point(|&first| first <= kind);
-        let c = c.saturating_sub(1);
-        if let (Some(m), Some(&first)) = (self.components.get_mut(c), self.first_kind.get(c)) {
-            m.observe(kind - first, accepted);
+        if let Some(&(c, own)) = self.owner.get(kind)
+            && let Some(m) = self.components.get_mut(c)
+        {
+            m.observe(own, accepted);
         }
     }
 
