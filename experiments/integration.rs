@@ -295,7 +295,7 @@ impl Experiment for Integration {
         judge(run, a)
     }
 
-    fn draw(run: &RunOf<Self>, a: &Analysis, _claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(run: &RunOf<Self>, a: &Analysis, report: &mut Report) -> Result<()> {
         intro(&run.params, report);
         for (k, pa) in a.pairs.iter().enumerate() {
             pair(&run.params, k, pa, report)?;

@@ -9,8 +9,9 @@
 //!   once); saved as `results.json`'s `results`;
 //! - `judge(run, analysis) -> Vec<Claim>`: the verdicts, comparisons of the
 //!   analysis with thresholds and nothing more;
-//! - `draw(run, analysis, claims, report)`: figures, tables and markdown,
-//!   formatting what the analysis and the claims hold.
+//! - `draw(run, analysis, report)`: figures, tables and markdown, formatting
+//!   what the analysis holds (the page lists the verdicts itself, from the
+//!   claims judge made, so no draw can judge again).
 //!
 //! The runner always analyses, judges and draws from the measurements *read
 //! back* from `measurements.json`, so `metro report NAME` re-draws a report
@@ -70,13 +71,8 @@ pub trait Experiment {
     /// The verdicts: the analysis compared with the claims' thresholds.
     fn judge(run: &RunOf<Self>, analysis: &Self::Analysis) -> Vec<Claim>;
 
-    /// Figures and markdown into `report`, from the analysis and the claims.
-    fn draw(
-        run: &RunOf<Self>,
-        analysis: &Self::Analysis,
-        claims: &[Claim],
-        report: &mut Report,
-    ) -> Result<()>;
+    /// Figures and markdown into `report`, from the analysis.
+    fn draw(run: &RunOf<Self>, analysis: &Self::Analysis, report: &mut Report) -> Result<()>;
 
     /// The claims whose regime this run's parameters leave (a film too
     /// small for the step a slide's claim depends on, a budget far below the

@@ -27,7 +27,7 @@ pub fn render<E: Experiment>(run: &RunOf<E>, dir: &Path) -> Result<Rendered> {
     let mut claims = E::judge(run, &analysis);
     crate::verdict::identify(E::NAME, &mut claims).map_err(Error::failed)?;
     let mut report = Report::new(dir);
-    E::draw(run, &analysis, &claims, &mut report)?;
+    E::draw(run, &analysis, &mut report)?;
     let results = serde_json::to_value(&analysis).map_err(|e| Error::failed(e.to_string()))?;
 
     let params = toml::Table::try_from(&run.params).map_err(|e| Error::failed(e.to_string()))?;

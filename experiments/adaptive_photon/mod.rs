@@ -408,7 +408,6 @@ impl Experiment for AdaptivePhoton {
     fn draw(
         run: &RunOf<Self>,
         analysis: &analyse::Analysis,
-        _claims: &[Claim],
         report: &mut Report,
     ) -> metro::error::Result<()> {
         draw::draw(run, analysis, report)

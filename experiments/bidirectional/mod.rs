@@ -294,12 +294,7 @@ impl Experiment for Bidirectional {
         v
     }
 
-    fn draw(
-        run: &RunOf<Self>,
-        analysis: &analyse::Analysis,
-        _claims: &[Claim],
-        report: &mut Report,
-    ) -> Result<()> {
+    fn draw(run: &RunOf<Self>, analysis: &analyse::Analysis, report: &mut Report) -> Result<()> {
         draw::page(run, analysis, report)
     }
 }

@@ -424,7 +424,7 @@ impl Experiment for Calibration {
         judge::judge(&run.params, a)
     }
 
-    fn draw(run: &RunOf<Self>, a: &Analysis, _claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(run: &RunOf<Self>, a: &Analysis, report: &mut Report) -> Result<()> {
         draw::draw(run, a, report)
     }
 }

@@ -145,12 +145,7 @@ impl Experiment for ExponentialMutation {
         judge::claims(run, analysis)
     }
 
-    fn draw(
-        run: &RunOf<Self>,
-        analysis: &analysis::Analysis,
-        _claims: &[Claim],
-        report: &mut Report,
-    ) -> Result<()> {
+    fn draw(run: &RunOf<Self>, analysis: &analysis::Analysis, report: &mut Report) -> Result<()> {
         draw::page(run, analysis, report)
     }
 }

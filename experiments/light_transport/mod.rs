@@ -413,12 +413,7 @@ impl Experiment for LightTransport {
         v
     }
 
-    fn draw(
-        run: &RunOf<Self>,
-        analysis: &analyse::Analysis,
-        _claims: &[Claim],
-        report: &mut Report,
-    ) -> Result<()> {
+    fn draw(run: &RunOf<Self>, analysis: &analyse::Analysis, report: &mut Report) -> Result<()> {
         draw::page(run, analysis, report)
     }
 }

@@ -223,12 +223,7 @@ impl Experiment for MotionBlur {
         )]
     }
 
-    fn draw(
-        run: &RunOf<Self>,
-        analysis: &analysis::Analysis,
-        _claims: &[Claim],
-        report: &mut Report,
-    ) -> Result<()> {
+    fn draw(run: &RunOf<Self>, analysis: &analysis::Analysis, report: &mut Report) -> Result<()> {
         draw::page(run, analysis, report)
     }
 }

@@ -379,7 +379,7 @@ impl Experiment for MutateMix {
         judge::judge(run, a)
     }
 
-    fn draw(run: &RunOf<Self>, a: &Analysis, _claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(run: &RunOf<Self>, a: &Analysis, report: &mut Report) -> Result<()> {
         draw::draw(run, a, report)
     }
 }

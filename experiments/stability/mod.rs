@@ -430,7 +430,7 @@ impl Experiment for Stability {
             .collect()
     }
 
-    fn draw(run: &RunOf<Self>, a: &Analysis, _claims: &[Claim], report: &mut Report) -> Result<()> {
+    fn draw(run: &RunOf<Self>, a: &Analysis, report: &mut Report) -> Result<()> {
         let (p, m) = (&run.params, &run.measurements);
         report.text(&format!(
             "Each case states what a correct sampler gives, measures it and judges it. Unless said \
