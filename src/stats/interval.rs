@@ -39,7 +39,8 @@ pub enum Interval {
     /// χ² with B − 1 degrees of freedom for an RMS over B batches.
     ChiSquare,
     /// Bounds combined from other intervals (the ratio of two, from their
-    /// opposite ends): conservative, at least the parts' level.
+    /// opposite ends): it covers whenever every part covers, so its level is
+    /// at least Bonferroni's 1 − Σ(1 − level of each part).
     Combined,
 }
 
@@ -95,13 +96,17 @@ impl Estimate {
     }
 
     /// The ratio `self / other` of two positive estimates, bounded by their
-    /// opposite ends: at least as wide as either (a [`Interval::Combined`]).
+    /// opposite ends (a [`Interval::Combined`]): it covers the true ratio
+    /// whenever both intervals cover theirs, which Bonferroni's inequality
+    /// guarantees with probability at least `level₁ + level₂ − 1` (0.90 for
+    /// two 95% intervals); that guarantee is the level it records.
     pub fn over(self, other: Estimate) -> Estimate {
         Estimate::new(
             self.value / other.value,
             [self.lo / other.hi, self.hi / other.lo],
             self.n.min(other.n),
-            self.level.min(other.level),
+            // Levels are short decimals: 0.95 + 0.95 − 1 reads 0.9, not 0.8999….
+            ((self.level + other.level - 1.0).max(0.0) * 1e12).round() / 1e12,
             Interval::Combined,
         )
     }
@@ -522,5 +527,17 @@ mod tests {
         let d = difference(&a, &b);
         // 3.94 against 4.0 is within noise: the interval straddles 0.
         assert!(d.lo < d.value && d.value < d.hi && d.lo < 0.0 && d.hi > 0.0);
+    }
+
+    #[test]
+    fn a_ratio_of_two_intervals_takes_opposite_ends_and_the_bonferroni_level() {
+        let a = mean_at(&[2.0, 2.2, 1.8, 2.1], LEVEL);
+        let b = mean_at(&[1.0, 1.1, 0.9, 1.05], LEVEL);
+        let r = a.over(b);
+        assert_eq!((r.lo, r.hi), (a.lo / b.hi, a.hi / b.lo));
+        assert_eq!(r.value, a.value / b.value);
+        assert_eq!(r.interval, Interval::Combined);
+        // Two 95% intervals guarantee 90% jointly, not 95%.
+        assert_eq!(r.level, 0.9);
     }
 }
